@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The whole test suite, from a fresh machine: installs the system packages it needs
+# (CGAL for the reference harness, GMP and MPFR for exact rational oracles), then runs
+# formatting, lints, every test (CGAL differential tests included, never skipped) and a short
+# run of every fuzz target. `.ci/run` calls exactly this.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+need=()
+for p in libcgal-dev libgmp-dev libmpfr-dev; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
+done
+if ((${#need[@]})); then
+    echo "installing ${need[*]}"
+    SUDO=""
+    if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${need[@]}"
+fi
+
+cargo fmt --all --check
+cargo clippy --all-targets --features cgal -- -D warnings
+cargo test --features cgal
+
+if [ -x fuzz/run-short.sh ]; then
+    fuzz/run-short.sh
+fi

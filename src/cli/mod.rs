@@ -1,0 +1,152 @@
+//! The command-line interface (`delone …`). Each subcommand lives in its own file; this file
+//! holds the argument definitions and the dispatch. Errors are one line on stderr and exit
+//! status 2 (`bin/delone.rs`).
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+pub mod check;
+pub mod info;
+pub mod plot;
+pub mod reconstruct;
+pub mod render;
+pub mod slice;
+
+/// What a subcommand returns: its exit status, or an error to print as one line.
+pub type CliResult = Result<ExitCode, Box<dyn std::error::Error + Send + Sync>>;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "delone",
+    version,
+    about = "Exact surface reconstruction from planar contours"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Reconstruct a closed surface from contours (without INPUT: a bundled sample).
+    Reconstruct(ReconstructArgs),
+    /// Describe a contour file: levels, contours, points, nesting, branching.
+    Info(InfoArgs),
+    /// Check a mesh: closed, 2-manifold, oriented, no self-intersection (exit 1 if not).
+    Check(CheckArgs),
+    /// Cut a mesh with parallel planes into an SLC contour file.
+    Slice(SliceArgs),
+    /// Draw one level (contours, Delone triangulation, skeletons) as SVG.
+    Plot(PlotArgs),
+    /// Render a mesh to PNG.
+    Render(RenderArgs),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Method {
+    /// Polyhedral surface method (parallel contours).
+    Psm,
+    /// Implicit surface method (contours on any planes).
+    Ism,
+}
+
+#[derive(Args, Debug)]
+pub struct ReconstructArgs {
+    /// Input contours: .slc, .cnt, .contour or .dcm (RT Structure Set). Omit for the bundled
+    /// sample.
+    pub input: Option<PathBuf>,
+    /// Output mesh: .ply, .obj, .stl, .off or .brep.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Method::Psm)]
+    pub method: Method,
+    /// ROI name or number (RT Structure Sets).
+    #[arg(long)]
+    pub roi: Option<String>,
+    /// Write run statistics as JSON.
+    #[arg(long)]
+    pub stats: Option<PathBuf>,
+    /// ISM: polygoniser cell size (default: derived from the data's extent).
+    #[arg(long)]
+    pub cell: Option<f64>,
+    /// Render the result to this PNG after writing it.
+    #[arg(long)]
+    pub preview: Option<PathBuf>,
+    /// Remove repeated consecutive points (each removal is reported).
+    #[arg(long)]
+    pub fix_repeated: bool,
+    /// No progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct InfoArgs {
+    pub input: PathBuf,
+    #[arg(long)]
+    pub roi: Option<String>,
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    pub mesh: PathBuf,
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct SliceArgs {
+    /// Mesh to slice (.obj, .off, .ply, .stl).
+    pub mesh: PathBuf,
+    /// Output .slc file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Number of planes, evenly spaced strictly inside the mesh's z extent.
+    #[arg(long, default_value_t = 20)]
+    pub planes: usize,
+    /// Explicit z values (overrides --planes).
+    #[arg(long, value_delimiter = ',')]
+    pub z: Vec<f64>,
+}
+
+#[derive(Args, Debug)]
+pub struct PlotArgs {
+    pub input: PathBuf,
+    #[arg(long, default_value_t = 0)]
+    pub level: usize,
+    /// Also draw the mapping groups and projected Joint Voronoi Diagram of slab K (levels K, K+1).
+    #[arg(long)]
+    pub slab: Option<usize>,
+    #[arg(long)]
+    pub roi: Option<String>,
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    pub mesh: PathBuf,
+    #[arg(short, long)]
+    pub output: PathBuf,
+    #[arg(long, default_value_t = 3)]
+    pub views: usize,
+    #[arg(long, default_value_t = 1200)]
+    pub width: u32,
+    #[arg(long, default_value_t = 400)]
+    pub height: u32,
+}
+
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> CliResult {
+    match cli.command {
+        Command::Reconstruct(a) => reconstruct::run(a),
+        Command::Info(a) => info::run(a),
+        Command::Check(a) => check::run(a),
+        Command::Slice(a) => slice::run(a),
+        Command::Plot(a) => plot::run(a),
+        Command::Render(a) => render::run(a),
+    }
+}

@@ -1,0 +1,137 @@
+//! The one error type of every reader: what is wrong and where (file, line, contour index).
+
+use std::fmt;
+use std::path::PathBuf;
+
+/// A reader's refusal. `Display` gives one line: `file:line: contour k: defect`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadError {
+    pub file: Option<PathBuf>,
+    /// 1-based line (text formats) where the defect was found.
+    pub line: Option<usize>,
+    /// 0-based index of the contour (in file order) the defect belongs to.
+    pub contour: Option<usize>,
+    pub kind: ReadErrorKind,
+}
+
+/// What is wrong. New kinds are added at the end.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ReadErrorKind {
+    /// The file could not be opened or read.
+    Io(String),
+    /// The file ended while `expected` was still due.
+    UnexpectedEof { expected: String },
+    /// A token or structure that the grammar does not allow.
+    Syntax(String),
+    /// A token that should be a number and is not.
+    BadNumber { token: String },
+    /// A declared count disagrees with the data.
+    CountMismatch {
+        what: String,
+        declared: u64,
+        found: u64,
+    },
+    /// A declared count too large to be believed (refused before allocating).
+    CountTooLarge {
+        what: String,
+        count: u64,
+        limit: u64,
+    },
+    /// A coordinate that is NaN or infinite.
+    NonFinite { value: f64 },
+    /// A coordinate outside `predicates::EXACT_RANGE`.
+    OutOfRange { value: f64 },
+    /// A contour that fails validation (see `contour::ContourDefect`).
+    InvalidContour(String),
+    /// DICOM-level problem (missing element, wrong value representation, not an RT Structure
+    /// Set, …).
+    Dicom(String),
+    /// The requested ROI does not exist; lists the ones that do.
+    NoSuchRoi {
+        requested: String,
+        available: Vec<String>,
+    },
+    /// Something valid in the format that this tool does not handle.
+    Unsupported(String),
+}
+
+impl ReadError {
+    pub fn new(kind: ReadErrorKind) -> Self {
+        ReadError {
+            file: None,
+            line: None,
+            contour: None,
+            kind,
+        }
+    }
+    pub fn at_line(mut self, line: usize) -> Self {
+        self.line = Some(line);
+        self
+    }
+    pub fn in_contour(mut self, contour: usize) -> Self {
+        self.contour = Some(contour);
+        self
+    }
+    pub fn in_file(mut self, file: impl Into<PathBuf>) -> Self {
+        self.file = Some(file.into());
+        self
+    }
+}
+
+impl fmt::Display for ReadErrorKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use ReadErrorKind::*;
+        match self {
+            Io(m) => write!(f, "cannot read: {m}"),
+            UnexpectedEof { expected } => write!(f, "unexpected end of file: expected {expected}"),
+            Syntax(m) => write!(f, "syntax error: {m}"),
+            BadNumber { token } => write!(f, "not a number: {token:?}"),
+            CountMismatch {
+                what,
+                declared,
+                found,
+            } => write!(f, "{what}: declared {declared}, found {found}"),
+            CountTooLarge { what, count, limit } => {
+                write!(f, "{what}: count {count} exceeds the limit {limit}")
+            }
+            NonFinite { value } => write!(f, "coordinate {value} is not finite"),
+            OutOfRange { value } => write!(
+                f,
+                "coordinate {value:e} is outside the exact range (zero or magnitude in [{:e}, {:e}])",
+                crate::predicates::EXACT_RANGE.min_abs,
+                crate::predicates::EXACT_RANGE.max_abs
+            ),
+            InvalidContour(m) => write!(f, "invalid contour: {m}"),
+            Dicom(m) => write!(f, "DICOM: {m}"),
+            NoSuchRoi {
+                requested,
+                available,
+            } => write!(
+                f,
+                "no ROI {requested:?}; available: {}",
+                available.join(", ")
+            ),
+            Unsupported(m) => write!(f, "unsupported: {m}"),
+        }
+    }
+}
+
+impl fmt::Display for ReadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(file) = &self.file {
+            write!(f, "{}", file.display())?;
+            if let Some(line) = self.line {
+                write!(f, ":{line}")?;
+            }
+            write!(f, ": ")?;
+        } else if let Some(line) = self.line {
+            write!(f, "line {line}: ")?;
+        }
+        if let Some(c) = self.contour {
+            write!(f, "contour {c}: ")?;
+        }
+        write!(f, "{}", self.kind)
+    }
+}
+
+impl std::error::Error for ReadError {}
