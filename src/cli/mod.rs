@@ -10,6 +10,8 @@ pub mod check;
 pub mod info;
 pub mod plot;
 pub mod reconstruct;
+pub mod reconstruct_ism;
+pub mod reconstruct_psm;
 pub mod render;
 pub mod slice;
 

@@ -1,8 +1,10 @@
-//! `delone reconstruct` (not written yet).
+//! `delone reconstruct`: dispatch by method.
 
-use super::{CliResult, ReconstructArgs};
+use super::{CliResult, Method, ReconstructArgs};
 
 pub fn run(args: ReconstructArgs) -> CliResult {
-    let _ = args;
-    Err("'delone reconstruct' is not implemented yet".into())
+    match args.method {
+        Method::Psm => super::reconstruct_psm::run(args),
+        Method::Ism => super::reconstruct_ism::run(args),
+    }
 }

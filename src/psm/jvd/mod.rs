@@ -1,0 +1,1 @@
+//! The Joint Voronoi Diagram (to be written).
