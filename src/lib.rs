@@ -25,3 +25,4 @@ pub mod ism;
 pub mod mesh;
 pub mod predicates;
 pub mod psm;
+pub mod render;
