@@ -2,15 +2,78 @@
 //! Boissonnat–Teillaud history DAG (thesis §4.3.6, Algorithms 1–3; SPEC.md §3), with its
 //! Voronoi dual (thesis Table 4.1).
 //!
-//! API CONTRACT (stub written by the integrator; the implementation fills it in and may add to
-//! it, but the signatures below are what `psm`, `psm::jvd`, tests and benches rely on).
+//! Abbreviations: DAG = directed acyclic graph (the history of all simplices ever created);
+//! DT = Delone triangle, DE = Delone edge, DV = Delone vertex; VV / VE / VR = Voronoi vertex,
+//! edge, region (Table 4.1); BRIO = biased randomised insertion order (Amenta, Choi, Rote 2003).
+//!
+//! # Contract
 //!
 //! * Vertex ids are dense: the i-th distinct inserted point gets `VertexId(i)`; a duplicate
 //!   insertion returns the existing id.
 //! * `TriangleId`s name the current (alive, finite) triangles; they are valid until the next
-//!   insertion.
+//!   insertion. They are *not* dense: they index the internal simplex store, which also holds
+//!   the dead simplices of the history DAG and the infinite simplices. Every id is below
+//!   [`DeloneTree::triangle_id_bound`], so per-triangle side tables can be sized by it.
 //! * Triangles are counter-clockwise. `neighbor(t, i)` is the triangle across the edge opposite
 //!   the i-th vertex of `t` (None on the convex hull).
+//!
+//! # Design
+//!
+//! **Simplex store.** One structure of arrays indexed by a `u32` simplex id: the three vertices
+//! (counter-clockwise; the infinite vertex `∞` is the id `u32::MAX`), the three neighbours
+//! (neighbour `i` is across the edge opposite vertex `i`) and a mark: alive, or the id of the
+//! vertex that killed the simplex (the thesis's "killed by" mark). The convex hull is closed by
+//! *infinite simplices* `t_ij∞` (§4.3.6): `(i, j, ∞)` stored counter-clockwise has the visible
+//! edge `i → j`, with the finite triangulation to its right; its "circumcircle" degenerates to
+//! the line through `i, j`, so `q` conflicts with it iff `q` lies strictly left of `i → j`, or on
+//! the line strictly inside the segment `(i, j)` (the open segment belongs to the open disc of
+//! the finite triangle on the other side, keeping the conflict region connected).
+//!
+//! **Conflicts.** A point strictly inside a circumcircle conflicts; a point *on* a circumcircle
+//! does not (SPEC.md §3), so co-circular input (integer grids) never creates a zero-area
+//! triangle or an ambiguous cavity. The conflict region of a non-duplicate point is non-empty
+//! and star-shaped from the point; it is replaced by the fan joining the point to its boundary
+//! (Algorithm 2, Bowyer–Watson). Every decision is `orient2d` or `incircle` of
+//! `crate::predicates`, or an exact comparison of input coordinates (the order of collinear
+//! points).
+//!
+//! **History DAG** (`dag.rs`, Algorithms 1 and 3). Every simplex created by inserting `q` from
+//! the boundary edge `e_ij` of the conflict region has one *father* (the killed simplex that had
+//! `e_ij`) and one *stepfather* (the surviving simplex across `e_ij`); it is the *son* of its
+//! father through edge `e_ij` and a *stepson* of its stepfather. Sons are stored as a fixed
+//! `[u32; 3]` per simplex (at most one son per edge), stepsons as an intrusive linked list
+//! (`first_stepson`, `next_stepsibling`): no per-node allocation. Location is the traversal of
+//! Algorithm 1 from the root's sons with a per-query visited stamp and an explicit stack.
+//!
+//! **Degenerate start.** Algorithm 3 needs a first non-degenerate triangle. Until the first
+//! point off the line arrives, the distinct points are kept as a chain sorted along their common
+//! line (0, 1, 2 or more collinear points; the Delone edges are consecutive chain points, the
+//! Voronoi edges parallel lines). The first point off the line is joined to the whole chain (a
+//! fan, which is Delaunay because the chain points are collinear) and those triangles with their
+//! infinite simplices become the root's sons.
+//!
+//! **Bulk path** (`bulk.rs`, [`DeloneTree::bulk_load`]). No DAG: the points are put in a BRIO
+//! (random rounds growing by a factor 8, each round sorted along a Hilbert curve on a
+//! 2^16 × 2^16 grid over the bounding box; the sort is an ordering heuristic only and decides
+//! nothing topological) and each point is located by a visibility walk (orient2d per edge)
+//! from the last created triangle, then inserted by the same conflict-region replacement found
+//! by a breadth-first search. Dead simplices are recycled through a free list, so the store
+//! stays at about `2n` simplices. A tree built this way keeps inserting by walking.
+//!
+//! **Queries.** Each vertex remembers one incident alive simplex; turning around it gives its
+//! star, so `edge(a, b)` is O(degree) = O(1) expected. [`DeloneTree::locate`] walks from the
+//! last created triangle in both modes.
+//!
+//! **Refused input.** Coordinates outside `predicates::EXACT_RANGE` (or non-finite) are refused
+//! before anything is touched; the structure is unchanged.
+
+mod bulk;
+mod core;
+mod dag;
+mod validity;
+mod voronoi;
+
+pub use voronoi::{Voronoi, VoronoiEdge, VoronoiEdgeKind, VoronoiRegion, VoronoiVertex};
 
 use crate::predicates::{Point2, PredicateError};
 use thiserror::Error;
@@ -81,33 +144,170 @@ pub struct EdgeRef {
     pub right: Option<TriangleId>,
 }
 
-/// The Delone tree.
+/// The infinite vertex `∞` (also "no simplex" in neighbour / son links).
+pub(crate) const INF: u32 = u32::MAX;
+/// No simplex.
+pub(crate) const NONE: u32 = u32::MAX;
+/// Mark of an alive simplex (otherwise the mark is the id of its killer, or [`FREE`]).
+pub(crate) const ALIVE: u32 = u32::MAX;
+/// Mark of a recycled slot (bulk mode only).
+pub(crate) const FREE: u32 = u32::MAX - 1;
+/// Maximal number of vertices: keeps every vertex and simplex id below the reserved values.
+pub const MAX_VERTICES: usize = 1 << 28;
+
+/// The history DAG of the Delone tree (absent on a bulk-built tree).
 #[derive(Clone, Debug, Default)]
+pub(crate) struct Dag {
+    /// Son through edge i (the simplex created on edge i when this one was killed).
+    pub(crate) sons: Vec<[u32; 3]>,
+    /// Head of the stepson list.
+    pub(crate) first_stepson: Vec<u32>,
+    /// Next stepson of this simplex's stepfather.
+    pub(crate) next_stepsibling: Vec<u32>,
+    pub(crate) father: Vec<u32>,
+    pub(crate) stepfather: Vec<u32>,
+    /// Visited stamp of Algorithm 1.
+    pub(crate) visit: Vec<u32>,
+    pub(crate) query: u32,
+    /// The root's sons (the first triangulation).
+    pub(crate) root_sons: Vec<u32>,
+    pub(crate) stack: Vec<u32>,
+}
+
+/// The Delone tree.
+#[derive(Clone, Debug)]
 pub struct DeloneTree {
     points: Vec<Point2>,
+    /// Collinear stage: the distinct points sorted lexicographically (= along their line),
+    /// while there is no triangle yet.
+    chain: Vec<u32>,
+    /// Vertices of each simplex, counter-clockwise.
+    tv: Vec<[u32; 3]>,
+    /// Neighbour across the edge opposite vertex i.
+    tn: Vec<[u32; 3]>,
+    /// ALIVE, FREE or the killer's vertex id.
+    mark: Vec<u32>,
+    /// Recycled slots (bulk mode).
+    free: Vec<u32>,
+    /// One alive simplex incident to each vertex.
+    vtri: Vec<u32>,
+    num_finite: usize,
+    /// A recently created alive finite simplex (walk start).
+    last: u32,
+    dag: Option<Dag>,
+    // Scratch buffers of an insertion.
+    cavity: Vec<u32>,
+    new_tris: Vec<u32>,
+    start_at: Vec<u32>,
+}
+
+impl Default for DeloneTree {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+#[inline]
+pub(crate) fn next3(i: usize) -> usize {
+    if i == 2 { 0 } else { i + 1 }
+}
+#[inline]
+pub(crate) fn prev3(i: usize) -> usize {
+    if i == 0 { 2 } else { i - 1 }
 }
 
 impl DeloneTree {
     /// An empty triangulation (random insertion order seed 0 for the bulk helpers).
     pub fn new() -> Self {
-        todo!()
+        Self::with_mode(true)
+    }
+    /// An empty triangulation without history DAG: insertions locate by walking (the mode of
+    /// [`bulk_load`](Self::bulk_load)).
+    pub fn new_walking() -> Self {
+        Self::with_mode(false)
+    }
+    fn with_mode(dag: bool) -> Self {
+        DeloneTree {
+            points: Vec::new(),
+            chain: Vec::new(),
+            tv: Vec::new(),
+            tn: Vec::new(),
+            mark: Vec::new(),
+            free: Vec::new(),
+            vtri: Vec::new(),
+            num_finite: 0,
+            last: NONE,
+            dag: if dag { Some(Dag::default()) } else { None },
+            cavity: Vec::new(),
+            new_tris: Vec::new(),
+            start_at: Vec::new(),
+        }
+    }
+    /// Whether this tree keeps the history DAG (built by [`new`](Self::new) /
+    /// [`from_points`](Self::from_points)) or locates by walking
+    /// ([`bulk_load`](Self::bulk_load)).
+    pub fn has_dag(&self) -> bool {
+        self.dag.is_some()
     }
     /// Triangulates `points` inserted one by one in a random order (fixed seed: deterministic).
     /// Returns the vertex id of each input point (duplicates share ids).
     pub fn from_points(points: &[Point2]) -> Result<(Self, Vec<VertexId>), DeloneError> {
-        let _ = points;
-        todo!()
+        Self::check_all(points)?;
+        let mut order: Vec<u32> = (0..points.len() as u32).collect();
+        bulk::shuffle(&mut order, 0);
+        let mut t = Self::new();
+        t.reserve(points.len());
+        let mut ids = vec![VertexId(0); points.len()];
+        for &i in &order {
+            ids[i as usize] = t.insert(points[i as usize])?;
+        }
+        Ok((t, ids))
     }
     /// Same result kind as [`from_points`](Self::from_points), built by the fast bulk path.
     pub fn bulk_load(points: &[Point2]) -> Result<(Self, Vec<VertexId>), DeloneError> {
-        let _ = points;
-        todo!()
+        Self::check_all(points)?;
+        let order = bulk::brio_order(points, 0);
+        let mut t = Self::new_walking();
+        t.reserve(points.len());
+        let mut ids = vec![VertexId(0); points.len()];
+        for &i in &order {
+            ids[i as usize] = t.insert(points[i as usize])?;
+        }
+        Ok((t, ids))
+    }
+    fn check_all(points: &[Point2]) -> Result<(), DeloneError> {
+        if points.len() > MAX_VERTICES {
+            return Err(DeloneError::TooManyVertices {
+                limit: MAX_VERTICES,
+            });
+        }
+        for (index, p) in points.iter().enumerate() {
+            crate::predicates::check_point2(*p).map_err(|source| DeloneError::BadCoordinate {
+                index,
+                x: p.x,
+                y: p.y,
+                source,
+            })?;
+        }
+        Ok(())
     }
     /// Inserts one point; returns the existing id for a duplicate. Exact for admissible input
     /// (`predicates::EXACT_RANGE`); refuses anything else leaving the structure unchanged.
     pub fn insert(&mut self, p: Point2) -> Result<VertexId, DeloneError> {
-        let _ = p;
-        todo!()
+        crate::predicates::check_point2(p).map_err(|source| DeloneError::BadCoordinate {
+            index: self.points.len(),
+            x: p.x,
+            y: p.y,
+            source,
+        })?;
+        if self.points.len() >= MAX_VERTICES {
+            return Err(DeloneError::TooManyVertices {
+                limit: MAX_VERTICES,
+            });
+        }
+        // −0.0 becomes +0.0 (exact; `lex_cmp2` orders them apart, `==` does not).
+        let p = Point2::new(p.x + 0.0, p.y + 0.0);
+        Ok(VertexId(self.insert_point(p)))
     }
     pub fn num_vertices(&self) -> usize {
         self.points.len()
@@ -120,53 +320,232 @@ impl DeloneTree {
     }
     /// Number of current finite triangles.
     pub fn num_triangles(&self) -> usize {
-        todo!()
+        self.num_finite
+    }
+    /// An upper bound (exclusive) of every [`TriangleId`], for side tables.
+    pub fn triangle_id_bound(&self) -> usize {
+        self.tv.len()
+    }
+    /// Whether all points inserted so far are collinear (0, 1, 2 or more points, no triangle).
+    pub fn is_collinear(&self) -> bool {
+        self.tv.is_empty()
     }
     /// The current finite triangles.
     pub fn triangles(&self) -> impl Iterator<Item = TriangleId> + '_ {
-        std::iter::empty()
+        (0..self.tv.len() as u32)
+            .filter(move |&t| self.is_alive(t) && self.is_finite(t))
+            .map(TriangleId)
     }
     /// The vertices of `t`, counter-clockwise.
     pub fn triangle(&self, t: TriangleId) -> [VertexId; 3] {
-        let _ = t;
-        todo!()
+        let [a, b, c] = self.tv[t.idx()];
+        [VertexId(a), VertexId(b), VertexId(c)]
     }
     /// The triangle across the edge of `t` opposite its i-th vertex (None on the hull).
     pub fn neighbor(&self, t: TriangleId, i: usize) -> Option<TriangleId> {
-        let _ = (t, i);
-        todo!()
+        let n = self.tn[t.idx()][i];
+        self.finite_id(n)
     }
     /// The Delone edge `(a, b)` if it exists. O(1) expected.
     pub fn edge(&self, a: VertexId, b: VertexId) -> Option<EdgeRef> {
-        let _ = (a, b);
-        todo!()
+        if a == b || a.idx() >= self.points.len() || b.idx() >= self.points.len() {
+            return None;
+        }
+        if self.is_collinear() {
+            let pa = self.chain_pos(a.0)?;
+            let pb = self.chain_pos(b.0)?;
+            return (pa.abs_diff(pb) == 1).then_some(EdgeRef {
+                a,
+                b,
+                left: None,
+                right: None,
+            });
+        }
+        let start = self.vtri[a.idx()];
+        let mut t = start;
+        loop {
+            let i = self.index_in(t, a.0);
+            if self.tv[t as usize][next3(i)] == b.0 {
+                let right = self.tn[t as usize][prev3(i)];
+                return Some(EdgeRef {
+                    a,
+                    b,
+                    left: self.finite_id(t),
+                    right: self.finite_id(right),
+                });
+            }
+            t = self.tn[t as usize][next3(i)];
+            if t == start {
+                return None;
+            }
+        }
     }
     /// Every Delone edge once, as `(a, b)` with `a < b`.
     pub fn edges(&self) -> Vec<(VertexId, VertexId)> {
-        todo!()
+        if self.is_collinear() {
+            return self
+                .chain
+                .windows(2)
+                .map(|w| (VertexId(w[0].min(w[1])), VertexId(w[0].max(w[1]))))
+                .collect();
+        }
+        let mut out = Vec::with_capacity(self.num_finite * 3 / 2 + 4);
+        for t in 0..self.tv.len() {
+            if self.mark[t] != ALIVE {
+                continue;
+            }
+            let v = self.tv[t];
+            for i in 0..3 {
+                let (a, b) = (v[next3(i)], v[prev3(i)]);
+                // Each finite edge once: from the side where a < b (∞ = u32::MAX never is).
+                if a < b && b != INF {
+                    out.push((VertexId(a), VertexId(b)));
+                }
+            }
+        }
+        out
     }
     /// The finite triangles incident to `v`, counter-clockwise around `v`.
     pub fn vertex_triangles(&self, v: VertexId) -> Vec<TriangleId> {
-        let _ = v;
-        todo!()
+        self.star(v)
+            .into_iter()
+            .filter_map(|(t, _)| self.finite_id(t))
+            .collect()
     }
     /// The Delone neighbours of `v`, counter-clockwise around `v`.
     pub fn vertex_neighbors(&self, v: VertexId) -> Vec<VertexId> {
-        let _ = v;
-        todo!()
+        if self.is_collinear() {
+            let Some(p) = self.chain_pos(v.0) else {
+                return Vec::new();
+            };
+            let mut out = Vec::new();
+            if p > 0 {
+                out.push(VertexId(self.chain[p - 1]));
+            }
+            if p + 1 < self.chain.len() {
+                out.push(VertexId(self.chain[p + 1]));
+            }
+            return out;
+        }
+        self.star(v)
+            .into_iter()
+            .filter(|&(_, w)| w != INF)
+            .map(|(_, w)| VertexId(w))
+            .collect()
     }
     /// The convex hull, counter-clockwise, without collinear repetitions removed: every vertex
-    /// on the hull boundary is listed (hull edges are Delone edges).
+    /// on the hull boundary is listed (hull edges are Delone edges). While all points are
+    /// collinear the hull is degenerate and the chain of points sorted along their line is
+    /// returned.
     pub fn convex_hull(&self) -> Vec<VertexId> {
-        todo!()
+        if self.is_collinear() {
+            return self.chain.iter().map(|&v| VertexId(v)).collect();
+        }
+        self.hull_cycle().into_iter().map(VertexId).collect()
     }
     /// Exact point location.
     pub fn locate(&self, p: Point2) -> Location {
-        let _ = p;
-        todo!()
+        if crate::predicates::check_point2(p).is_err() {
+            // Not admissible: not a point of the triangulation's domain.
+            return Location::OutsideHull;
+        }
+        self.locate_point(Point2::new(p.x + 0.0, p.y + 0.0))
     }
     /// Exact structural and empty-circle check (SPEC.md §3).
     pub fn is_valid(&self) -> Result<(), ValidityError> {
-        todo!()
+        self.check_valid()
+    }
+    /// The Voronoi dual (thesis Table 4.1).
+    pub fn voronoi(&self) -> Voronoi {
+        voronoi::build(self)
+    }
+
+    // ---- small internal helpers ----
+
+    #[inline]
+    fn is_alive(&self, t: u32) -> bool {
+        self.mark[t as usize] == ALIVE
+    }
+    #[inline]
+    fn is_finite(&self, t: u32) -> bool {
+        let v = self.tv[t as usize];
+        v[0] != INF && v[1] != INF && v[2] != INF
+    }
+    #[inline]
+    fn finite_id(&self, t: u32) -> Option<TriangleId> {
+        (t != NONE && self.is_finite(t)).then_some(TriangleId(t))
+    }
+    #[inline]
+    fn index_in(&self, t: u32, v: u32) -> usize {
+        let tv = self.tv[t as usize];
+        if tv[0] == v {
+            0
+        } else if tv[1] == v {
+            1
+        } else {
+            2
+        }
+    }
+    fn chain_pos(&self, v: u32) -> Option<usize> {
+        let p = *self.points.get(v as usize)?;
+        let i = self
+            .chain
+            .binary_search_by(|&w| crate::predicates::lex_cmp2(self.points[w as usize], p))
+            .ok()?;
+        (self.chain[i] == v).then_some(i)
+    }
+    /// The alive simplices around `v`, counter-clockwise, each with the vertex following `v`
+    /// in it; starts right after the infinite simplex for a hull vertex (so that the finite
+    /// ones are contiguous).
+    fn star(&self, v: VertexId) -> Vec<(u32, u32)> {
+        let mut out = Vec::new();
+        if self.is_collinear() || v.idx() >= self.points.len() {
+            return out;
+        }
+        let start = self.vtri[v.idx()];
+        let mut t = start;
+        loop {
+            let i = self.index_in(t, v.0);
+            out.push((t, self.tv[t as usize][next3(i)]));
+            t = self.tn[t as usize][next3(i)];
+            if t == start {
+                break;
+            }
+        }
+        // A hull vertex has two consecutive infinite simplices in its star: start after the
+        // second one, so that the finite triangles come out contiguous.
+        if let Some(k) = out.iter().position(|&(t, _)| !self.is_finite(t)) {
+            let n = out.len();
+            let mut j = k;
+            while !self.is_finite(out[(j + 1) % n].0) && (j + 1) % n != k {
+                j = (j + 1) % n;
+            }
+            out.rotate_left((j + 1) % n);
+        }
+        out
+    }
+    /// The convex hull cycle read from the infinite simplices (triangulated stage).
+    fn hull_cycle(&self) -> Vec<u32> {
+        // An infinite simplex: start from any alive one.
+        let Some(start) =
+            (0..self.tv.len() as u32).find(|&t| self.is_alive(t) && !self.is_finite(t))
+        else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        let mut t = start;
+        loop {
+            let k = self.index_in(t, INF);
+            let a = self.tv[t as usize][next3(k)];
+            // (a, b, ∞) has visible edge a → b: the hull, counter-clockwise, runs b → a, and
+            // the next hull edge a → c belongs to the infinite simplex (c, a, ∞) across the
+            // edge (∞, a), i.e. opposite b.
+            out.push(a);
+            t = self.tn[t as usize][prev3(k)];
+            if t == start || out.len() > self.tv.len() {
+                break;
+            }
+        }
+        out
     }
 }
