@@ -53,6 +53,25 @@ pub enum ReadErrorKind {
     },
     /// Something valid in the format that this tool does not handle.
     Unsupported(String),
+    /// A contour (or level) that fails validation, typed: `level` is the level's (section's)
+    /// index after reading (levels sorted by z for parallel formats).
+    Contour {
+        level: usize,
+        defect: crate::contour::ContourDefect,
+    },
+    /// `.contour` files: a vertex of the chosen material's boundary where the boundary does
+    /// not pass exactly once (degree ≠ 2: a junction of several materials' curves, or an
+    /// open curve end). `plane` is the 0-based plane index, `vertex` the plane-local index.
+    Junction {
+        plane: usize,
+        vertex: usize,
+        degree: usize,
+    },
+    /// DICOM RT: the ROI has contours of a geometric type that cannot bound a surface
+    /// (OPEN_PLANAR, POINT, …), and a surface was asked for.
+    NotClosedPlanar { roi: String, geometric_type: String },
+    /// DICOM RT: the ROI has no contours.
+    EmptyRoi { roi: String },
 }
 
 impl ReadError {
@@ -112,6 +131,23 @@ impl fmt::Display for ReadErrorKind {
                 available.join(", ")
             ),
             Unsupported(m) => write!(f, "unsupported: {m}"),
+            Contour { level, defect } => write!(f, "level {level}: {defect}"),
+            Junction {
+                plane,
+                vertex,
+                degree,
+            } => write!(
+                f,
+                "plane {plane}: vertex {vertex} has degree {degree} on the material's boundary (junction or open curve)"
+            ),
+            NotClosedPlanar {
+                roi,
+                geometric_type,
+            } => write!(
+                f,
+                "ROI {roi:?} has {geometric_type} contours, which cannot bound a surface"
+            ),
+            EmptyRoi { roi } => write!(f, "ROI {roi:?} has no contours"),
         }
     }
 }
@@ -135,3 +171,19 @@ impl fmt::Display for ReadError {
 }
 
 impl std::error::Error for ReadError {}
+
+impl From<crate::contour::ContourError> for ReadError {
+    /// File and line from the contour's [`crate::contour::SourceRef`] (the line of its first
+    /// point: readers that know each vertex's line refine it), contour index in file order.
+    fn from(e: crate::contour::ContourError) -> Self {
+        ReadError {
+            file: e.source.file.clone(),
+            line: e.source.line,
+            contour: e.contour.map(|_| e.source.contour_index),
+            kind: ReadErrorKind::Contour {
+                level: e.level,
+                defect: e.defect,
+            },
+        }
+    }
+}

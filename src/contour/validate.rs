@@ -1,0 +1,742 @@
+//! Exact validation of contours and levels (SPEC.md §1).
+//!
+//! Every test is a comparison of input values or a sign of [`crate::predicates`]; nothing is
+//! decided with an epsilon. The search for crossing or touching edges (within a contour and
+//! between the contours of a level) runs on a uniform grid whose cell assignment is a monotone
+//! function of the coordinates, hence a conservative filter: two segments that meet share a
+//! cell, so the exact [`segment_intersection`] test sees every candidate pair. Each pair is
+//! tested once, in the cell holding the lower-left corner of the intersection of their cell
+//! ranges. The grid has about one cell per edge and is coarsened while the edges' cell ranges
+//! would hold more than 32 entries per edge, so memory stays linear; on realistic contours the
+//! search is near-linear (a 10⁶-vertex contour validates in well under a second in release
+//! builds).
+
+use super::{ContourStack, Level, SourceRef};
+use crate::predicates::{
+    EXACT_RANGE, Point2, SegmentIntersection, Sign, lex_cmp2, on_segment, orient2d,
+    segment_intersection,
+};
+use std::fmt;
+
+/// What is wrong with a contour (or with a level). Vertex and edge indices are 0-based in the
+/// contour's vertex order *as read* (before any consented removal); edge `e` joins vertex `e`
+/// to vertex `e + 1` (cyclically).
+#[derive(Clone, Debug, PartialEq)]
+pub enum ContourDefect {
+    /// Fewer than 3 distinct vertices.
+    TooFewVertices { distinct: usize },
+    /// A coordinate that is NaN or infinite.
+    NonFinite { vertex: usize, value: f64 },
+    /// A coordinate outside [`EXACT_RANGE`].
+    OutOfRange { vertex: usize, value: f64 },
+    /// Vertex `vertex` equals its predecessor (vertex 0's predecessor is the last vertex: a
+    /// repeated closing vertex is reported on the last vertex).
+    RepeatedPoint { vertex: usize },
+    /// All vertices collinear.
+    ZeroArea,
+    /// Two edges of the contour meet: `proper` when they cross at a point interior to both,
+    /// otherwise they touch or overlap.
+    SelfIntersection {
+        edge: usize,
+        other_edge: usize,
+        proper: bool,
+    },
+    /// An edge of this contour meets an edge of another contour of the same level
+    /// (`other_contour` is the other's index in the file, [`SourceRef::contour_index`]).
+    ContoursMeet {
+        edge: usize,
+        other_contour: usize,
+        other_edge: usize,
+        proper: bool,
+    },
+    /// Vertex `vertex` is not coplanar with the contour's reference triangle (exact orient3d).
+    NonPlanar { vertex: usize },
+    /// Vertex `vertex` is not on its section's plane (exact orient3d against the section's
+    /// reference triangle, or exact coordinate comparison for an axis-aligned plane).
+    OffPlane { vertex: usize },
+    /// A level (section) without contours.
+    EmptyLevel,
+    /// Levels not in strictly increasing z order (`z` follows `previous`).
+    LevelOrder { previous: f64, z: f64 },
+    /// A section plane whose normal is zero or not finite.
+    DegeneratePlane,
+}
+
+impl ContourDefect {
+    /// The vertex the defect is located at, when there is one (for line numbers).
+    pub fn vertex(&self) -> Option<usize> {
+        use ContourDefect::*;
+        match *self {
+            NonFinite { vertex, .. }
+            | OutOfRange { vertex, .. }
+            | RepeatedPoint { vertex }
+            | NonPlanar { vertex }
+            | OffPlane { vertex } => Some(vertex),
+            SelfIntersection { edge, .. } | ContoursMeet { edge, .. } => Some(edge),
+            _ => None,
+        }
+    }
+
+    /// A short machine-friendly name of the defect kind.
+    pub fn name(&self) -> &'static str {
+        use ContourDefect::*;
+        match self {
+            TooFewVertices { .. } => "too-few-vertices",
+            NonFinite { .. } => "non-finite",
+            OutOfRange { .. } => "out-of-range",
+            RepeatedPoint { .. } => "repeated-point",
+            ZeroArea => "zero-area",
+            SelfIntersection { .. } => "self-intersection",
+            ContoursMeet { .. } => "contours-meet",
+            NonPlanar { .. } => "non-planar",
+            OffPlane { .. } => "off-plane",
+            EmptyLevel => "empty-level",
+            LevelOrder { .. } => "level-order",
+            DegeneratePlane => "degenerate-plane",
+        }
+    }
+
+    /// Shifts vertex/edge indices from a reduced vertex list back to the indices as read.
+    pub(crate) fn remap(self, kept: Option<&[usize]>) -> Self {
+        let Some(kept) = kept else { return self };
+        let m = |i: usize| kept.get(i).copied().unwrap_or(i);
+        use ContourDefect::*;
+        match self {
+            NonFinite { vertex, value } => NonFinite {
+                vertex: m(vertex),
+                value,
+            },
+            OutOfRange { vertex, value } => OutOfRange {
+                vertex: m(vertex),
+                value,
+            },
+            RepeatedPoint { vertex } => RepeatedPoint { vertex: m(vertex) },
+            NonPlanar { vertex } => NonPlanar { vertex: m(vertex) },
+            OffPlane { vertex } => OffPlane { vertex: m(vertex) },
+            SelfIntersection {
+                edge,
+                other_edge,
+                proper,
+            } => SelfIntersection {
+                edge: m(edge),
+                other_edge: m(other_edge),
+                proper,
+            },
+            ContoursMeet {
+                edge,
+                other_contour,
+                other_edge,
+                proper,
+            } => ContoursMeet {
+                edge: m(edge),
+                other_contour,
+                other_edge,
+                proper,
+            },
+            d => d,
+        }
+    }
+}
+
+impl fmt::Display for ContourDefect {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use ContourDefect::*;
+        match self {
+            TooFewVertices { distinct } => {
+                write!(f, "fewer than 3 distinct vertices ({distinct})")
+            }
+            NonFinite { vertex, value } => {
+                write!(f, "vertex {vertex}: coordinate {value} is not finite")
+            }
+            OutOfRange { vertex, value } => write!(
+                f,
+                "vertex {vertex}: coordinate {value:e} is outside the exact range (zero or magnitude in [{:e}, {:e}])",
+                EXACT_RANGE.min_abs, EXACT_RANGE.max_abs
+            ),
+            RepeatedPoint { vertex } => write!(
+                f,
+                "vertex {vertex} repeats its predecessor (use the fix-repeated option to remove repeats)"
+            ),
+            ZeroArea => write!(f, "zero area (all vertices collinear)"),
+            SelfIntersection {
+                edge,
+                other_edge,
+                proper,
+            } => write!(
+                f,
+                "self-intersection: edges {edge} and {other_edge} {}",
+                if *proper { "cross" } else { "touch" }
+            ),
+            ContoursMeet {
+                edge,
+                other_contour,
+                other_edge,
+                proper,
+            } => write!(
+                f,
+                "edge {edge} {} edge {other_edge} of contour {other_contour} on the same level",
+                if *proper { "crosses" } else { "touches" }
+            ),
+            NonPlanar { vertex } => {
+                write!(f, "not planar: vertex {vertex} is off the contour's plane")
+            }
+            OffPlane { vertex } => write!(f, "vertex {vertex} is off its level's plane"),
+            EmptyLevel => write!(f, "level without contours"),
+            LevelOrder { previous, z } => {
+                write!(
+                    f,
+                    "levels not in increasing z order: z = {z} after z = {previous}"
+                )
+            }
+            DegeneratePlane => write!(f, "plane normal is zero or not finite"),
+        }
+    }
+}
+
+/// A defect with its place: level (section) index, contour index within the level, and the
+/// contour's [`SourceRef`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContourError {
+    pub level: usize,
+    /// Index of the contour within its level; `None` for level-wide defects.
+    pub contour: Option<usize>,
+    pub source: SourceRef,
+    pub defect: ContourDefect,
+}
+
+impl fmt::Display for ContourError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(file) = &self.source.file {
+            write!(f, "{}", file.display())?;
+            if let Some(line) = self.source.line {
+                write!(f, ":{line}")?;
+            }
+            write!(f, ": ")?;
+        }
+        write!(f, "level {}", self.level)?;
+        if self.contour.is_some() {
+            write!(f, ", contour {}", self.source.contour_index)?;
+        }
+        write!(f, ": {}", self.defect)
+    }
+}
+
+impl std::error::Error for ContourError {}
+
+/// Options of the validation.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ValidationOptions {
+    /// Remove repeated consecutive points instead of refusing them (each removal is reported as
+    /// [`Repair::RemovedRepeated`]).
+    pub fix_repeated: bool,
+    /// What to do with contours on oblique planes that are not exactly coplanar (see
+    /// [`super::Planarity`]); irrelevant for a [`ContourStack`].
+    pub planarity: super::Planarity,
+}
+
+/// A change made (with consent) or a deviation accepted during validation; always reported.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Repair {
+    /// A repeated consecutive point was removed: `vertex` is its index as read.
+    RemovedRepeated {
+        level: usize,
+        contour: usize,
+        source: SourceRef,
+        vertex: usize,
+    },
+    /// The contour's vertices are not exactly coplanar (or not exactly on their oblique section
+    /// plane); accepted under [`super::Planarity::Report`]. `max_distance` is the largest
+    /// distance of a vertex to the plane of the reference triangle, computed in f64 for the
+    /// report only.
+    NotExactlyPlanar {
+        level: usize,
+        contour: usize,
+        source: SourceRef,
+        vertices: usize,
+        max_distance: f64,
+    },
+    /// Oblique parallel planes were rotated to z = const ([`super::CrossSections::to_stack`]):
+    /// the rotated coordinates are constructions rounded once; `max_offset` is the largest
+    /// distance of a rotated vertex from its level's z (the level takes the mean).
+    Rotated { levels: usize, max_offset: f64 },
+}
+
+impl fmt::Display for Repair {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Repair::RemovedRepeated {
+                level,
+                source,
+                vertex,
+                ..
+            } => write!(
+                f,
+                "level {level}, contour {}: removed repeated vertex {vertex}",
+                source.contour_index
+            ),
+            Repair::NotExactlyPlanar {
+                level,
+                source,
+                vertices,
+                max_distance,
+                ..
+            } => write!(
+                f,
+                "level {level}, contour {}: {vertices} vertices not exactly on the plane (max distance {max_distance:e}); accepted",
+                source.contour_index
+            ),
+            Repair::Rotated { levels, max_offset } => write!(
+                f,
+                "{levels} oblique parallel levels rotated to z = const (max offset {max_offset:e})"
+            ),
+        }
+    }
+}
+
+/// The report of a successful validation.
+pub type ValidationReport = Vec<Repair>;
+
+/// Checks one coordinate value against [`EXACT_RANGE`].
+pub(crate) fn check_value(vertex: usize, value: f64) -> Result<(), ContourDefect> {
+    if !value.is_finite() {
+        return Err(ContourDefect::NonFinite { vertex, value });
+    }
+    if !EXACT_RANGE.contains(value) {
+        return Err(ContourDefect::OutOfRange { vertex, value });
+    }
+    Ok(())
+}
+
+/// Finds repeated consecutive points (cyclically) of `points` under equality `eq`. Without
+/// `fix`, the first is an error; with `fix`, they are removed (keeping the first of each run)
+/// and the kept original indices are returned (`None` when nothing was removed).
+pub(crate) fn repeated<T: Copy + PartialEq>(
+    points: &mut Vec<T>,
+    fix: bool,
+) -> Result<Option<Vec<usize>>, ContourDefect> {
+    let n = points.len();
+    if n < 2 {
+        return Ok(None);
+    }
+    let mut first_bad = None;
+    for i in 1..n {
+        if points[i] == points[i - 1] {
+            first_bad = Some(i);
+            break;
+        }
+    }
+    if first_bad.is_none() && points[0] == points[n - 1] {
+        first_bad = Some(n - 1);
+    }
+    let Some(bad) = first_bad else {
+        return Ok(None);
+    };
+    if !fix {
+        return Err(ContourDefect::RepeatedPoint { vertex: bad });
+    }
+    let mut kept: Vec<usize> = Vec::with_capacity(n);
+    for i in 0..n {
+        if kept.last().is_some_and(|&k| points[k] == points[i]) {
+            continue;
+        }
+        kept.push(i);
+    }
+    // Trailing points equal to the first one close the loop twice.
+    while kept.len() > 1 && kept.last().is_some_and(|&k| points[k] == points[0]) {
+        kept.pop();
+    }
+    let reduced: Vec<T> = kept.iter().map(|&k| points[k]).collect();
+    *points = reduced;
+    Ok(Some(kept))
+}
+
+/// Number of distinct values among `points`, counted up to 3.
+pub(crate) fn distinct_up_to_3<T: Copy + PartialEq>(points: &[T]) -> usize {
+    let Some(&a) = points.first() else { return 0 };
+    let Some(&b) = points.iter().find(|&&p| p != a) else {
+        return 1;
+    };
+    if points.iter().any(|&p| p != a && p != b) {
+        3
+    } else {
+        2
+    }
+}
+
+/// Whether all points are collinear (exact). Precondition: at least two distinct points.
+pub(crate) fn all_collinear(points: &[Point2]) -> bool {
+    let Some(&a) = points.first() else {
+        return true;
+    };
+    let Some(&b) = points.iter().find(|&&p| p != a) else {
+        return true;
+    };
+    points.iter().all(|&p| orient2d(a, b, p) == Sign::Zero)
+}
+
+/// The single-contour checks of a 2D contour, in this order: coordinates, repeated
+/// consecutive points, fewer than 3 distinct vertices, zero area. Returns the kept original
+/// indices when points were removed (with `fix_repeated`).
+pub(crate) fn check_contour_2d(
+    points: &mut Vec<Point2>,
+    fix_repeated: bool,
+) -> Result<Option<Vec<usize>>, ContourDefect> {
+    for (i, p) in points.iter().enumerate() {
+        check_value(i, p.x)?;
+        check_value(i, p.y)?;
+    }
+    let kept = repeated(points, fix_repeated)?;
+    let distinct = distinct_up_to_3(points);
+    if distinct < 3 {
+        return Err(ContourDefect::TooFewVertices { distinct });
+    }
+    if all_collinear(points) {
+        return Err(ContourDefect::ZeroArea);
+    }
+    Ok(kept)
+}
+
+/// A located intersection defect: contour index within the level plus the defect (with
+/// `other_contour` still a level index, to be mapped by the caller).
+pub(crate) type LevelHit = (usize, ContourDefect);
+
+/// Exact search for meeting edges among the contours of one level (each with ≥ 3 distinct
+/// vertices and no repeated consecutive point). Reports a self-intersection (two edges of one
+/// contour other than consecutive ones sharing their common vertex, or consecutive ones that
+/// fold back over each other) or two contours meeting; `other_contour` is an index into
+/// `contours`.
+pub(crate) fn check_level_edges(contours: &[&[Point2]]) -> Result<(), LevelHit> {
+    // Consecutive edges share a vertex; they are fine unless they fold back (collinear, the
+    // far endpoint of one lying on the other).
+    for (ci, pts) in contours.iter().enumerate() {
+        let n = pts.len();
+        for e in 0..n {
+            let a = pts[e];
+            let b = pts[(e + 1) % n];
+            let c = pts[(e + 2) % n];
+            if orient2d(a, b, c) == Sign::Zero && (on_segment(a, b, c) || on_segment(b, c, a)) {
+                return Err((
+                    ci,
+                    ContourDefect::SelfIntersection {
+                        edge: e,
+                        other_edge: (e + 1) % n,
+                        proper: false,
+                    },
+                ));
+            }
+        }
+    }
+    let total: usize = contours.iter().map(|c| c.len()).sum();
+    if total == 0 {
+        return Ok(());
+    }
+    let grid = SegmentGrid::build(contours, total);
+    grid.find_meeting(contours)
+}
+
+/// The uniform grid of the edge search.
+struct SegmentGrid {
+    /// Segments: (contour, edge, cell range x0..=x1, y0..=y1).
+    segs: Vec<(u32, u32, [u32; 4])>,
+    nx: usize,
+    ny: usize,
+    /// CSR layout: `start[c]..start[c+1]` indexes `entries` for cell `c = y * nx + x`.
+    start: Vec<usize>,
+    entries: Vec<u32>,
+}
+
+impl SegmentGrid {
+    fn build(contours: &[&[Point2]], total: usize) -> Self {
+        let (mut minx, mut miny, mut maxx, mut maxy) = (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for p in contours.iter().flat_map(|c| c.iter()) {
+            minx = minx.min(p.x);
+            miny = miny.min(p.y);
+            maxx = maxx.max(p.x);
+            maxy = maxy.max(p.y);
+        }
+        let w = maxx - minx;
+        let h = maxy - miny;
+        // About one cell per edge, shaped after the bounding box.
+        let (mut nx, mut ny) = if w > 0.0 && h > 0.0 {
+            let nxf = ((total as f64) * w / h).sqrt().ceil();
+            let nx = (nxf as usize).clamp(1, total);
+            (nx, total.div_ceil(nx).max(1))
+        } else if w > 0.0 {
+            (total, 1)
+        } else {
+            (1, total.max(1))
+        };
+        loop {
+            // The cell of a coordinate: a monotone non-decreasing function of it (rounded
+            // subtraction and multiplication by a positive constant are monotone), so the
+            // cell ranges of two meeting segments overlap.
+            let sx = if w > 0.0 { nx as f64 / w } else { 0.0 };
+            let sy = if h > 0.0 { ny as f64 / h } else { 0.0 };
+            let cx = |x: f64| (((x - minx) * sx) as usize).min(nx - 1) as u32;
+            let cy = |y: f64| (((y - miny) * sy) as usize).min(ny - 1) as u32;
+            let mut segs = Vec::with_capacity(total);
+            let mut load: usize = 0;
+            for (ci, pts) in contours.iter().enumerate() {
+                let n = pts.len();
+                for e in 0..n {
+                    let a = pts[e];
+                    let b = pts[(e + 1) % n];
+                    let r = [
+                        cx(a.x.min(b.x)),
+                        cx(a.x.max(b.x)),
+                        cy(a.y.min(b.y)),
+                        cy(a.y.max(b.y)),
+                    ];
+                    load += (r[1] - r[0] + 1) as usize * (r[3] - r[2] + 1) as usize;
+                    segs.push((ci as u32, e as u32, r));
+                }
+            }
+            if load > 32 * total + 4096 && (nx > 1 || ny > 1) {
+                nx = nx.div_ceil(2);
+                ny = ny.div_ceil(2);
+                continue;
+            }
+            let cells = nx * ny;
+            let mut start = vec![0usize; cells + 1];
+            for (_, _, r) in &segs {
+                for y in r[2]..=r[3] {
+                    for x in r[0]..=r[1] {
+                        start[y as usize * nx + x as usize + 1] += 1;
+                    }
+                }
+            }
+            for c in 0..cells {
+                start[c + 1] += start[c];
+            }
+            let mut fill = start.clone();
+            let mut entries = vec![0u32; load];
+            for (s, (_, _, r)) in segs.iter().enumerate() {
+                for y in r[2]..=r[3] {
+                    for x in r[0]..=r[1] {
+                        let c = y as usize * nx + x as usize;
+                        entries[fill[c]] = s as u32;
+                        fill[c] += 1;
+                    }
+                }
+            }
+            return SegmentGrid {
+                segs,
+                nx,
+                ny,
+                start,
+                entries,
+            };
+        }
+    }
+
+    fn find_meeting(&self, contours: &[&[Point2]]) -> Result<(), LevelHit> {
+        for cell in 0..self.nx * self.ny {
+            let (x, y) = ((cell % self.nx) as u32, (cell / self.nx) as u32);
+            let list = &self.entries[self.start[cell]..self.start[cell + 1]];
+            for (k, &si) in list.iter().enumerate() {
+                let (ci, ei, ri) = self.segs[si as usize];
+                for &sj in &list[k + 1..] {
+                    let (cj, ej, rj) = self.segs[sj as usize];
+                    // Test each pair once: in the lower-left cell of their common range.
+                    if ri[0].max(rj[0]) != x || ri[2].max(rj[2]) != y {
+                        continue;
+                    }
+                    if ri[1] < rj[0] || rj[1] < ri[0] || ri[3] < rj[2] || rj[3] < ri[2] {
+                        continue;
+                    }
+                    let pi = contours[ci as usize];
+                    let pj = contours[cj as usize];
+                    let (ci, ei, cj, ej) = (ci as usize, ei as usize, cj as usize, ej as usize);
+                    if ci == cj {
+                        let n = pi.len();
+                        if (ei + 1) % n == ej || (ej + 1) % n == ei {
+                            continue; // consecutive: checked separately
+                        }
+                    }
+                    let hit = segment_intersection(
+                        pi[ei],
+                        pi[(ei + 1) % pi.len()],
+                        pj[ej],
+                        pj[(ej + 1) % pj.len()],
+                    );
+                    if hit == SegmentIntersection::Disjoint {
+                        continue;
+                    }
+                    let proper = hit == SegmentIntersection::Proper;
+                    let (lo, hi) = if (ci, ei) <= (cj, ej) {
+                        ((ci, ei), (cj, ej))
+                    } else {
+                        ((cj, ej), (ci, ei))
+                    };
+                    return Err(if ci == cj {
+                        (
+                            ci,
+                            ContourDefect::SelfIntersection {
+                                edge: lo.1,
+                                other_edge: hi.1,
+                                proper,
+                            },
+                        )
+                    } else {
+                        (
+                            lo.0,
+                            ContourDefect::ContoursMeet {
+                                edge: lo.1,
+                                other_contour: hi.0,
+                                other_edge: hi.1,
+                                proper,
+                            },
+                        )
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Validates one level's contours in place (the 2D checks of SPEC.md §1); `level` is its index
+/// for the errors and repairs.
+pub fn validate_level(
+    level_index: usize,
+    level: &mut Level,
+    options: &ValidationOptions,
+    repairs: &mut Vec<Repair>,
+) -> Result<(), ContourError> {
+    let err = |contour: Option<usize>, source: SourceRef, defect| ContourError {
+        level: level_index,
+        contour,
+        source,
+        defect,
+    };
+    if level.contours.is_empty() {
+        return Err(err(None, SourceRef::default(), ContourDefect::EmptyLevel));
+    }
+    let mut kept_maps: Vec<Option<Vec<usize>>> = Vec::with_capacity(level.contours.len());
+    for (ci, c) in level.contours.iter_mut().enumerate() {
+        let n0 = c.points.len();
+        match check_contour_2d(&mut c.points, options.fix_repeated) {
+            Ok(kept) => {
+                if let Some(k) = &kept {
+                    report_removals(level_index, ci, &c.source, n0, k, repairs);
+                }
+                kept_maps.push(kept);
+            }
+            Err(d) => return Err(err(Some(ci), c.source.clone(), d)),
+        }
+    }
+    let views: Vec<&[Point2]> = level.contours.iter().map(|c| c.points.as_slice()).collect();
+    check_level_edges(&views).map_err(|(ci, d)| {
+        let d = match d {
+            ContourDefect::ContoursMeet {
+                edge,
+                other_contour,
+                other_edge,
+                proper,
+            } => {
+                let other_edge = kept_maps[other_contour]
+                    .as_deref()
+                    .and_then(|k| k.get(other_edge).copied())
+                    .unwrap_or(other_edge);
+                ContourDefect::ContoursMeet {
+                    edge,
+                    other_contour: level.contours[other_contour].source.contour_index,
+                    other_edge,
+                    proper,
+                }
+            }
+            d => d,
+        };
+        err(
+            Some(ci),
+            level.contours[ci].source.clone(),
+            d.remap(kept_maps[ci].as_deref()),
+        )
+    })
+}
+
+/// Records one [`Repair::RemovedRepeated`] per original index missing from `kept`.
+pub(crate) fn report_removals(
+    level: usize,
+    contour: usize,
+    source: &SourceRef,
+    n_orig: usize,
+    kept: &[usize],
+    repairs: &mut Vec<Repair>,
+) {
+    let mut next = 0;
+    for &k in kept {
+        for v in next..k {
+            repairs.push(Repair::RemovedRepeated {
+                level,
+                contour,
+                source: source.clone(),
+                vertex: v,
+            });
+        }
+        next = k + 1;
+    }
+    for v in next..n_orig {
+        repairs.push(Repair::RemovedRepeated {
+            level,
+            contour,
+            source: source.clone(),
+            vertex: v,
+        });
+    }
+}
+
+impl ContourStack {
+    /// Validates every level (SPEC.md §1) and the order of the levels (strictly increasing z).
+    /// On success returns the repairs made (only with [`ValidationOptions::fix_repeated`]).
+    /// The stack is changed only by consented removals.
+    pub fn validate(
+        &mut self,
+        options: &ValidationOptions,
+    ) -> Result<ValidationReport, ContourError> {
+        let mut repairs = Vec::new();
+        for (li, level) in self.levels.iter_mut().enumerate() {
+            if let Err(d) = check_value(0, level.z) {
+                return Err(ContourError {
+                    level: li,
+                    contour: None,
+                    source: SourceRef::default(),
+                    defect: d,
+                });
+            }
+            validate_level(li, level, options, &mut repairs)?;
+        }
+        for li in 1..self.levels.len() {
+            let (previous, z) = (self.levels[li - 1].z, self.levels[li].z);
+            if z <= previous {
+                return Err(ContourError {
+                    level: li,
+                    contour: None,
+                    source: self.levels[li]
+                        .contours
+                        .first()
+                        .map(|c| c.source.clone())
+                        .unwrap_or_default(),
+                    defect: ContourDefect::LevelOrder { previous, z },
+                });
+            }
+        }
+        Ok(repairs)
+    }
+}
+
+/// Lexicographically smallest vertex index (exact comparisons).
+pub(crate) fn lex_min_index(points: &[Point2]) -> usize {
+    let mut best = 0;
+    for i in 1..points.len() {
+        if lex_cmp2(points[i], points[best]).is_lt() {
+            best = i;
+        }
+    }
+    best
+}
