@@ -1,0 +1,482 @@
+//! Validation of contours and levels: one test per defect (kind and location), the consented
+//! removal of repeated points, and a brute-force oracle for the grid-filtered edge search.
+
+use delone::contour::{
+    Contour, ContourDefect, ContourStack, CrossSections, Level, PlanarContour, Planarity, Plane,
+    Repair, Section, SourceRef, ValidationOptions,
+};
+use delone::predicates::{Point2, Point3, SegmentIntersection, segment_intersection};
+use proptest::prelude::*;
+
+fn p(x: f64, y: f64) -> Point2 {
+    Point2::new(x, y)
+}
+
+fn contour(index: usize, pts: &[(f64, f64)]) -> Contour {
+    Contour {
+        points: pts.iter().map(|&(x, y)| p(x, y)).collect(),
+        source: SourceRef {
+            file: None,
+            line: Some(10 * index + 1),
+            contour_index: index,
+        },
+    }
+}
+
+fn stack(levels: Vec<(f64, Vec<Contour>)>) -> ContourStack {
+    ContourStack {
+        levels: levels
+            .into_iter()
+            .map(|(z, contours)| Level { z, contours })
+            .collect(),
+    }
+}
+
+fn square(index: usize, x0: f64, y0: f64, s: f64) -> Contour {
+    contour(
+        index,
+        &[(x0, y0), (x0 + s, y0), (x0 + s, y0 + s), (x0, y0 + s)],
+    )
+}
+
+/// Validates a one-level stack and returns the defect with its level and contour index.
+fn defect_of(contours: Vec<Contour>) -> (usize, Option<usize>, ContourDefect) {
+    let mut s = stack(vec![(0.0, contours)]);
+    let e = s
+        .validate(&ValidationOptions::default())
+        .expect_err("must be refused");
+    (e.level, e.contour.map(|_| e.source.contour_index), e.defect)
+}
+
+#[test]
+fn valid_square_passes() {
+    let mut s = stack(vec![(0.0, vec![square(0, 0.0, 0.0, 1.0)])]);
+    assert_eq!(s.validate(&ValidationOptions::default()), Ok(vec![]));
+}
+
+#[test]
+fn too_few_distinct_vertices() {
+    let (_, c, d) = defect_of(vec![
+        square(0, 5.0, 5.0, 1.0),
+        contour(1, &[(0.0, 0.0), (1.0, 0.0)]),
+    ]);
+    assert_eq!(c, Some(1));
+    assert_eq!(d, ContourDefect::TooFewVertices { distinct: 2 });
+    // Three vertices but only two distinct (not consecutive repeats).
+    let (_, c, d) = defect_of(vec![contour(0, &[(0.0, 0.0), (1.0, 0.0), (0.0, 0.0)])]);
+    assert_eq!(c, Some(0));
+    // vertex 2 repeats vertex 0 cyclically: reported as a repeat first.
+    assert_eq!(d, ContourDefect::RepeatedPoint { vertex: 2 });
+    let (_, _, d) = defect_of(vec![contour(
+        0,
+        &[(0.0, 0.0), (1.0, 0.0), (0.0, 0.0), (1.0, 0.0)],
+    )]);
+    assert_eq!(d, ContourDefect::TooFewVertices { distinct: 2 });
+}
+
+#[test]
+fn non_finite_coordinate() {
+    let (_, c, d) = defect_of(vec![contour(0, &[(0.0, 0.0), (1.0, f64::NAN), (0.0, 1.0)])]);
+    assert_eq!(c, Some(0));
+    assert!(matches!(d, ContourDefect::NonFinite { vertex: 1, value } if value.is_nan()));
+    let (_, _, d) = defect_of(vec![contour(
+        0,
+        &[(0.0, 0.0), (1.0, 0.0), (f64::INFINITY, 1.0)],
+    )]);
+    assert_eq!(
+        d,
+        ContourDefect::NonFinite {
+            vertex: 2,
+            value: f64::INFINITY
+        }
+    );
+}
+
+#[test]
+fn out_of_range_coordinate() {
+    let (_, _, d) = defect_of(vec![contour(0, &[(0.0, 0.0), (1e200, 0.0), (0.0, 1.0)])]);
+    assert_eq!(
+        d,
+        ContourDefect::OutOfRange {
+            vertex: 1,
+            value: 1e200
+        }
+    );
+    let (_, _, d) = defect_of(vec![contour(0, &[(0.0, 0.0), (1.0, 0.0), (0.0, 1e-300)])]);
+    assert_eq!(
+        d,
+        ContourDefect::OutOfRange {
+            vertex: 2,
+            value: 1e-300
+        }
+    );
+}
+
+#[test]
+fn repeated_points_refused_then_removed_with_consent() {
+    let pts = [
+        (0.0, 0.0),
+        (1.0, 0.0),
+        (1.0, 0.0),
+        (1.0, 1.0),
+        (0.0, 1.0),
+        (0.0, 0.0),
+    ];
+    let (_, c, d) = defect_of(vec![contour(3, &pts)]);
+    assert_eq!(c, Some(3));
+    assert_eq!(d, ContourDefect::RepeatedPoint { vertex: 2 });
+
+    let mut s = stack(vec![(0.0, vec![contour(3, &pts)])]);
+    let repairs = s
+        .validate(&ValidationOptions {
+            fix_repeated: true,
+            ..Default::default()
+        })
+        .unwrap();
+    let removed: Vec<usize> = repairs
+        .iter()
+        .map(|r| match r {
+            Repair::RemovedRepeated { vertex, .. } => *vertex,
+            other => panic!("unexpected {other:?}"),
+        })
+        .collect();
+    assert_eq!(removed, vec![2, 5]);
+    assert_eq!(s.levels[0].contours[0].points.len(), 4);
+}
+
+#[test]
+fn zero_area() {
+    let (_, c, d) = defect_of(vec![contour(0, &[(0.0, 0.0), (1.0, 1.0), (3.0, 3.0)])]);
+    assert_eq!((c, d), (Some(0), ContourDefect::ZeroArea));
+}
+
+#[test]
+fn self_intersection_crossing_and_touching() {
+    // Bow tie: edges 0 (0,0)-(1,1) and 2 (1,0)-(0,1) cross.
+    let (_, c, d) = defect_of(vec![contour(
+        0,
+        &[(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)],
+    )]);
+    assert_eq!(c, Some(0));
+    assert_eq!(
+        d,
+        ContourDefect::SelfIntersection {
+            edge: 0,
+            other_edge: 2,
+            proper: true
+        }
+    );
+    // A vertex touching a non-adjacent edge: vertex 3 (1,0) lies on edge 0 (0,0)-(2,0).
+    let (_, _, d) = defect_of(vec![contour(
+        0,
+        &[(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (1.0, 0.0), (0.0, 2.0)],
+    )]);
+    assert!(matches!(
+        d,
+        ContourDefect::SelfIntersection { proper: false, .. }
+    ));
+    // A spike folding back over the previous edge.
+    let (_, _, d) = defect_of(vec![contour(
+        0,
+        &[(0.0, 0.0), (2.0, 0.0), (1.0, 0.0), (1.0, 1.0)],
+    )]);
+    assert_eq!(
+        d,
+        ContourDefect::SelfIntersection {
+            edge: 0,
+            other_edge: 1,
+            proper: false
+        }
+    );
+}
+
+#[test]
+fn contours_of_one_level_crossing_or_touching() {
+    let (_, c, d) = defect_of(vec![square(4, 0.0, 0.0, 2.0), square(7, 1.0, 1.0, 2.0)]);
+    assert_eq!(c, Some(4));
+    assert!(matches!(
+        d,
+        ContourDefect::ContoursMeet {
+            other_contour: 7,
+            proper: true,
+            ..
+        }
+    ));
+    // Sharing a vertex only.
+    let (_, _, d) = defect_of(vec![square(0, 0.0, 0.0, 1.0), square(1, 1.0, 1.0, 1.0)]);
+    assert!(matches!(
+        d,
+        ContourDefect::ContoursMeet {
+            other_contour: 1,
+            proper: false,
+            ..
+        }
+    ));
+    // A nested contour touching its parent from inside.
+    let (_, _, d) = defect_of(vec![
+        square(0, 0.0, 0.0, 4.0),
+        contour(1, &[(0.0, 2.0), (2.0, 1.0), (2.0, 3.0)]),
+    ]);
+    assert!(matches!(
+        d,
+        ContourDefect::ContoursMeet { proper: false, .. }
+    ));
+}
+
+#[test]
+fn empty_level_and_level_order() {
+    let mut s = stack(vec![(0.0, vec![square(0, 0.0, 0.0, 1.0)]), (1.0, vec![])]);
+    let e = s.validate(&ValidationOptions::default()).unwrap_err();
+    assert_eq!((e.level, e.defect), (1, ContourDefect::EmptyLevel));
+    let mut s = stack(vec![
+        (1.0, vec![square(0, 0.0, 0.0, 1.0)]),
+        (1.0, vec![square(1, 0.0, 0.0, 1.0)]),
+    ]);
+    let e = s.validate(&ValidationOptions::default()).unwrap_err();
+    assert_eq!(
+        (e.level, e.defect),
+        (
+            1,
+            ContourDefect::LevelOrder {
+                previous: 1.0,
+                z: 1.0
+            }
+        )
+    );
+}
+
+fn planar(index: usize, plane: Plane, pts: &[(f64, f64, f64)]) -> PlanarContour {
+    PlanarContour {
+        plane,
+        points: pts.iter().map(|&(x, y, z)| Point3::new(x, y, z)).collect(),
+        source: SourceRef {
+            file: None,
+            line: None,
+            contour_index: index,
+        },
+    }
+}
+
+fn sections(plane: Plane, contours: Vec<PlanarContour>) -> CrossSections {
+    CrossSections {
+        sections: vec![Section { plane, contours }],
+    }
+}
+
+#[test]
+fn non_planar_contour_on_oblique_plane() {
+    let plane = Plane {
+        origin: Point3::new(0.0, 0.0, 0.0),
+        normal: Point3::new(1.0, 1.0, 1.0),
+    };
+    // x + y + z = 3, exactly; vertex 3 is off by 0.25 in z.
+    let good = [(3.0, 0.0, 0.0), (0.0, 3.0, 0.0), (0.0, 0.0, 3.0)];
+    let bad = [
+        (3.0, 0.0, 0.0),
+        (0.0, 3.0, 0.0),
+        (0.0, 0.0, 3.0),
+        (2.0, 0.0, 1.25),
+    ];
+    let strict = ValidationOptions {
+        planarity: Planarity::Exact,
+        ..Default::default()
+    };
+    let mut cs = sections(plane, vec![planar(0, plane, &good)]);
+    assert_eq!(cs.validate(&strict), Ok(vec![]));
+    let mut cs = sections(plane, vec![planar(5, plane, &bad)]);
+    let e = cs.validate(&strict).unwrap_err();
+    assert_eq!(e.source.contour_index, 5);
+    assert_eq!(e.defect, ContourDefect::NonPlanar { vertex: 3 });
+    // The default reports instead of refusing.
+    let mut cs = sections(plane, vec![planar(5, plane, &bad)]);
+    let r = cs.validate(&ValidationOptions::default()).unwrap();
+    assert!(matches!(
+        r.as_slice(),
+        [Repair::NotExactlyPlanar { vertices: 1, max_distance, .. }] if *max_distance > 0.1
+    ));
+}
+
+#[test]
+fn contour_off_its_level_plane() {
+    // Axis-aligned plane z = 1: checked exactly whatever the planarity option.
+    let plane = Plane {
+        origin: Point3::new(0.0, 0.0, 1.0),
+        normal: Point3::new(0.0, 0.0, 1.0),
+    };
+    let c0 = planar(
+        0,
+        plane,
+        &[(0.0, 0.0, 1.0), (1.0, 0.0, 1.0), (0.0, 1.0, 1.0)],
+    );
+    let c1 = planar(
+        1,
+        plane,
+        &[(5.0, 0.0, 1.0), (6.0, 0.0, 1.0), (5.0, 1.0, 1.0 + 1e-12)],
+    );
+    let mut cs = sections(plane, vec![c0.clone(), c1]);
+    let e = cs.validate(&ValidationOptions::default()).unwrap_err();
+    assert_eq!(e.contour, Some(1));
+    assert_eq!(e.defect, ContourDefect::OffPlane { vertex: 2 });
+    // Oblique plane: the second contour planar by itself but on a parallel plane.
+    let ob = Plane {
+        origin: Point3::new(0.0, 0.0, 0.0),
+        normal: Point3::new(1.0, 1.0, 1.0),
+    };
+    let a = planar(0, ob, &[(3.0, 0.0, 0.0), (0.0, 3.0, 0.0), (0.0, 0.0, 3.0)]);
+    let b = planar(1, ob, &[(9.0, 0.0, 0.0), (0.0, 9.0, 0.0), (0.0, 0.0, 9.0)]);
+    let mut cs = sections(ob, vec![a, b]);
+    let e = cs
+        .validate(&ValidationOptions {
+            planarity: Planarity::Exact,
+            ..Default::default()
+        })
+        .unwrap_err();
+    assert_eq!(e.contour, Some(1));
+    assert_eq!(e.defect, ContourDefect::OffPlane { vertex: 0 });
+}
+
+#[test]
+fn degenerate_plane() {
+    let plane = Plane {
+        origin: Point3::new(0.0, 0.0, 0.0),
+        normal: Point3::new(0.0, 0.0, 0.0),
+    };
+    let mut cs = sections(
+        plane,
+        vec![planar(
+            0,
+            plane,
+            &[(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)],
+        )],
+    );
+    let e = cs.validate(&ValidationOptions::default()).unwrap_err();
+    assert_eq!(e.defect, ContourDefect::DegeneratePlane);
+}
+
+#[test]
+fn sections_crossing_in_their_plane() {
+    let plane = Plane {
+        origin: Point3::new(2.0, 0.0, 0.0),
+        normal: Point3::new(1.0, 0.0, 0.0),
+    };
+    let a = planar(
+        0,
+        plane,
+        &[
+            (2.0, 0.0, 0.0),
+            (2.0, 2.0, 0.0),
+            (2.0, 2.0, 2.0),
+            (2.0, 0.0, 2.0),
+        ],
+    );
+    let b = planar(
+        1,
+        plane,
+        &[
+            (2.0, 1.0, 1.0),
+            (2.0, 3.0, 1.0),
+            (2.0, 3.0, 3.0),
+            (2.0, 1.0, 3.0),
+        ],
+    );
+    let mut cs = sections(plane, vec![a, b]);
+    let e = cs.validate(&ValidationOptions::default()).unwrap_err();
+    assert!(matches!(
+        e.defect,
+        ContourDefect::ContoursMeet {
+            other_contour: 1,
+            proper: true,
+            ..
+        }
+    ));
+}
+
+#[test]
+fn large_contour_validates() {
+    // A 200,000-vertex star-shaped polygon (radius alternating): simple, validated without
+    // a quadratic search (this would take minutes pairwise at opt-level 1).
+    let n = 200_000;
+    let pts: Vec<(f64, f64)> = (0..n)
+        .map(|i| {
+            let t = i as f64 * std::f64::consts::TAU / n as f64;
+            let r = if i % 2 == 0 { 100.0 } else { 99.0 };
+            (r * t.cos(), r * t.sin())
+        })
+        .collect();
+    let mut s = stack(vec![(0.0, vec![contour(0, &pts)])]);
+    assert_eq!(s.validate(&ValidationOptions::default()), Ok(vec![]));
+    // One vertex pushed across the polygon makes it self-intersecting.
+    let mut bad = pts.clone();
+    bad[1000] = (-150.0, 0.5);
+    let mut s = stack(vec![(0.0, vec![contour(0, &bad)])]);
+    let e = s.validate(&ValidationOptions::default()).unwrap_err();
+    assert!(matches!(e.defect, ContourDefect::SelfIntersection { .. }));
+}
+
+/// Brute-force oracle: any two non-consecutive edges meeting, or consecutive ones folding.
+fn brute_force_meets(polys: &[Vec<Point2>]) -> bool {
+    let mut edges = Vec::new();
+    for (c, pts) in polys.iter().enumerate() {
+        let n = pts.len();
+        for e in 0..n {
+            edges.push((c, e, n, pts[e], pts[(e + 1) % n]));
+        }
+    }
+    for i in 0..edges.len() {
+        for j in i + 1..edges.len() {
+            let (ci, ei, n, a, b) = edges[i];
+            let (cj, ej, _, c, d) = edges[j];
+            let hit = segment_intersection(a, b, c, d);
+            if ci == cj && ((ei + 1) % n == ej || (ej + 1) % n == ei) {
+                // consecutive: they share one vertex; a fold-back is an overlap.
+                let (shared, far1, far2) = if (ei + 1) % n == ej {
+                    (b, a, d)
+                } else {
+                    (a, b, c)
+                };
+                let _ = shared;
+                if delone::predicates::on_segment(c, d, far1)
+                    || delone::predicates::on_segment(a, b, far2)
+                {
+                    return true;
+                }
+                continue;
+            }
+            if hit != SegmentIntersection::Disjoint {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+    #[test]
+    fn grid_search_agrees_with_brute_force(
+        polys in prop::collection::vec(
+            prop::collection::vec((0i32..12, 0i32..12), 3..9), 1..4)
+    ) {
+        let polys: Vec<Vec<Point2>> = polys
+            .into_iter()
+            .map(|v| v.into_iter().map(|(x, y)| p(x as f64 * 0.5, y as f64)).collect())
+            .collect();
+        let contours: Vec<Contour> = polys
+            .iter()
+            .enumerate()
+            .map(|(i, v)| Contour { points: v.clone(), source: SourceRef { contour_index: i, ..Default::default() } })
+            .collect();
+        let mut s = stack(vec![(0.0, contours)]);
+        let r = s.validate(&ValidationOptions::default());
+        match r {
+            Ok(_) => prop_assert!(!brute_force_meets(&polys)),
+            Err(e) => match e.defect {
+                ContourDefect::SelfIntersection { .. } | ContourDefect::ContoursMeet { .. } => {
+                    prop_assert!(brute_force_meets(&polys))
+                }
+                // earlier single-contour defects: no claim about intersections
+                _ => {}
+            },
+        }
+    }
+}
