@@ -1,0 +1,206 @@
+//! Cutting a mesh with planes `z = const` into closed polylines, and a small writer of the SLC 0
+//! format (Nuages slices on z-planes, as CGAL reads it) for `delone slice`.
+//!
+//! Decisions are exact: a vertex is above or below the plane by comparing its z with the
+//! plane's z; which edges cross and how the segments chain into loops is combinatorics on edge
+//! indices. Each section point is constructed once in f64 on its (undirected) edge, always from
+//! the edge's smaller vertex index, so the two faces of an edge get the identical point.
+//!
+//! Degenerate sections are refused, not resolved: a plane through a vertex (some vertex z equal
+//! to the plane's z) gives [`SliceError::VertexOnPlane`] — choose planes that avoid the vertex z
+//! values (`delone slice --z` or another `--planes` count). A section that does not close
+//! (boundary edges) or that branches (non-manifold edges) is an error as well.
+//!
+//! Orientation: for an outward-oriented closed mesh, each loop runs counter-clockwise seen from
+//! +z around material (outer walls) and clockwise around holes, as SPEC.md §1 wants: the
+//! segment of a face runs along `e_z × n` (from the point on its edge going down through the
+//! plane to the point on its edge going up).
+
+use super::TriMesh;
+use crate::predicates::Point2;
+use std::collections::HashMap;
+use std::io::{self, Write};
+
+/// Why a plane cannot be sliced.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SliceError {
+    #[error("plane z = {z:?} passes through vertex {vertex} (choose planes avoiding vertex z values)")]
+    VertexOnPlane { z: f64, vertex: u32 },
+    #[error("plane z = {z:?}: a vertex has a non-finite z or the plane is not finite")]
+    NotFinite { z: f64 },
+    #[error("face {face} has a vertex index out of range")]
+    BadFace { face: usize },
+    #[error("plane z = {z:?}: the section does not close (the mesh has a boundary there)")]
+    OpenSection { z: f64 },
+    #[error("plane z = {z:?}: the section branches (non-manifold edges there)")]
+    NonManifoldSection { z: f64 },
+}
+
+/// The section of `mesh` by the plane `z`: closed polylines (first point not repeated).
+pub fn slice_z(mesh: &TriMesh, z: f64) -> Result<Vec<Vec<Point2>>, SliceError> {
+    if !z.is_finite() {
+        return Err(SliceError::NotFinite { z });
+    }
+    for t in &mesh.triangles {
+        for &i in t {
+            match mesh.vertices.get(i as usize) {
+                None => {
+                    return Err(SliceError::BadFace {
+                        face: mesh.triangles.iter().position(|u| u == t).unwrap_or(0),
+                    });
+                }
+                Some(p) if p.z.is_nan() => return Err(SliceError::NotFinite { z }),
+                Some(p) if p.z == z => return Err(SliceError::VertexOnPlane { z, vertex: i }),
+                _ => {}
+            }
+        }
+    }
+    let above = |i: u32| mesh.vertices[i as usize].z > z;
+    let key = |a: u32, b: u32| if a < b { (a, b) } else { (b, a) };
+    // start edge -> end edge of the segment of one face.
+    let mut next: HashMap<(u32, u32), (u32, u32)> = HashMap::new();
+    for t in &mesh.triangles {
+        let s = t.map(above);
+        if s[0] == s[1] && s[1] == s[2] {
+            continue;
+        }
+        let mut down = None;
+        let mut up = None;
+        for i in 0..3 {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            match (s[i], s[(i + 1) % 3]) {
+                (true, false) => down = Some(key(a, b)),
+                (false, true) => up = Some(key(a, b)),
+                _ => {}
+            }
+        }
+        let (Some(d), Some(u)) = (down, up) else {
+            continue; // unreachable: a face with mixed sides has one edge of each kind
+        };
+        if next.insert(d, u).is_some() {
+            return Err(SliceError::NonManifoldSection { z });
+        }
+    }
+    let point = |(a, b): (u32, u32)| {
+        let p = mesh.vertices[a as usize];
+        let q = mesh.vertices[b as usize];
+        let t = (z - p.z) / (q.z - p.z);
+        Point2::new(p.x + t * (q.x - p.x), p.y + t * (q.y - p.y))
+    };
+    let mut starts: Vec<(u32, u32)> = next.keys().copied().collect();
+    starts.sort_unstable();
+    let mut done: HashMap<(u32, u32), ()> = HashMap::with_capacity(next.len());
+    let mut loops = Vec::new();
+    for s in starts {
+        if done.contains_key(&s) {
+            continue;
+        }
+        let mut poly = Vec::new();
+        let mut e = s;
+        loop {
+            if done.insert(e, ()).is_some() {
+                // Reached an edge already used by another loop: two segments end on it.
+                return Err(SliceError::NonManifoldSection { z });
+            }
+            poly.push(point(e));
+            match next.get(&e) {
+                Some(&n) if n == s => break,
+                Some(&n) => e = n,
+                None => return Err(SliceError::OpenSection { z }),
+            }
+        }
+        loops.push(poly);
+    }
+    Ok(loops)
+}
+
+/// `n` planes evenly spaced strictly inside the z extent of the mesh's vertices:
+/// `z_k = z_min + (k + 1) (z_max − z_min) / (n + 1)`. Empty for an empty or flat mesh.
+pub fn even_planes(mesh: &TriMesh, n: usize) -> Vec<f64> {
+    let Some(b) = mesh.bounding_box() else {
+        return Vec::new();
+    };
+    let (lo, hi) = (b.min[2], b.max[2]);
+    if !(lo < hi) {
+        return Vec::new();
+    }
+    (0..n)
+        .map(|k| lo + (k + 1) as f64 * (hi - lo) / (n + 1) as f64)
+        .collect()
+}
+
+/// Writes slices in the SLC 0 format: `SLC 0`, `S <slices>`, per slice
+/// `v <points in slice> z <z>` and one `{ … }` block of `x y` lines per contour (the first point
+/// not repeated). Numbers are written in Rust's shortest round-trip form, so reading them back
+/// gives the same f64 values.
+pub fn write_slc0<W: Write>(w: &mut W, slices: &[(f64, Vec<Vec<Point2>>)]) -> io::Result<()> {
+    writeln!(w, "SLC 0")?;
+    writeln!(w, "S {}", slices.len())?;
+    for (z, loops) in slices {
+        let n: usize = loops.iter().map(|l| l.len()).sum();
+        writeln!(w, "v {n} z {z:?}")?;
+        for l in loops {
+            writeln!(w, "{{")?;
+            for p in l {
+                writeln!(w, "{:?} {:?}", p.x, p.y)?;
+            }
+            writeln!(w, "}}")?;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::predicates::{Point3, Sign, orient2d};
+
+    fn octahedron() -> TriMesh {
+        let v = vec![
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(0.0, 1.0, 0.0),
+            Point3::new(-1.0, 0.0, 0.0),
+            Point3::new(0.0, -1.0, 0.0),
+            Point3::new(0.0, 0.0, 1.0),
+            Point3::new(0.0, 0.0, -1.0),
+        ];
+        let mut t = Vec::new();
+        for i in 0..4u32 {
+            let j = (i + 1) % 4;
+            t.push([i, j, 4]);
+            t.push([j, i, 5]);
+        }
+        TriMesh::new(v, t)
+    }
+
+    #[test]
+    fn octahedron_section_is_a_ccw_square() {
+        let m = octahedron();
+        assert!(m.signed_volume() > 0.0);
+        let loops = slice_z(&m, 0.5).unwrap();
+        assert_eq!(loops.len(), 1);
+        let l = &loops[0];
+        assert_eq!(l.len(), 4);
+        for i in 0..4 {
+            assert_eq!(
+                orient2d(l[i], l[(i + 1) % 4], l[(i + 2) % 4]),
+                Sign::Positive
+            );
+        }
+        assert!(matches!(
+            slice_z(&m, 0.0),
+            Err(SliceError::VertexOnPlane { .. })
+        ));
+        assert!(slice_z(&m, 2.0).unwrap().is_empty());
+    }
+
+    #[test]
+    fn open_mesh_is_refused() {
+        let mut m = octahedron();
+        m.triangles.remove(0);
+        assert_eq!(
+            slice_z(&m, 0.5),
+            Err(SliceError::OpenSection { z: 0.5 })
+        );
+    }
+}

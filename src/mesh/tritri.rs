@@ -1,0 +1,231 @@
+//! Exact triangle–triangle (tri–tri) intersection tests for the self-intersection check.
+//!
+//! All decisions are signs of [`orient3d`] and [`orient2d`] on input coordinates; nothing is
+//! constructed. Triangles are closed (touching counts). The tests assume *non-degenerate*
+//! triangles (not collinear, see [`is_degenerate`]); the checker reports degenerate faces as
+//! zero-area faces and leaves them out of the pair tests.
+//!
+//! The method (a Möller-style edge–face decomposition, exact):
+//! * two non-coplanar closed triangles meet iff an edge of one meets the other: their
+//!   intersection is a segment of the line common to both planes whose endpoints lie on the
+//!   boundary of one of them;
+//! * a segment meets a triangle when it reaches the triangle's plane and the line through it
+//!   passes the three edges on the same side (Plücker signs `orient3d(p, q, a, b)` …, zeros
+//!   allowed: a touch);
+//! * coplanar cases are projected onto the coordinate plane in which the triangle is not
+//!   degenerate (an affine bijection of the common plane, so all 2D signs are faithful) and
+//!   decided by `orient2d`.
+//!
+//! Faces sharing mesh vertices (by index) meet at least in the shared element; what is
+//! reported is a meeting *beyond* it ([`faces_intersect`]):
+//! * one shared vertex `v` (faces `v b c` and `v e f`): the intersection is convex and
+//!   contains `v`, and is larger than `{v}` iff `[b, c]` meets `v e f` or `[e, f]` meets `v b c`
+//!   (its boundary away from `v` lies on one of those far edges);
+//! * a shared edge `u v` (third vertices `c`, `f`): non-coplanar faces meet exactly in `[u, v]`;
+//!   coplanar ones overlap iff `c` and `f` lie on the same side of the line `u v`.
+
+use crate::predicates::{Point2, Point3, Sign, orient2d, orient3d, segment_intersection};
+
+/// Projection onto a coordinate plane: drop axis 0 (x), 1 (y) or 2 (z).
+#[inline]
+fn proj(p: Point3, drop: usize) -> Point2 {
+    match drop {
+        0 => Point2::new(p.y, p.z),
+        1 => Point2::new(p.z, p.x),
+        _ => Point2::new(p.x, p.y),
+    }
+}
+
+/// A coordinate axis along which the projection of `(a, b, c)` is not degenerate, or `None`
+/// when the three points are collinear (then all three projections are; the three `orient2d`
+/// values are exactly the components of the normal `(b − a) × (c − a)`).
+pub fn nondegenerate_axis(a: Point3, b: Point3, c: Point3) -> Option<usize> {
+    [2, 0, 1]
+        .into_iter()
+        .find(|&k| orient2d(proj(a, k), proj(b, k), proj(c, k)) != Sign::Zero)
+}
+
+/// Whether `a, b, c` are collinear (including coincident points): the triangle has zero area.
+/// Exact.
+pub fn is_degenerate(a: Point3, b: Point3, c: Point3) -> bool {
+    nondegenerate_axis(a, b, c).is_none()
+}
+
+/// `p` in the closed 2D triangle `(a, b, c)` of orientation `s ≠ 0`.
+fn point_in_tri2(p: Point2, t: [Point2; 3], s: Sign) -> bool {
+    let r = s.reversed();
+    orient2d(t[0], t[1], p) != r && orient2d(t[1], t[2], p) != r && orient2d(t[2], t[0], p) != r
+}
+
+/// Closed segment `[p, q]` meets the closed 2D triangle `t` (orientation `s ≠ 0`).
+fn seg_tri2(p: Point2, q: Point2, t: [Point2; 3], s: Sign) -> bool {
+    point_in_tri2(p, t, s)
+        || point_in_tri2(q, t, s)
+        || (0..3).any(|i| {
+            segment_intersection(p, q, t[i], t[(i + 1) % 3])
+                != crate::predicates::SegmentIntersection::Disjoint
+        })
+}
+
+/// Closed segment `[p, q]` (p ≠ q) meets the closed non-degenerate triangle `t`. Exact.
+pub fn segment_meets_triangle(p: Point3, q: Point3, t: [Point3; 3]) -> bool {
+    let [a, b, c] = t;
+    let sp = orient3d(a, b, c, p);
+    let sq = orient3d(a, b, c, q);
+    if sp != Sign::Zero && sp == sq {
+        return false;
+    }
+    if sp == Sign::Zero && sq == Sign::Zero {
+        let Some(k) = nondegenerate_axis(a, b, c) else {
+            return false;
+        };
+        let t2 = [proj(a, k), proj(b, k), proj(c, k)];
+        let s = orient2d(t2[0], t2[1], t2[2]);
+        return seg_tri2(proj(p, k), proj(q, k), t2, s);
+    }
+    // The segment reaches the plane at one point; the line through it passes the closed
+    // triangle iff the three Plücker signs are not strictly mixed.
+    let o = [
+        orient3d(p, q, a, b),
+        orient3d(p, q, b, c),
+        orient3d(p, q, c, a),
+    ];
+    !(o.contains(&Sign::Positive) && o.contains(&Sign::Negative))
+}
+
+/// Closed non-degenerate triangles `t` and `u` share at least one point. Exact.
+pub fn triangles_meet(t: [Point3; 3], u: [Point3; 3]) -> bool {
+    let su = u.map(|p| orient3d(t[0], t[1], t[2], p));
+    if su[0] != Sign::Zero && su[0] == su[1] && su[1] == su[2] {
+        return false;
+    }
+    let st = t.map(|p| orient3d(u[0], u[1], u[2], p));
+    if st[0] != Sign::Zero && st[0] == st[1] && st[1] == st[2] {
+        return false;
+    }
+    if su.iter().all(|s| s.is_zero()) {
+        let Some(k) = nondegenerate_axis(t[0], t[1], t[2]) else {
+            return false;
+        };
+        let t2 = t.map(|p| proj(p, k));
+        let u2 = u.map(|p| proj(p, k));
+        let s = orient2d(t2[0], t2[1], t2[2]);
+        let r = orient2d(u2[0], u2[1], u2[2]);
+        return (0..3).any(|i| seg_tri2(t2[i], t2[(i + 1) % 3], u2, r))
+            || point_in_tri2(u2[0], t2, s);
+    }
+    (0..3).any(|i| segment_meets_triangle(t[i], t[(i + 1) % 3], u))
+        || (0..3).any(|i| segment_meets_triangle(u[i], u[(i + 1) % 3], t))
+}
+
+/// Whether two non-degenerate faces of a mesh, given by vertex indices and points, meet beyond
+/// the element (vertex or edge) they share by index. Faces with the same three indices are
+/// duplicates and are not decided here (returns `false`; the checker reports them).
+pub fn faces_intersect(ti: [u32; 3], tp: [Point3; 3], ui: [u32; 3], up: [Point3; 3]) -> bool {
+    let shared: Vec<(usize, usize)> = (0..3)
+        .flat_map(|i| (0..3).map(move |j| (i, j)))
+        .filter(|&(i, j)| ti[i] == ui[j])
+        .collect();
+    match shared.len() {
+        0 => triangles_meet(tp, up),
+        1 => {
+            let (i, j) = shared[0];
+            let (b, c) = (tp[(i + 1) % 3], tp[(i + 2) % 3]);
+            let (e, f) = (up[(j + 1) % 3], up[(j + 2) % 3]);
+            segment_meets_triangle(b, c, up) || segment_meets_triangle(e, f, tp)
+        }
+        2 => {
+            let (i0, j0) = shared[0];
+            let (i1, _) = shared[1];
+            let u = tp[i0];
+            let v = tp[i1];
+            let c = tp[3 - i0 - i1];
+            let j1 = shared[1].1;
+            let f = up[3 - j0 - j1];
+            if orient3d(u, v, c, f) != Sign::Zero {
+                return false;
+            }
+            let Some(k) = nondegenerate_axis(tp[0], tp[1], tp[2]) else {
+                return false;
+            };
+            let (u2, v2) = (proj(u, k), proj(v, k));
+            let sc = orient2d(u2, v2, proj(c, k));
+            let sf = orient2d(u2, v2, proj(f, k));
+            sc == sf
+        }
+        _ => false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(x: f64, y: f64, z: f64) -> Point3 {
+        Point3::new(x, y, z)
+    }
+
+    #[test]
+    fn crossing_and_separate() {
+        let t = [p(0., 0., 0.), p(2., 0., 0.), p(0., 2., 0.)];
+        let u = [p(0.5, 0.5, -1.), p(0.5, 0.5, 1.), p(3., 3., 0.5)];
+        assert!(triangles_meet(t, u));
+        let w = [p(0.5, 0.5, 0.1), p(0.5, 0.6, 1.), p(3., 3., 0.5)];
+        assert!(!triangles_meet(t, w));
+    }
+
+    #[test]
+    fn touching_at_a_vertex_counts() {
+        let t = [p(0., 0., 0.), p(2., 0., 0.), p(0., 2., 0.)];
+        // u's vertex lies exactly on t's edge.
+        let u = [p(1., 0., 0.), p(1., -1., 1.), p(1., -1., -1.)];
+        assert!(triangles_meet(t, u));
+        let u2 = [p(1., -1e-300, 0.), p(1., -1., 1.), p(1., -1., -1.)];
+        assert!(!triangles_meet(t, u2));
+    }
+
+    #[test]
+    fn coplanar_overlap_and_containment() {
+        let t = [p(0., 0., 0.), p(4., 0., 0.), p(0., 4., 0.)];
+        let inner = [p(1., 1., 0.), p(1.5, 1., 0.), p(1., 1.5, 0.)];
+        assert!(triangles_meet(t, inner));
+        assert!(triangles_meet(inner, t));
+        let apart = [p(3., 3., 0.), p(4., 3., 0.), p(3., 4., 0.)];
+        assert!(!triangles_meet(t, apart));
+    }
+
+    #[test]
+    fn shared_edge_fold_versus_flat() {
+        let tp = [p(0., 0., 0.), p(1., 0., 0.), p(0., 1., 0.)];
+        // Flat neighbour on the other side: fine.
+        let up = [p(1., 0., 0.), p(0., 0., 0.), p(0., -1., 0.)];
+        assert!(!faces_intersect([0, 1, 2], tp, [1, 0, 3], up));
+        // Folded onto the same side: overlap.
+        let fold = [p(1., 0., 0.), p(0., 0., 0.), p(0.2, 0.5, 0.)];
+        assert!(faces_intersect([0, 1, 2], tp, [1, 0, 3], fold));
+        // Bent out of the plane: fine.
+        let bent = [p(1., 0., 0.), p(0., 0., 0.), p(0.2, 0.5, 1.)];
+        assert!(!faces_intersect([0, 1, 2], tp, [1, 0, 3], bent));
+    }
+
+    #[test]
+    fn shared_vertex_beyond() {
+        let tp = [p(0., 0., 0.), p(1., 0., 0.), p(0., 1., 0.)];
+        // Fan neighbour sharing only vertex 0, not overlapping.
+        let up = [p(0., 0., 0.), p(-1., 0., 0.), p(0., -1., 0.)];
+        assert!(!faces_intersect([0, 1, 2], tp, [0, 3, 4], up));
+        // Piercing through t away from v.
+        let pierce = [p(0., 0., 0.), p(0.3, 0.3, 1.), p(0.3, 0.3, -1.)];
+        assert!(faces_intersect([0, 1, 2], tp, [0, 3, 4], pierce));
+        // Non-coplanar, touching only at v.
+        let tent = [p(0., 0., 0.), p(-1., 0., 1.), p(0., -1., 1.)];
+        assert!(!faces_intersect([0, 1, 2], tp, [0, 3, 4], tent));
+    }
+
+    #[test]
+    fn degenerate_detection() {
+        assert!(is_degenerate(p(0., 0., 0.), p(1., 1., 1.), p(2., 2., 2.)));
+        assert!(is_degenerate(p(0., 0., 0.), p(0., 0., 0.), p(2., 2., 2.)));
+        assert!(!is_degenerate(p(0., 0., 0.), p(1., 1., 1.), p(2., 2., 2.0000000000000004)));
+    }
+}
