@@ -222,7 +222,7 @@ impl NestingForest {
     }
     /// Whether `id` is an outer (external) wall: even depth.
     pub fn is_outer_wall(&self, id: ContourId) -> bool {
-        self.depth(id) % 2 == 0
+        self.depth(id).is_multiple_of(2)
     }
     /// Whether `id` is an inner (internal) wall, a hole: odd depth.
     pub fn is_hole(&self, id: ContourId) -> bool {
@@ -234,7 +234,10 @@ impl NestingForest {
     }
     /// Number of outer walls (even depth).
     pub fn outer_wall_count(&self) -> usize {
-        self.nodes.iter().filter(|n| n.depth % 2 == 0).count()
+        self.nodes
+            .iter()
+            .filter(|n| n.depth.is_multiple_of(2))
+            .count()
     }
     /// Number of holes (odd depth).
     pub fn hole_count(&self) -> usize {
@@ -319,7 +322,7 @@ impl Level {
     pub fn orient(&mut self) -> NestingForest {
         let mut forest = self.forest();
         for (i, c) in self.contours.iter_mut().enumerate() {
-            let want = if forest.nodes[i].depth % 2 == 0 {
+            let want = if forest.nodes[i].depth.is_multiple_of(2) {
                 Sign::Positive
             } else {
                 Sign::Negative

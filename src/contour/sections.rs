@@ -203,7 +203,7 @@ impl CrossSections {
                 let views: Vec<&[Point2]> = proj.iter().map(|c| c.as_slice()).collect();
                 let mut forest = NestingForest::build(&views);
                 for (i, c) in s.contours.iter_mut().enumerate() {
-                    let want = if forest.nodes[i].depth % 2 == 0 {
+                    let want = if forest.nodes[i].depth.is_multiple_of(2) {
                         Sign::Positive
                     } else {
                         Sign::Negative

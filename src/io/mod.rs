@@ -6,6 +6,7 @@ pub use error::{ReadError, ReadErrorKind};
 
 // Contour readers (owned by the contour/I-O work).
 pub mod contour_file;
+pub mod read;
 pub mod rtstruct;
 pub mod slc;
 

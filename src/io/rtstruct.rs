@@ -1,1 +1,308 @@
-//! (to be written)
+//! DICOM RT Structure Set (RTSTRUCT) contours, read with `dicom-object`.
+//!
+//! Structure: StructureSetROISequence (3006,0020) items give ROINumber (3006,0022) and
+//! ROIName (3006,0026); ROIContourSequence (3006,0039) items give ReferencedROINumber
+//! (3006,0084) and a ContourSequence (3006,0040) whose items carry ContourGeometricType
+//! (3006,0042), NumberOfContourPoints (3006,0046) and ContourData (3006,0050), a flat
+//! x\y\z list in patient millimetres. Closure is implicit.
+//!
+//! * The file may have the 128-byte preamble and `DICM` magic, only the magic, or neither (a
+//!   bare data set, as pydicom writes with `write_like_original`): the reader tries those
+//!   layouts in that order, the bare data set in implicit then explicit VR little endian.
+//! * A surface needs CLOSED_PLANAR contours: an ROI with any other geometric type (OPEN_PLANAR,
+//!   POINT, …) is refused with [`ReadErrorKind::NotClosedPlanar`], an ROI without contours with
+//!   [`ReadErrorKind::EmptyRoi`].
+//! * Contours are grouped into levels by their z, exactly (equal f64 values after the DS
+//!   decimal strings are parsed); every point of a contour must have its first point's z.
+//!   Holes are separate contours on the same slice, whatever their winding: the nesting forest
+//!   decides (SPEC.md §1).
+//! * The ROI is chosen by exact name, then by number, then by case-insensitive name.
+//! * Contour indices in errors are the 0-based item indices in the ROI's ContourSequence.
+
+use super::error::{ReadError, ReadErrorKind};
+use super::read::{Raw, RawInput};
+use crate::contour::{Contour, ContourStack, Level, SourceRef};
+use crate::predicates::Point2;
+use dicom_core::Tag;
+use dicom_object::{InMemDicomObject, OpenFileOptions};
+
+const STRUCTURE_SET_ROI_SEQUENCE: Tag = Tag(0x3006, 0x0020);
+const ROI_NUMBER: Tag = Tag(0x3006, 0x0022);
+const ROI_NAME: Tag = Tag(0x3006, 0x0026);
+const ROI_CONTOUR_SEQUENCE: Tag = Tag(0x3006, 0x0039);
+const REFERENCED_ROI_NUMBER: Tag = Tag(0x3006, 0x0084);
+const CONTOUR_SEQUENCE: Tag = Tag(0x3006, 0x0040);
+const CONTOUR_GEOMETRIC_TYPE: Tag = Tag(0x3006, 0x0042);
+const NUMBER_OF_CONTOUR_POINTS: Tag = Tag(0x3006, 0x0046);
+const CONTOUR_DATA: Tag = Tag(0x3006, 0x0050);
+
+/// One ROI of a structure set, as listed by [`list_rois`].
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct RoiInfo {
+    pub number: i64,
+    pub name: String,
+    /// Number of ContourSequence items.
+    pub contours: usize,
+    /// Sum of NumberOfContourPoints.
+    pub points: usize,
+    /// Each geometric type present with its number of contours, sorted by type.
+    pub geometric_types: Vec<(String, usize)>,
+}
+
+fn dicom_err(m: impl Into<String>) -> ReadError {
+    ReadError::new(ReadErrorKind::Dicom(m.into()))
+}
+
+/// Parses the bytes of a DICOM file in any of the layouts of the module docs.
+pub fn open_bytes(bytes: &[u8]) -> Result<InMemDicomObject, ReadError> {
+    let mut errors = Vec::new();
+    if bytes.len() >= 132 && &bytes[128..132] == b"DICM" {
+        match OpenFileOptions::new().from_reader(&bytes[128..]) {
+            Ok(o) => return Ok(o.into_inner()),
+            Err(e) => errors.push(format!("with preamble: {e}")),
+        }
+    }
+    if bytes.len() >= 4 && &bytes[..4] == b"DICM" {
+        match OpenFileOptions::new().from_reader(bytes) {
+            Ok(o) => return Ok(o.into_inner()),
+            Err(e) => errors.push(format!("with magic: {e}")),
+        }
+    }
+    use dicom_transfer_syntax_registry::entries::{
+        EXPLICIT_VR_LITTLE_ENDIAN, IMPLICIT_VR_LITTLE_ENDIAN,
+    };
+    for ts in [IMPLICIT_VR_LITTLE_ENDIAN, EXPLICIT_VR_LITTLE_ENDIAN] {
+        let name = ts.name();
+        match InMemDicomObject::read_dataset_with_ts(bytes, &ts.erased()) {
+            Ok(o)
+                if o.element_opt(STRUCTURE_SET_ROI_SEQUENCE)
+                    .ok()
+                    .flatten()
+                    .is_some() =>
+            {
+                return Ok(o);
+            }
+            Ok(_) => errors.push(format!("as a bare {} data set: no structure set", name)),
+            Err(e) => errors.push(format!("as a bare {} data set: {e}", name)),
+        }
+    }
+    Err(dicom_err(format!(
+        "not a readable DICOM file ({})",
+        errors.join("; ")
+    )))
+}
+
+fn seq<'a>(
+    obj: &'a InMemDicomObject,
+    tag: Tag,
+    what: &str,
+) -> Result<&'a [InMemDicomObject], ReadError> {
+    let e = obj
+        .element_opt(tag)
+        .map_err(|e| dicom_err(format!("{what}: {e}")))?
+        .ok_or_else(|| dicom_err(format!("missing {what} {tag} (not an RT Structure Set?)")))?;
+    e.items()
+        .ok_or_else(|| dicom_err(format!("{what} {tag} is not a sequence")))
+}
+
+fn opt_str(obj: &InMemDicomObject, tag: Tag) -> Option<String> {
+    obj.element_opt(tag)
+        .ok()
+        .flatten()
+        .and_then(|e| e.to_str().ok())
+        .map(|s| s.trim().trim_end_matches('\0').trim().to_string())
+}
+
+fn opt_int(obj: &InMemDicomObject, tag: Tag) -> Option<i64> {
+    obj.element_opt(tag)
+        .ok()
+        .flatten()
+        .and_then(|e| e.to_int::<i64>().ok())
+}
+
+struct Roi<'a> {
+    info: RoiInfo,
+    contours: &'a [InMemDicomObject],
+}
+
+fn rois(obj: &InMemDicomObject) -> Result<Vec<Roi<'_>>, ReadError> {
+    let set = seq(obj, STRUCTURE_SET_ROI_SEQUENCE, "StructureSetROISequence")?;
+    let contour_items: &[InMemDicomObject] = match obj.element_opt(ROI_CONTOUR_SEQUENCE) {
+        Ok(Some(e)) => e.items().unwrap_or(&[]),
+        _ => &[],
+    };
+    let mut out = Vec::with_capacity(set.len());
+    for (k, item) in set.iter().enumerate() {
+        let number = opt_int(item, ROI_NUMBER)
+            .ok_or_else(|| dicom_err(format!("StructureSetROISequence item {k}: no ROINumber")))?;
+        let name = opt_str(item, ROI_NAME).unwrap_or_default();
+        let contours: &[InMemDicomObject] = contour_items
+            .iter()
+            .find(|c| opt_int(c, REFERENCED_ROI_NUMBER) == Some(number))
+            .and_then(|c| c.element_opt(CONTOUR_SEQUENCE).ok().flatten())
+            .and_then(|e| e.items())
+            .unwrap_or(&[]);
+        let mut points = 0usize;
+        let mut types: Vec<(String, usize)> = Vec::new();
+        for c in contours {
+            points += opt_int(c, NUMBER_OF_CONTOUR_POINTS).unwrap_or(0).max(0) as usize;
+            let t = opt_str(c, CONTOUR_GEOMETRIC_TYPE).unwrap_or_else(|| "(none)".into());
+            match types.iter_mut().find(|(n, _)| *n == t) {
+                Some(e) => e.1 += 1,
+                None => types.push((t, 1)),
+            }
+        }
+        types.sort();
+        out.push(Roi {
+            info: RoiInfo {
+                number,
+                name,
+                contours: contours.len(),
+                points,
+                geometric_types: types,
+            },
+            contours,
+        });
+    }
+    Ok(out)
+}
+
+/// Lists the ROIs of a structure set (bytes of a `.dcm` file).
+pub fn list_rois(bytes: &[u8]) -> Result<Vec<RoiInfo>, ReadError> {
+    let obj = open_bytes(bytes)?;
+    Ok(rois(&obj)?.into_iter().map(|r| r.info).collect())
+}
+
+fn find<'r, 'a>(rois: &'r [Roi<'a>], wanted: &str) -> Option<&'r Roi<'a>> {
+    let w = wanted.trim();
+    rois.iter()
+        .find(|r| r.info.name == w)
+        .or_else(|| {
+            w.parse::<i64>()
+                .ok()
+                .and_then(|n| rois.iter().find(|r| r.info.number == n))
+        })
+        .or_else(|| rois.iter().find(|r| r.info.name.eq_ignore_ascii_case(w)))
+}
+
+/// Reads one ROI's CLOSED_PLANAR contours into a stack (levels sorted by z; no validation).
+pub fn read_roi(bytes: &[u8], roi: &str) -> Result<ContourStack, ReadError> {
+    let obj = open_bytes(bytes)?;
+    read_roi_in(&obj, roi).map(|r| r.0)
+}
+
+fn read_roi_in(obj: &InMemDicomObject, roi: &str) -> Result<(ContourStack, String), ReadError> {
+    let all = rois(obj)?;
+    let r = find(&all, roi).ok_or_else(|| {
+        ReadError::new(ReadErrorKind::NoSuchRoi {
+            requested: roi.into(),
+            available: all
+                .iter()
+                .map(|r| format!("{} {:?}", r.info.number, r.info.name))
+                .collect(),
+        })
+    })?;
+    let name = r.info.name.clone();
+    if r.contours.is_empty() {
+        return Err(ReadError::new(ReadErrorKind::EmptyRoi { roi: name }));
+    }
+    if let Some((t, _)) = r
+        .info
+        .geometric_types
+        .iter()
+        .find(|(t, _)| t != "CLOSED_PLANAR")
+    {
+        return Err(ReadError::new(ReadErrorKind::NotClosedPlanar {
+            roi: name,
+            geometric_type: t.clone(),
+        }));
+    }
+    let mut levels: Vec<Level> = Vec::new();
+    for (ci, item) in r.contours.iter().enumerate() {
+        let data = item
+            .element_opt(CONTOUR_DATA)
+            .ok()
+            .flatten()
+            .ok_or_else(|| dicom_err("contour without ContourData").in_contour(ci))?
+            .to_multi_float64()
+            .map_err(|e| dicom_err(format!("ContourData: {e}")).in_contour(ci))?;
+        if data.len() % 3 != 0 {
+            return Err(dicom_err(format!(
+                "ContourData has {} values, not a multiple of 3",
+                data.len()
+            ))
+            .in_contour(ci));
+        }
+        let n = data.len() / 3;
+        if let Some(declared) = opt_int(item, NUMBER_OF_CONTOUR_POINTS)
+            && declared != n as i64
+        {
+            return Err(ReadError::new(ReadErrorKind::CountMismatch {
+                what: "NumberOfContourPoints".into(),
+                declared: declared.max(0) as u64,
+                found: n as u64,
+            })
+            .in_contour(ci));
+        }
+        let Some(&z) = data.get(2) else {
+            return Err(ReadError::new(ReadErrorKind::Contour {
+                level: 0,
+                defect: crate::contour::ContourDefect::TooFewVertices { distinct: 0 },
+            })
+            .in_contour(ci));
+        };
+        let points: Vec<Point2> = data
+            .chunks_exact(3)
+            .map(|c| Point2::new(c[0], c[1]))
+            .collect();
+        let source = SourceRef {
+            file: None,
+            line: None,
+            contour_index: ci,
+        };
+        // Group by exact z; a contour must lie on one z.
+        if let Some(k) = data.chunks_exact(3).position(|c| c[2] != z) {
+            let level = levels.iter().filter(|l| l.z < z).count();
+            return Err(ReadError::new(ReadErrorKind::Contour {
+                level,
+                defect: crate::contour::ContourDefect::OffPlane { vertex: k },
+            })
+            .in_contour(ci));
+        }
+        if !z.is_finite() {
+            return Err(ReadError::new(ReadErrorKind::NonFinite { value: z }).in_contour(ci));
+        }
+        match levels.iter_mut().find(|l| l.z == z) {
+            Some(l) => l.contours.push(Contour { points, source }),
+            None => levels.push(Level {
+                z,
+                contours: vec![Contour { points, source }],
+            }),
+        }
+    }
+    levels.sort_by(|a, b| a.z.total_cmp(&b.z));
+    Ok((ContourStack { levels }, name))
+}
+
+/// For [`super::read`]: the ROI's stack, or the typed refusal.
+pub(crate) fn parse_for_surface(bytes: &[u8], roi: Option<&str>) -> Result<RawInput, ReadError> {
+    let Some(roi) = roi else {
+        let available = list_rois(bytes)?
+            .into_iter()
+            .map(|r| format!("{} {:?}", r.number, r.name))
+            .collect();
+        return Err(ReadError::new(ReadErrorKind::NoSuchRoi {
+            requested: "(none given: choose one with --roi)".into(),
+            available,
+        }));
+    };
+    let obj = open_bytes(bytes)?;
+    let (stack, name) = read_roi_in(&obj, roi)?;
+    Ok(RawInput {
+        raw: Raw::Stack(stack),
+        lines: None,
+        materials: Vec::new(),
+        material: None,
+        roi: Some(name),
+    })
+}
