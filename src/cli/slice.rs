@@ -1,8 +1,48 @@
-//! `delone slice` (not written yet).
+//! `delone slice MESH -o OUT.slc [--planes N | --z a,b,c]`: cuts a mesh with planes z = const
+//! ([`crate::mesh::slice_z`]) and writes the sections as an SLC 0 file
+//! ([`crate::mesh::write_slc0`]). `--planes N` spaces N planes evenly strictly inside the
+//! mesh's z extent; `--z` gives them explicitly. A plane through a vertex, or a section that does
+//! not close, is an error (exit status 2) naming the plane: choose other planes.
 
 use super::{CliResult, SliceArgs};
+use crate::io::mesh_formats::read_mesh;
+use crate::mesh::slice::{even_planes, slice_z, write_slc0};
+use std::io::Write;
+use std::process::ExitCode;
 
 pub fn run(args: SliceArgs) -> CliResult {
-    let _ = args;
-    Err("'delone slice' is not implemented yet".into())
+    let mesh = read_mesh(&args.mesh)?;
+    let planes = if args.z.is_empty() {
+        if args.planes == 0 {
+            return Err("--planes must be at least 1".into());
+        }
+        let p = even_planes(&mesh, args.planes);
+        if p.is_empty() {
+            return Err(
+                format!("{}: the mesh has no z extent to slice", args.mesh.display()).into(),
+            );
+        }
+        p
+    } else {
+        args.z.clone()
+    };
+    let mut slices = Vec::with_capacity(planes.len());
+    for &z in &planes {
+        let loops = slice_z(&mesh, z).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
+        slices.push((z, loops));
+    }
+    let file = std::fs::File::create(&args.output)
+        .map_err(|e| format!("{}: cannot write: {e}", args.output.display()))?;
+    let mut w = std::io::BufWriter::new(file);
+    write_slc0(&mut w, &slices)
+        .and_then(|_| w.flush())
+        .map_err(|e| format!("{}: cannot write: {e}", args.output.display()))?;
+    let contours: usize = slices.iter().map(|s| s.1.len()).sum();
+    eprintln!(
+        "{}: {} planes, {} contours",
+        args.output.display(),
+        slices.len(),
+        contours
+    );
+    Ok(ExitCode::SUCCESS)
 }

@@ -148,7 +148,7 @@ fn build_rec(
     }
     let cb = slice.iter().fold(Aabb::EMPTY, |b, &i| {
         let c = centers[i as usize];
-        b.add(crate::predicates::Point3::new(c[0], c[1], c[2]))
+        b.with_point(crate::predicates::Point3::new(c[0], c[1], c[2]))
     });
     let ext = [0, 1, 2].map(|k| cb.max[k] - cb.min[k]);
     let axis = if ext[0] >= ext[1] && ext[0] >= ext[2] {
@@ -189,7 +189,7 @@ mod tests {
         for _ in 0..300 {
             let p = Point3::new(rnd(), rnd(), rnd());
             let q = Point3::new(p.x + rnd() / 10.0, p.y + rnd() / 10.0, p.z + rnd() / 10.0);
-            boxes.push(Aabb::of_point(p).add(q));
+            boxes.push(Aabb::of_point(p).with_point(q));
         }
         let bvh = Bvh::build(boxes.clone(), |i| i % 7 != 3);
         for (i, q) in boxes.iter().enumerate().take(50) {

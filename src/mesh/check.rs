@@ -151,16 +151,31 @@ impl MeshReport {
                 d.push(format!("{n} {what}"));
             }
         };
-        add(self.bad_coordinate_vertices.len(), "vertices with bad coordinates");
-        add(self.bad_index_faces.len(), "faces with an index out of range");
-        add(self.repeated_vertex_faces.len(), "faces with a repeated vertex");
+        add(
+            self.bad_coordinate_vertices.len(),
+            "vertices with bad coordinates",
+        );
+        add(
+            self.bad_index_faces.len(),
+            "faces with an index out of range",
+        );
+        add(
+            self.repeated_vertex_faces.len(),
+            "faces with a repeated vertex",
+        );
         add(self.boundary_edges.len(), "boundary edges");
         add(self.non_manifold_edges.len(), "non-manifold edges");
         add(self.non_manifold_vertices.len(), "non-manifold vertices");
-        add(self.inconsistent_edges.len(), "inconsistently oriented edges");
+        add(
+            self.inconsistent_edges.len(),
+            "inconsistently oriented edges",
+        );
         add(self.zero_area_faces.len(), "zero-area faces");
         add(self.duplicate_faces.len(), "duplicate face pairs");
-        add(self.self_intersections.len(), "self-intersecting face pairs");
+        add(
+            self.self_intersections.len(),
+            "self-intersecting face pairs",
+        );
         if self.face_count == 0 {
             d.push("no faces".into());
         } else if !self.outward {
@@ -323,8 +338,8 @@ pub fn check(mesh: &TriMesh) -> MeshReport {
     let mut fan_root = vec![u32::MAX; nv];
     let mut referenced = vec![false; nv];
     for f in (0..nf).filter(|&f| topo_ok[f]) {
-        for i in 0..3 {
-            let v = tris[f][i] as usize;
+        for (i, &v) in tris[f].iter().enumerate() {
+            let v = v as usize;
             referenced[v] = true;
             let r = corners.find((3 * f + i) as u32);
             if fan_root[v] == u32::MAX {
@@ -490,14 +505,16 @@ pub fn check(mesh: &TriMesh) -> MeshReport {
     }
 
     // Nesting and outward orientation of the closed components.
-    let solid: Vec<usize> = (0..nc).filter(|&k| comps[k].volume_sign.is_some()).collect();
+    let solid: Vec<usize> = (0..nc)
+        .filter(|&k| comps[k].volume_sign.is_some())
+        .collect();
     let mut comp_faces: Vec<Vec<u32>> = vec![Vec::new(); nc];
     let mut comp_box = vec![Aabb::EMPTY; nc];
     for f in (0..nf).filter(|&f| topo_ok[f]) {
         let c = face_comp[f] as usize;
         comp_faces[c].push(f as u32);
         for &i in &tris[f] {
-            comp_box[c] = comp_box[c].add(mesh.vertices[i as usize]);
+            comp_box[c] = comp_box[c].with_point(mesh.vertices[i as usize]);
         }
     }
     let mut outward = !solid.is_empty() && solid.len() == nc;

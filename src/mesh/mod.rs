@@ -110,15 +110,14 @@ impl Aabb {
         }
     }
     pub fn of_triangle(a: Point3, b: Point3, c: Point3) -> Aabb {
-        Aabb::of_point(a).add(b).add(c)
+        Aabb::of_point(a).with_point(b).with_point(c)
     }
     /// This box grown to contain `p`.
-    pub fn add(self, p: Point3) -> Aabb {
-        let q = [p.x, p.y, p.z];
+    pub fn with_point(self, p: Point3) -> Aabb {
         let mut r = self;
-        for k in 0..3 {
-            r.min[k] = r.min[k].min(q[k]);
-            r.max[k] = r.max[k].max(q[k]);
+        for (k, q) in [p.x, p.y, p.z].into_iter().enumerate() {
+            r.min[k] = r.min[k].min(q);
+            r.max[k] = r.max[k].max(q);
         }
         r
     }
@@ -155,11 +154,11 @@ impl Aabb {
     /// Squared distance (f64) from a point to the box; 0 inside.
     pub fn dist2(&self, p: [f64; 3]) -> f64 {
         let mut s = 0.0;
-        for k in 0..3 {
-            let d = if p[k] < self.min[k] {
-                self.min[k] - p[k]
-            } else if p[k] > self.max[k] {
-                p[k] - self.max[k]
+        for (k, &pk) in p.iter().enumerate() {
+            let d = if pk < self.min[k] {
+                self.min[k] - pk
+            } else if pk > self.max[k] {
+                pk - self.max[k]
             } else {
                 0.0
             };
@@ -192,7 +191,11 @@ impl TriMesh {
         if self.vertices.is_empty() {
             return None;
         }
-        Some(self.vertices.iter().fold(Aabb::EMPTY, |b, &p| b.add(p)))
+        Some(
+            self.vertices
+                .iter()
+                .fold(Aabb::EMPTY, |b, &p| b.with_point(p)),
+        )
     }
 
     /// Signed volume `Σ det(a, b, c) / 6` over the faces, in f64 (reported, never decided on:

@@ -24,7 +24,9 @@ use std::io::{self, Write};
 /// Why a plane cannot be sliced.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SliceError {
-    #[error("plane z = {z:?} passes through vertex {vertex} (choose planes avoiding vertex z values)")]
+    #[error(
+        "plane z = {z:?} passes through vertex {vertex} (choose planes avoiding vertex z values)"
+    )]
     VertexOnPlane { z: f64, vertex: u32 },
     #[error("plane z = {z:?}: a vertex has a non-finite z or the plane is not finite")]
     NotFinite { z: f64 },
@@ -121,7 +123,7 @@ pub fn even_planes(mesh: &TriMesh, n: usize) -> Vec<f64> {
         return Vec::new();
     };
     let (lo, hi) = (b.min[2], b.max[2]);
-    if !(lo < hi) {
+    if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
         return Vec::new();
     }
     (0..n)
@@ -198,9 +200,6 @@ mod tests {
     fn open_mesh_is_refused() {
         let mut m = octahedron();
         m.triangles.remove(0);
-        assert_eq!(
-            slice_z(&m, 0.5),
-            Err(SliceError::OpenSection { z: 0.5 })
-        );
+        assert_eq!(slice_z(&m, 0.5), Err(SliceError::OpenSection { z: 0.5 }));
     }
 }

@@ -226,6 +226,10 @@ mod tests {
     fn degenerate_detection() {
         assert!(is_degenerate(p(0., 0., 0.), p(1., 1., 1.), p(2., 2., 2.)));
         assert!(is_degenerate(p(0., 0., 0.), p(0., 0., 0.), p(2., 2., 2.)));
-        assert!(!is_degenerate(p(0., 0., 0.), p(1., 1., 1.), p(2., 2., 2.0000000000000004)));
+        assert!(!is_degenerate(
+            p(0., 0., 0.),
+            p(1., 1., 1.),
+            p(2., 2., 2.0000000000000004)
+        ));
     }
 }
