@@ -25,3 +25,5 @@ pub mod ism;
 pub mod mesh;
 pub mod predicates;
 pub mod psm;
+#[cfg(feature = "cgal")]
+pub mod reference;
