@@ -200,11 +200,7 @@ pub fn distinct2(points: &[Point2]) -> Vec<Point2> {
 /// Every triangle counter-clockwise (strictly positive orient2d).
 pub fn all_ccw(points: &[Point2], tris: &[[u32; 3]]) -> bool {
     tris.iter().all(|&[a, b, c]| {
-        orient2d(
-            points[a as usize],
-            points[b as usize],
-            points[c as usize],
-        ) == Sign::Positive
+        orient2d(points[a as usize], points[b as usize], points[c as usize]) == Sign::Positive
     })
 }
 
@@ -285,4 +281,32 @@ pub fn clustered_duplicates(clusters: usize, per: usize, seed: u64) -> Vec<Point
         }
     }
     out
+}
+
+/// Exact-equality key of a point (−0 and +0 identified).
+pub fn key2(p: Point2) -> (u64, u64) {
+    ((p.x + 0.0).to_bits(), (p.y + 0.0).to_bits())
+}
+
+/// The finite triangles of a Delone tree in terms of indices into `distinct` (which must hold
+/// each of the tree's points exactly once), counter-clockwise.
+pub fn tree_triangles_on(dt: &DeloneTree, distinct: &[Point2]) -> Vec<[u32; 3]> {
+    let index: HashMap<(u64, u64), u32> = distinct
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| (key2(p), i as u32))
+        .collect();
+    assert_eq!(index.len(), distinct.len(), "points are not distinct");
+    assert_eq!(dt.num_vertices(), distinct.len(), "vertex count");
+    tree_triangles(dt)
+        .into_iter()
+        .map(|t| {
+            t.map(|v| {
+                let p = dt.point(VertexId(v));
+                *index
+                    .get(&key2(p))
+                    .unwrap_or_else(|| panic!("tree vertex {v} at {p:?} is not an input point"))
+            })
+        })
+        .collect()
 }
