@@ -1,0 +1,341 @@
+//! Construction of the JVD (§5.4): nearest-vertex walks for the Ti nodes, walks along the
+//! Voronoi edges of level 0 across the diagram of level 1 for the T12 nodes, then the face
+//! adjacency of the tetrahedra.
+
+use super::decide::Geo;
+use super::level::{Level, NONE};
+use super::special;
+use super::{Jvd, JvdError, JvdNode, JvdStats, JvdVertex};
+use crate::delone_tree::VertexId;
+use crate::predicates::{Sign, orient3d};
+use std::sync::atomic::Ordering::Relaxed;
+
+/// Nearest vertex of the other level to the circumcenter of every triangle of level `lv`, and
+/// the number of exact ties met at the answer (neighbours at the same distance).
+fn apexes(geo: &Geo, lv: usize) -> Result<(Vec<u32>, Vec<u8>), JvdError> {
+    let a = geo.l[lv];
+    let o = geo.l[1 - lv];
+    let nt = a.tris.len();
+    let mut apex = vec![NONE; nt];
+    let mut ties = vec![0u8; nt];
+    let mut hint = vec![NONE; nt];
+    let mut queue: Vec<u32> = Vec::with_capacity(nt);
+    for root in 0..nt {
+        if hint[root] != NONE {
+            continue;
+        }
+        hint[root] = 0;
+        queue.clear();
+        queue.push(root as u32);
+        let mut head = 0;
+        while head < queue.len() {
+            let t = queue[head] as usize;
+            head += 1;
+            let (p, k) = nearest(geo, lv, a.tris[t], hint[t], o.pts.len())?;
+            apex[t] = p;
+            ties[t] = k;
+            for &nb in &a.tri_nbr[t] {
+                if nb != NONE && hint[nb as usize] == NONE {
+                    hint[nb as usize] = p;
+                    queue.push(nb);
+                }
+            }
+        }
+    }
+    Ok((apex, ties))
+}
+
+/// Greedy walk on the other level's Delone graph: move to any neighbour strictly nearer
+/// (perturbed) to the circumcenter of `tri`. A vertex of a Delone triangulation that is not
+/// the nearest to a point always has a strictly nearer Delone neighbour (its Voronoi cell is
+/// the intersection of the half-planes of its Delone neighbours), so the walk ends at the
+/// nearest vertex; the perturbed distances strictly decrease, so it visits each vertex once.
+fn nearest(
+    geo: &Geo,
+    lv: usize,
+    tri: [u32; 3],
+    start: u32,
+    n: usize,
+) -> Result<(u32, u8), JvdError> {
+    let o = geo.l[1 - lv];
+    let mut p = start;
+    let mut steps = 0usize;
+    'walk: loop {
+        let mut k = 0u8;
+        for &(q, _) in o.neighbors(p) {
+            let (nearer, tie) = geo.nearer(lv, tri, p, q);
+            if nearer {
+                p = q;
+                steps += 1;
+                if steps > n {
+                    return Err(JvdError::Internal(
+                        "nearest-vertex walk does not end".into(),
+                    ));
+                }
+                continue 'walk;
+            }
+            if tie {
+                k = k.saturating_add(1);
+            }
+        }
+        return Ok((p, k));
+    }
+}
+
+/// Walk along the Voronoi edge of the level-0 edge `e0` across the level-1 diagram, from the
+/// cell of `start` (which contains the edge's start point) to the cell of `target` (`NONE`:
+/// a ray, to the cell containing its end at infinity). Every Voronoi edge of level 1 crossed
+/// is a T12 node, pushed as `(e0, e1)`. In each cell the edge enters through the Voronoi edge
+/// shared with the previous cell and leaves through exactly one other (cells are convex).
+fn follow(
+    geo: &Geo,
+    e0: u32,
+    start: u32,
+    target: u32,
+    out: &mut Vec<(u32, u32)>,
+) -> Result<(), JvdError> {
+    let (l0, l1) = (geo.l[0], geo.l[1]);
+    let e = l0.edges[e0 as usize];
+    let fa = [e.c, e.d];
+    let mut prev = NONE;
+    let mut p = start;
+    let mut steps = 0usize;
+    while p != target {
+        let mut next = NONE;
+        for &(q, f) in l1.neighbors(p) {
+            if q == prev {
+                continue;
+            }
+            let fe = &l1.edges[f as usize];
+            if geo.crossing(e.a, e.b, fa, p, q, [fe.c, fe.d]) {
+                next = q;
+                out.push((e0, f));
+                break;
+            }
+        }
+        if next == NONE {
+            if target == NONE {
+                return Ok(());
+            }
+            return Err(JvdError::Internal(format!(
+                "Voronoi edge of level-0 edge ({}, {}) does not reach the cell of {target}",
+                e.a, e.b
+            )));
+        }
+        prev = p;
+        p = next;
+        steps += 1;
+        if steps > l1.pts.len() {
+            return Err(JvdError::Internal("Voronoi-edge walk does not end".into()));
+        }
+    }
+    Ok(())
+}
+
+/// All T12 nodes as `(level-0 edge id, level-1 edge id)`.
+fn t12_nodes(geo: &Geo, apex0: &[u32]) -> Result<Vec<(u32, u32)>, JvdError> {
+    let (l0, l1) = (geo.l[0], geo.l[1]);
+    let mut out = Vec::new();
+    if l1.edges.is_empty() {
+        return Ok(out);
+    }
+    if l0.tris.is_empty() {
+        // Level 0 has no triangle: its Voronoi diagram is a set of parallel lines. Each is
+        // tested against every Voronoi edge of level 1 (O(n·m), only for this degenerate
+        // level; with level 1 also collinear every non-parallel pair crosses, so it is
+        // output-sensitive there).
+        for (i, e) in l0.edges.iter().enumerate() {
+            for (j, f) in l1.edges.iter().enumerate() {
+                if geo.crossing(e.a, e.b, [NONE, NONE], f.a, f.b, [f.c, f.d]) {
+                    out.push((i as u32, j as u32));
+                }
+            }
+        }
+        return Ok(out);
+    }
+    for (i, e) in l0.edges.iter().enumerate() {
+        match (e.left, e.right) {
+            (NONE, NONE) => {}
+            (t, NONE) | (NONE, t) => follow(geo, i as u32, apex0[t as usize], NONE, &mut out)?,
+            (l, r) => {
+                let (pl, pr) = (apex0[l as usize], apex0[r as usize]);
+                if pl != pr {
+                    follow(geo, i as u32, pr, pl, &mut out)?;
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn jv(level: u8, v: u32) -> JvdVertex {
+    JvdVertex {
+        level,
+        v: VertexId(v),
+    }
+}
+
+/// Pairs the faces of one group (all tetrahedra around one Delone edge): `entries` are
+/// `(key vertex, tet, slot of the vertex opposite the face)`.
+fn pair_faces(entries: &mut [(u32, u32, u8)], nbr: &mut [[u32; 4]]) -> Result<(), JvdError> {
+    entries.sort_unstable();
+    let mut k = 0;
+    while k < entries.len() {
+        let mut j = k + 1;
+        while j < entries.len() && entries[j].0 == entries[k].0 {
+            j += 1;
+        }
+        match j - k {
+            1 => {}
+            2 => {
+                let (_, t0, s0) = entries[k];
+                let (_, t1, s1) = entries[k + 1];
+                nbr[t0 as usize][s0 as usize] = t1;
+                nbr[t1 as usize][s1 as usize] = t0;
+            }
+            _ => {
+                return Err(JvdError::Internal(
+                    "a face is shared by more than two tetrahedra".into(),
+                ));
+            }
+        }
+        k = j;
+    }
+    Ok(())
+}
+
+fn slot(tet: &[JvdVertex; 4], v: JvdVertex) -> u8 {
+    tet.iter().position(|&w| w == v).unwrap_or(0) as u8
+}
+
+pub(crate) fn build(l0: Level, l1: Level) -> Result<Jvd, JvdError> {
+    if l0.pts.is_empty() || l1.pts.is_empty() {
+        return Err(JvdError::EmptyLevel {
+            level: if l0.pts.is_empty() { 0 } else { 1 },
+        });
+    }
+    let geo = Geo::new(&l0, &l1);
+    let ((apex0, ties0), (apex1, ties1)) = (apexes(&geo, 0)?, apexes(&geo, 1)?);
+    let t12 = t12_nodes(&geo, &apex0)?;
+
+    let n_t1 = l0.tris.len();
+    let n_t2 = l1.tris.len();
+    let total = n_t1 + n_t2 + t12.len();
+    let mut tets = Vec::with_capacity(total);
+    let mut nodes = Vec::with_capacity(total);
+    // orient3d(base ccw, apex) is Positive iff the apex lies below the base's plane.
+    let up = geo.sk == Sign::Positive;
+    for (t, tri) in l0.tris.iter().enumerate() {
+        let p = apex0[t];
+        let [a, b, c] = tri.map(|v| jv(0, v));
+        tets.push(if up {
+            [a, c, b, jv(1, p)]
+        } else {
+            [a, b, c, jv(1, p)]
+        });
+        nodes.push(JvdNode::T1 {
+            triangle: tri.map(VertexId),
+            apex: VertexId(p),
+        });
+    }
+    for (t, tri) in l1.tris.iter().enumerate() {
+        let p = apex1[t];
+        let [a, b, c] = tri.map(|v| jv(1, v));
+        tets.push(if up {
+            [a, b, c, jv(0, p)]
+        } else {
+            [a, c, b, jv(0, p)]
+        });
+        nodes.push(JvdNode::T2 {
+            triangle: tri.map(VertexId),
+            apex: VertexId(p),
+        });
+    }
+    for &(e0, e1) in &t12 {
+        let (e, f) = (l0.edges[e0 as usize], l1.edges[e1 as usize]);
+        let o = orient3d(l0.p3(e.a), l0.p3(e.b), l1.p3(f.a), l1.p3(f.b));
+        let (a, b) = if o == Sign::Positive {
+            (e.a, e.b)
+        } else {
+            (e.b, e.a)
+        };
+        tets.push([jv(0, a), jv(0, b), jv(1, f.a), jv(1, f.b)]);
+        nodes.push(JvdNode::T12 {
+            edge1: (VertexId(e.a), VertexId(e.b)),
+            edge2: (VertexId(f.a), VertexId(f.b)),
+        });
+    }
+
+    // Face adjacency: a face with two level-0 vertices a, b lies in a tetrahedron around the
+    // Delone edge ab (the T1 on either side, the T12 of that edge); likewise for level 1.
+    let mut nbr = vec![[NONE; 4]; total];
+    let base12 = (n_t1 + n_t2) as u32;
+    for lv in 0..2usize {
+        let l = geo.l[lv];
+        let ne = l.edges.len();
+        let mut start = vec![0u32; ne + 1];
+        for &(e0, e1) in &t12 {
+            start[if lv == 0 { e0 } else { e1 } as usize + 1] += 1;
+        }
+        for i in 0..ne {
+            start[i + 1] += start[i];
+        }
+        let mut fill = start.clone();
+        let mut grouped = vec![0u32; t12.len()];
+        for (k, &(e0, e1)) in t12.iter().enumerate() {
+            let e = if lv == 0 { e0 } else { e1 } as usize;
+            grouped[fill[e] as usize] = k as u32;
+            fill[e] += 1;
+        }
+        let (apex, tbase) = if lv == 0 {
+            (&apex0, 0u32)
+        } else {
+            (&apex1, n_t1 as u32)
+        };
+        let mut entries: Vec<(u32, u32, u8)> = Vec::new();
+        for (id, e) in l.edges.iter().enumerate() {
+            entries.clear();
+            for (t, opp) in [(e.left, e.c), (e.right, e.d)] {
+                if t != NONE {
+                    let tet = tbase + t;
+                    let s = slot(&tets[tet as usize], jv(lv as u8, opp));
+                    entries.push((apex[t as usize], tet, s));
+                }
+            }
+            for &k in &grouped[start[id] as usize..start[id + 1] as usize] {
+                let tet = base12 + k;
+                let (e0, e1) = t12[k as usize];
+                let other = if lv == 0 {
+                    l1.edges[e1 as usize]
+                } else {
+                    l0.edges[e0 as usize]
+                };
+                let ol = 1 - lv as u8;
+                let tv = &tets[tet as usize];
+                entries.push((other.a, tet, slot(tv, jv(ol, other.b))));
+                entries.push((other.b, tet, slot(tv, jv(ol, other.a))));
+            }
+            pair_faces(&mut entries, &mut nbr)?;
+        }
+    }
+
+    let mut stats = JvdStats {
+        t1: n_t1,
+        t2: n_t2,
+        t12: t12.len(),
+        ..Default::default()
+    };
+    special::classify(&geo, &apex0, &ties0, &ties1, &mut stats);
+    stats.nearest_ties = geo.ties.nearest.load(Relaxed);
+    stats.crossing_ties = geo.ties.crossing.load(Relaxed);
+    stats.parallel_pairs = geo.ties.parallel.load(Relaxed);
+
+    Ok(Jvd {
+        z: [l0.z, l1.z],
+        points: [l0.pts.clone(), l1.pts.clone()],
+        tets,
+        nodes,
+        neighbors: nbr,
+        stats,
+    })
+}

@@ -1,0 +1,165 @@
+//! The exact decisions of the JVD, on the lifted points, with the symbolic perturbation that
+//! resolves every degeneracy (module docs of [`super`] derive each formula).
+//!
+//! Level 0 is the thesis's level 1, level 1 its level 2. The perturbation translates level 1
+//! in the plane by `δ = (ε, ε²)`, `ε → 0⁺`; the sign of a linear form `δ·w` is the sign of
+//! `w.x`, or of `w.y` when `w.x = 0`: a lexicographic comparison of input coordinates.
+
+use super::level::{Level, NONE};
+use crate::predicates::{Point2, Sign, insphere, lex_cmp2, orient2d, orient3d};
+use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
+
+/// Sign of `δ·(u − w)`.
+#[inline]
+pub(crate) fn lex_sign(u: Point2, w: Point2) -> Sign {
+    match lex_cmp2(u, w) {
+        std::cmp::Ordering::Less => Sign::Negative,
+        std::cmp::Ordering::Equal => Sign::Zero,
+        std::cmp::Ordering::Greater => Sign::Positive,
+    }
+}
+
+/// Sign of the 2D cross product `(b − a) × (d − c)` of two difference vectors of arbitrary
+/// points, exactly: lifted to `z = 0` (`a`, `b`) and `z = 1` (`c`, `d`),
+/// `orient3d(a, b, c, d) = (1 − 0) · (b − a) × (d − c)`.
+#[inline]
+pub(crate) fn cross_dirs(a: Point2, b: Point2, c: Point2, d: Point2) -> Sign {
+    orient3d(a.lift(0.0), b.lift(0.0), c.lift(1.0), d.lift(1.0))
+}
+
+/// Degenerate-path counters (updated only when an exact zero is met).
+#[derive(Default)]
+pub(crate) struct Ties {
+    /// insphere == 0 in a nearest-vertex comparison.
+    pub nearest: AtomicU64,
+    /// insphere == 0 in a Voronoi-edge crossing test.
+    pub crossing: AtomicU64,
+    /// Parallel Delone edges (flat candidate T12) met by a crossing test.
+    pub parallel: AtomicU64,
+}
+
+pub(crate) struct Geo<'a> {
+    pub l: [&'a Level; 2],
+    /// sign(z₁ − z₀).
+    pub sk: Sign,
+    pub ties: Ties,
+}
+
+impl<'a> Geo<'a> {
+    pub fn new(l0: &'a Level, l1: &'a Level) -> Geo<'a> {
+        let sk = if l1.z > l0.z {
+            Sign::Positive
+        } else {
+            Sign::Negative
+        };
+        Geo {
+            l: [l0, l1],
+            sk,
+            ties: Ties::default(),
+        }
+    }
+
+    /// For a triangle `t` of level `lv` (ccw) and two vertices `p`, `q` of the other level:
+    /// is `q` strictly nearer than `p` to the circumcenter of `t` (perturbed)? Returns
+    /// `(nearer, exact_tie)`.
+    ///
+    /// Unperturbed: the sphere through `t` and `p` is centred on the vertical line through
+    /// the circumcenter `v`, so `q` (on the same plane as `p`) is inside it iff
+    /// `|v − q| < |v − p|`; `orient3d(t, p)` is `Positive` iff `p` lies below the plane of
+    /// `t`. Tie, level-0 triangle: `q + δ` is nearer iff `δ·(q − p) < 0` (the
+    /// lexicographically smaller vertex wins); level-1 triangle (`v + δ` against level-0
+    /// points): `q` nearer iff `δ·(p − q) < 0` (the larger wins).
+    #[inline]
+    pub fn nearer(&self, lv: usize, t: [u32; 3], p: u32, q: u32) -> (bool, bool) {
+        let a = self.l[lv];
+        let o = &self.l[1 - lv];
+        let s = insphere(a.p3(t[0]), a.p3(t[1]), a.p3(t[2]), o.p3(p), o.p3(q));
+        // orient3d(t, p): Positive iff p's plane is below t's plane.
+        let below = if lv == 0 { self.sk.reversed() } else { self.sk };
+        match s.times(below) {
+            Sign::Positive => (true, false),
+            Sign::Negative => (false, false),
+            Sign::Zero => {
+                self.ties.nearest.fetch_add(1, Relaxed);
+                let l = lex_sign(o.p2(q), o.p2(p));
+                let nearer = if lv == 0 {
+                    l == Sign::Negative
+                } else {
+                    l == Sign::Positive
+                };
+                (nearer, true)
+            }
+        }
+    }
+
+    /// Exact tie only (no perturbation): is `q` at the same distance as `p` from the
+    /// circumcenter of `t`?
+    #[inline]
+    pub fn tied(&self, lv: usize, t: [u32; 3], p: u32, q: u32) -> bool {
+        let a = self.l[lv];
+        let o = &self.l[1 - lv];
+        insphere(a.p3(t[0]), a.p3(t[1]), a.p3(t[2]), o.p3(p), o.p3(q)) == Sign::Zero
+    }
+
+    /// Do the Voronoi edge of the level-0 Delone edge `(a, b)` (flanking vertices `fa`) and
+    /// the Voronoi edge of the level-1 Delone edge `(p, q)` (flanking vertices `fb`) cross in
+    /// projection (perturbed)? A missing flank (`NONE`) makes the edge a ray or a line.
+    ///
+    /// They cross iff the point `x` where the bisector of `ab` meets the bisector of `pq`
+    /// is strictly nearer to `a, b` than to every flank of level 0 and to `p, q` than to every
+    /// flank of level 1; unperturbed, `x` projects the centre of the sphere through
+    /// `a, b, p, q`, so each condition is "the flank is outside that sphere":
+    /// `insphere(a, b, p, q, f) · orient3d(a, b, p, q) < 0`. Parallel edges (`orient3d = 0`)
+    /// have parallel bisectors, which the translation keeps apart: no crossing.
+    ///
+    /// Ties: with `K = (b − a) × (q − p)` (`sign K = sign orient3d(a, b, p, q) · sign(z₁ − z₀)`)
+    /// the perturbed crossing is `x0 + t·perp(b − a)` with `t = δ·(q − p) / K`; a level-0 flank
+    /// `c` is then outside iff `−sign(t) · orient2d(a, b, c) > 0`. In the translated frame
+    /// `x − δ = x0 + s·perp(q − p)` with `s = δ·(b − a) / K`; a level-1 flank `r` is outside
+    /// iff `−sign(s) · orient2d(p, q, r) > 0`.
+    pub fn crossing(&self, a: u32, b: u32, fa: [u32; 2], p: u32, q: u32, fb: [u32; 2]) -> bool {
+        let (l0, l1) = (self.l[0], self.l[1]);
+        let (a3, b3, p3, q3) = (l0.p3(a), l0.p3(b), l1.p3(p), l1.p3(q));
+        let o = orient3d(a3, b3, p3, q3);
+        if o == Sign::Zero {
+            self.ties.parallel.fetch_add(1, Relaxed);
+            return false;
+        }
+        let sk = o.times(self.sk);
+        for &r in &fb {
+            if r == NONE {
+                continue;
+            }
+            match insphere(a3, b3, p3, q3, l1.p3(r)).times(o) {
+                Sign::Negative => {}
+                Sign::Positive => return false,
+                Sign::Zero => {
+                    self.ties.crossing.fetch_add(1, Relaxed);
+                    let s = lex_sign(l0.p2(b), l0.p2(a)).times(sk);
+                    let side = orient2d(l1.p2(p), l1.p2(q), l1.p2(r));
+                    if s.times(side) != Sign::Negative {
+                        return false;
+                    }
+                }
+            }
+        }
+        for &c in &fa {
+            if c == NONE {
+                continue;
+            }
+            match insphere(a3, b3, p3, q3, l0.p3(c)).times(o) {
+                Sign::Negative => {}
+                Sign::Positive => return false,
+                Sign::Zero => {
+                    self.ties.crossing.fetch_add(1, Relaxed);
+                    let t = lex_sign(l1.p2(q), l1.p2(p)).times(sk);
+                    let side = orient2d(l0.p2(a), l0.p2(b), l0.p2(c));
+                    if t.times(side) != Sign::Negative {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
+    }
+}
