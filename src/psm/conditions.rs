@@ -34,8 +34,8 @@
 //! typed error [`ConditionError::RoundLimit`]. A constructed point that coincides with an
 //! existing vertex (an edge too short to be split in f64) is [`ConditionError::SplitPointExists`].
 
-use crate::delone_tree::{DeloneError, DeloneTree, VertexId};
-use crate::predicates::{Point2, Sign};
+use crate::delone_tree::{DeloneError, DeloneTree, Location, VertexId};
+use crate::predicates::{Point2, Sign, orient2d};
 use thiserror::Error;
 
 /// Default cap on the rounds of [`satisfy_conditions`] (one round = condition 0/1 to fixpoint,
@@ -112,6 +112,22 @@ pub enum ConditionError {
         by: AddedBy,
         existing: VertexId,
     },
+    /// The rounded split point of the contour edge `(a, b)` lies on another contour edge
+    /// `(u, v)`: the contours would touch.
+    #[error(
+        "contour {contour}: the {by:?} point ({x}, {y}) of edge ({a:?}, {b:?}) lies on the contour edge ({u:?}, {v:?}) of contour {other}"
+    )]
+    SplitPointOnContour {
+        contour: usize,
+        a: VertexId,
+        b: VertexId,
+        x: f64,
+        y: f64,
+        by: AddedBy,
+        other: usize,
+        u: VertexId,
+        v: VertexId,
+    },
     /// The round cap was reached with contour edges still violating a condition.
     #[error(
         "conditions not reached after {rounds} rounds: {pending01} edges violate condition 0/1, {pending2} condition 2"
@@ -148,23 +164,181 @@ pub enum ConditionViolation {
     RepeatedVertex { contour: usize, vertex: VertexId },
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// Expansion and double-double arithmetic (Shewchuk 1997; Dekker 1971). Exact as long as no
+// product overflows or underflows, which holds for coordinates in the predicates' ranges.
+
+/// `a + b = s + e` exactly, `|e| <= ulp(s)/2` (Knuth's two-sum).
+#[inline]
+pub(crate) fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bv = s - a;
+    let av = s - bv;
+    (s, (a - av) + (b - bv))
+}
+
+/// `a − b = s + e` exactly.
+#[inline]
+pub(crate) fn two_diff(a: f64, b: f64) -> (f64, f64) {
+    let s = a - b;
+    let bv = a - s;
+    let av = s + bv;
+    (s, (a - av) + (bv - b))
+}
+
+/// `a · b = p + e` exactly (the fused multiply-add computes the round-off exactly).
+#[inline]
+pub(crate) fn two_prod(a: f64, b: f64) -> (f64, f64) {
+    let p = a * b;
+    (p, a.mul_add(b, -p))
+}
+
+/// Adds `b` to the non-overlapping expansion `e` (increasing magnitude), keeping it
+/// non-overlapping and free of zeros (Shewchuk's Grow-Expansion with zero elimination).
+fn grow_expansion(e: &mut Vec<f64>, b: f64) {
+    let mut q = b;
+    let mut out = 0;
+    for i in 0..e.len() {
+        let (s, h) = two_sum(q, e[i]);
+        q = s;
+        if h != 0.0 {
+            e[out] = h;
+            out += 1;
+        }
+    }
+    e.truncate(out);
+    if q != 0.0 {
+        e.push(q);
+    }
+}
+
+/// Sign of a non-overlapping expansion: that of its largest (last non-zero) component.
+fn expansion_sign(e: &[f64]) -> Sign {
+    match e.iter().rev().find(|v| **v != 0.0) {
+        Some(v) if *v > 0.0 => Sign::Positive,
+        Some(_) => Sign::Negative,
+        None => Sign::Zero,
+    }
+}
+
+/// A double-double number `hi + lo`, `|lo| <= ulp(hi)/2`: about 106 bits of precision, for
+/// constructions (projections, circumcenters) that are then rounded once to f64.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Dd {
+    pub hi: f64,
+    pub lo: f64,
+}
+
+impl Dd {
+    #[inline]
+    pub(crate) fn from_f64(v: f64) -> Dd {
+        Dd { hi: v, lo: 0.0 }
+    }
+    /// `a − b` exactly.
+    #[inline]
+    pub(crate) fn diff(a: f64, b: f64) -> Dd {
+        let (hi, lo) = two_diff(a, b);
+        Dd { hi, lo }
+    }
+    #[inline]
+    fn renorm(s: f64, e: f64) -> Dd {
+        let hi = s + e;
+        Dd {
+            hi,
+            lo: e - (hi - s),
+        }
+    }
+    #[inline]
+    pub(crate) fn add(self, o: Dd) -> Dd {
+        let (s, e) = two_sum(self.hi, o.hi);
+        Dd::renorm(s, e + self.lo + o.lo)
+    }
+    #[inline]
+    pub(crate) fn sub(self, o: Dd) -> Dd {
+        self.add(Dd {
+            hi: -o.hi,
+            lo: -o.lo,
+        })
+    }
+    #[inline]
+    pub(crate) fn mul(self, o: Dd) -> Dd {
+        let (p, e) = two_prod(self.hi, o.hi);
+        Dd::renorm(p, e + self.hi * o.lo + self.lo * o.hi)
+    }
+    #[inline]
+    pub(crate) fn div(self, o: Dd) -> Dd {
+        let q1 = self.hi / o.hi;
+        let r = self.sub(o.mul(Dd::from_f64(q1)));
+        let q2 = r.hi / o.hi;
+        let r = r.sub(o.mul(Dd::from_f64(q2)));
+        let q3 = r.hi / o.hi;
+        Dd::renorm(q1, q2).add(Dd::from_f64(q3))
+    }
+    /// Rounded to the nearest f64 (up to a double rounding in `hi + lo`).
+    #[inline]
+    pub(crate) fn to_f64(self) -> f64 {
+        self.hi + self.lo
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Predicate and constructions.
+
 /// Exact sign of the dot product `(a − c)·(b − c)`.
 ///
 /// `Negative` iff the angle at `c` in the triangle `(a, b, c)` is obtuse, i.e. iff `c` lies
 /// strictly inside the circle with diameter `ab` (Thales); `Zero` iff the angle is right (or `c`
 /// coincides with `a` or `b`); `Positive` iff acute.
 ///
-/// Evaluated with Shewchuk's expansion arithmetic (two-sum, two-product by fused multiply-add):
-/// the differences are split exactly into two-term expansions, the eight partial products are
-/// exact two-term expansions, and their sum is an exact non-overlapping expansion whose most
-/// significant component has the sign of the result. Exact for coordinates in
-/// [`crate::predicates::ORIENT2D_RANGE`] (degree 2, like orient2d).
+/// A floating-point filter decides the clear cases; otherwise Shewchuk's expansion arithmetic
+/// takes over: each difference is split exactly into a two-term expansion (two-diff), the eight
+/// partial products are exact two-term expansions (two-product by fused multiply-add), and
+/// their sum is accumulated into an exact non-overlapping expansion whose most significant
+/// component has the sign of the result. Exact for coordinates in
+/// [`crate::predicates::ORIENT2D_RANGE`] (degree 2, like orient2d: no overflow, and no
+/// round-off term underflows).
 ///
 /// NOTE for the integrator: this is a predicate and belongs in `src/predicates`; it lives here
-/// because that module is not this helper's file.
+/// because that module is not this helper's file. Tested against exact rationals in
+/// `tests/psm_level_conditions.rs`.
 pub fn dot_sign(a: Point2, b: Point2, c: Point2) -> Sign {
-    let _ = (a, b, c);
-    todo!()
+    let ux = a.x - c.x;
+    let uy = a.y - c.y;
+    let vx = b.x - c.x;
+    let vy = b.y - c.y;
+    let px = ux * vx;
+    let py = uy * vy;
+    let det = px + py;
+    // Each difference has relative error <= ε, each product <= 3ε, the sum one more: a bound of
+    // 8ε on the sum of absolute values is safe (ε = 2^-53).
+    let bound = 8.0 * f64::EPSILON * 0.5 * (px.abs() + py.abs());
+    if det > bound {
+        return Sign::Positive;
+    }
+    if -det > bound {
+        return Sign::Negative;
+    }
+    let (ux, uxl) = two_diff(a.x, c.x);
+    let (uy, uyl) = two_diff(a.y, c.y);
+    let (vx, vxl) = two_diff(b.x, c.x);
+    let (vy, vyl) = two_diff(b.y, c.y);
+    let mut e: Vec<f64> = Vec::with_capacity(16);
+    for (p, q) in [
+        (ux, vx),
+        (ux, vxl),
+        (uxl, vx),
+        (uxl, vxl),
+        (uy, vy),
+        (uy, vyl),
+        (uyl, vy),
+        (uyl, vyl),
+    ] {
+        let (h, l) = two_prod(p, q);
+        grow_expansion(&mut e, l);
+        grow_expansion(&mut e, h);
+    }
+    expansion_sign(&e)
 }
 
 /// Whether the angle at `c` in the triangle `(a, b, c)` is obtuse (strictly), exactly.
@@ -176,62 +350,525 @@ pub fn is_obtuse_at(a: Point2, b: Point2, c: Point2) -> bool {
 /// The midpoint of `ab`, correctly rounded to f64 (computed as `a/2 + b/2`: halving is exact
 /// inside the exact range, the sum rounds once).
 pub fn midpoint(a: Point2, b: Point2) -> Point2 {
-    let _ = (a, b);
-    todo!()
+    Point2::new(0.5 * a.x + 0.5 * b.x, 0.5 * a.y + 0.5 * b.y)
 }
 
 /// The orthogonal projection of `c` on the line `ab` (`a != b`), computed in double-double
 /// arithmetic and rounded to f64: within one ulp per coordinate of the exact projection.
 pub fn projection(a: Point2, b: Point2, c: Point2) -> Point2 {
-    let _ = (a, b, c);
-    todo!()
+    let ux = Dd::diff(b.x, a.x);
+    let uy = Dd::diff(b.y, a.y);
+    let wx = Dd::diff(c.x, a.x);
+    let wy = Dd::diff(c.y, a.y);
+    let num = wx.mul(ux).add(wy.mul(uy));
+    let den = ux.mul(ux).add(uy.mul(uy));
+    let t = num.div(den);
+    let x = Dd::from_f64(a.x).add(t.mul(ux));
+    let y = Dd::from_f64(a.y).add(t.mul(uy));
+    Point2::new(x.to_f64(), y.to_f64())
+}
+
+// ---------------------------------------------------------------------------------------------
+// The refinement loop.
+
+const NONE: u32 = u32::MAX;
+
+/// The contours of a level as doubly linked cycles over vertex ids, so that splitting an edge
+/// is O(1) and a directed contour edge is named by its tail vertex.
+struct Links {
+    next: Vec<u32>,
+    prev: Vec<u32>,
+    contour: Vec<u32>,
+    heads: Vec<u32>,
+}
+
+impl Links {
+    fn new(num_vertices: usize, contours: &[Vec<VertexId>]) -> Result<Links, ConditionError> {
+        let mut l = Links {
+            next: vec![NONE; num_vertices],
+            prev: vec![NONE; num_vertices],
+            contour: vec![NONE; num_vertices],
+            heads: Vec::with_capacity(contours.len()),
+        };
+        for (k, c) in contours.iter().enumerate() {
+            if c.len() < 3 {
+                return Err(ConditionError::InvalidContour {
+                    contour: k,
+                    reason: format!("{} vertices (at least 3 needed)", c.len()),
+                });
+            }
+            for v in c {
+                if v.idx() >= num_vertices {
+                    return Err(ConditionError::InvalidContour {
+                        contour: k,
+                        reason: format!("vertex {v:?} is not in the Delone tree"),
+                    });
+                }
+                if l.contour[v.idx()] != NONE {
+                    return Err(ConditionError::InvalidContour {
+                        contour: k,
+                        reason: format!(
+                            "vertex {v:?} is used twice (also by contour {})",
+                            l.contour[v.idx()]
+                        ),
+                    });
+                }
+                l.contour[v.idx()] = k as u32;
+            }
+            for i in 0..c.len() {
+                let a = c[i].0;
+                let b = c[(i + 1) % c.len()].0;
+                l.next[a as usize] = b;
+                l.prev[b as usize] = a;
+            }
+            l.heads.push(c[0].0);
+        }
+        Ok(l)
+    }
+
+    fn grow(&mut self, n: usize) {
+        if self.next.len() < n {
+            self.next.resize(n, NONE);
+            self.prev.resize(n, NONE);
+            self.contour.resize(n, NONE);
+        }
+    }
+
+    fn on_contour(&self, v: u32) -> bool {
+        (v as usize) < self.contour.len() && self.contour[v as usize] != NONE
+    }
+
+    /// The contour of the contour edge `(u, v)` in either direction, if it is one.
+    fn edge_contour(&self, u: u32, v: u32) -> Option<usize> {
+        if !self.on_contour(u) || !self.on_contour(v) {
+            return None;
+        }
+        if self.next[u as usize] == v || self.next[v as usize] == u {
+            Some(self.contour[u as usize] as usize)
+        } else {
+            None
+        }
+    }
+
+    fn write_back(&self, contours: &mut [Vec<VertexId>]) {
+        for (k, c) in contours.iter_mut().enumerate() {
+            c.clear();
+            let h = self.heads[k];
+            let mut v = h;
+            loop {
+                c.push(VertexId(v));
+                v = self.next[v as usize];
+                if v == h {
+                    break;
+                }
+            }
+        }
+    }
+}
+
+/// Work queue of directed contour edges (by tail vertex), each queued at most once.
+#[derive(Default)]
+struct Queue {
+    items: Vec<u32>,
+    queued: Vec<bool>,
+}
+
+impl Queue {
+    fn push(&mut self, v: u32) {
+        let i = v as usize;
+        if self.queued.len() <= i {
+            self.queued.resize(i + 1, false);
+        }
+        if !self.queued[i] {
+            self.queued[i] = true;
+            self.items.push(v);
+        }
+    }
+    fn take(&mut self) -> Vec<u32> {
+        let items = std::mem::take(&mut self.items);
+        for &v in &items {
+            self.queued[v as usize] = false;
+        }
+        items
+    }
+}
+
+struct Refiner<'t> {
+    tree: &'t mut DeloneTree,
+    links: Links,
+    q01: Queue,
+    q2: Queue,
+    stats: ConditionStats,
+}
+
+impl<'t> Refiner<'t> {
+    fn new(
+        tree: &'t mut DeloneTree,
+        contours: &[Vec<VertexId>],
+    ) -> Result<Refiner<'t>, ConditionError> {
+        let links = Links::new(tree.num_vertices(), contours)?;
+        let mut r = Refiner {
+            tree,
+            links,
+            q01: Queue::default(),
+            q2: Queue::default(),
+            stats: ConditionStats::default(),
+        };
+        for c in contours {
+            for v in c {
+                r.q01.push(v.0);
+                r.q2.push(v.0);
+            }
+        }
+        Ok(r)
+    }
+
+    fn pt(&self, v: u32) -> Point2 {
+        self.tree.point(VertexId(v))
+    }
+
+    /// Queues both contour edges at every contour vertex of the star of `m`: after inserting
+    /// `m`, every Delone edge that disappeared, and every edge whose incident triangles changed,
+    /// has both endpoints among `m`'s neighbours.
+    fn requeue_around(&mut self, m: u32) {
+        let mut around = self.tree.vertex_neighbors(VertexId(m));
+        around.push(VertexId(m));
+        for v in around {
+            let v = v.0;
+            if self.links.on_contour(v) {
+                let p = self.links.prev[v as usize];
+                for tail in [v, p] {
+                    self.q01.push(tail);
+                    self.q2.push(tail);
+                }
+            }
+        }
+    }
+
+    /// Splits the contour edge `tail → next[tail]` at `p`.
+    fn split(&mut self, tail: u32, p: Point2, by: AddedBy) -> Result<u32, ConditionError> {
+        let head = self.links.next[tail as usize];
+        let k = self.links.contour[tail as usize];
+        let (contour, a, b) = (k as usize, VertexId(tail), VertexId(head));
+        match self.tree.locate(p) {
+            Location::OnVertex(existing) => {
+                return Err(ConditionError::SplitPointExists {
+                    contour,
+                    a,
+                    b,
+                    x: p.x,
+                    y: p.y,
+                    by,
+                    existing,
+                });
+            }
+            Location::OnEdge(u, v) => {
+                if let Some(other) = self.links.edge_contour(u.0, v.0) {
+                    let same = (u.0 == tail && v.0 == head) || (u.0 == head && v.0 == tail);
+                    if !same {
+                        return Err(ConditionError::SplitPointOnContour {
+                            contour,
+                            a,
+                            b,
+                            x: p.x,
+                            y: p.y,
+                            by,
+                            other,
+                            u,
+                            v,
+                        });
+                    }
+                }
+            }
+            _ => {}
+        }
+        let before = self.tree.num_vertices();
+        let m = self
+            .tree
+            .insert(p)
+            .map_err(|source| ConditionError::Delone {
+                contour,
+                x: p.x,
+                y: p.y,
+                source,
+            })?;
+        if m.idx() < before {
+            return Err(ConditionError::SplitPointExists {
+                contour,
+                a,
+                b,
+                x: p.x,
+                y: p.y,
+                by,
+                existing: m,
+            });
+        }
+        let m = m.0;
+        self.links.grow(self.tree.num_vertices());
+        self.links.next[tail as usize] = m;
+        self.links.prev[m as usize] = tail;
+        self.links.next[m as usize] = head;
+        self.links.prev[head as usize] = m;
+        self.links.contour[m as usize] = k;
+        if orient2d(self.pt(tail), self.pt(head), p) != Sign::Zero {
+            self.stats.off_line_points += 1;
+        }
+        match by {
+            AddedBy::Condition01 => self.stats.condition01_points += 1,
+            AddedBy::Condition2 => self.stats.condition2_points += 1,
+        }
+        self.stats.added.push((VertexId(m), by));
+        self.requeue_around(m);
+        Ok(m)
+    }
+
+    fn pending01(&self) -> usize {
+        self.q01
+            .items
+            .iter()
+            .filter(|&&t| {
+                let h = self.links.next[t as usize];
+                self.tree.edge(VertexId(t), VertexId(h)).is_none()
+            })
+            .count()
+    }
+
+    /// Algorithm 4 to its fixpoint over the queued edges; `rounds_left` counts down.
+    fn condition01(&mut self, rounds_left: &mut usize) -> Result<(), ConditionError> {
+        loop {
+            let mut points = Vec::new();
+            for tail in self.q01.take() {
+                let head = self.links.next[tail as usize];
+                if self.tree.edge(VertexId(tail), VertexId(head)).is_none() {
+                    points.push((tail, midpoint(self.pt(tail), self.pt(head))));
+                }
+            }
+            if points.is_empty() {
+                return Ok(());
+            }
+            if *rounds_left == 0 {
+                for (tail, _) in &points {
+                    self.q01.push(*tail);
+                }
+                return Err(ConditionError::RoundLimit {
+                    rounds: self.stats.rounds + self.stats.rounds01,
+                    pending01: points.len(),
+                    pending2: self.q2.items.len(),
+                });
+            }
+            *rounds_left -= 1;
+            self.stats.rounds01 += 1;
+            for (tail, p) in points {
+                self.split(tail, p, AddedBy::Condition01)?;
+            }
+        }
+    }
+
+    /// The apex of the triangle `t` opposite the edge `(a, b)`.
+    fn apex(&self, t: crate::delone_tree::TriangleId, a: u32, b: u32) -> u32 {
+        let tri = self.tree.triangle(t);
+        tri.iter()
+            .map(|v| v.0)
+            .find(|&v| v != a && v != b)
+            .unwrap_or(a)
+    }
+
+    /// The condition-2 split point of the Delone edge `tail → head`, if an obtuse angle faces
+    /// it (left triangle first, as in Algorithm 5).
+    fn condition2_point(&self, tail: u32, head: u32) -> Option<Point2> {
+        let e = self.tree.edge(VertexId(tail), VertexId(head))?;
+        let pa = self.pt(tail);
+        let pb = self.pt(head);
+        for t in [e.left, e.right].into_iter().flatten() {
+            let c = self.apex(t, tail, head);
+            let pc = self.pt(c);
+            if is_obtuse_at(pa, pb, pc) {
+                return Some(projection(pa, pb, pc));
+            }
+        }
+        None
+    }
+
+    fn run(&mut self, max_rounds: usize, with_condition2: bool) -> Result<(), ConditionError> {
+        let mut rounds_left = max_rounds;
+        loop {
+            self.condition01(&mut rounds_left)?;
+            if !with_condition2 {
+                return Ok(());
+            }
+            let mut points = Vec::new();
+            for tail in self.q2.take() {
+                let head = self.links.next[tail as usize];
+                if self.tree.edge(VertexId(tail), VertexId(head)).is_none() {
+                    // Cannot happen after the fixpoint of condition 0/1; re-queue defensively.
+                    self.q01.push(tail);
+                    self.q2.push(tail);
+                    continue;
+                }
+                if let Some(p) = self.condition2_point(tail, head) {
+                    points.push((tail, p));
+                }
+            }
+            if points.is_empty() && self.q01.items.is_empty() {
+                return Ok(());
+            }
+            if rounds_left == 0 {
+                let pending2 = points.len();
+                for (tail, _) in &points {
+                    self.q2.push(*tail);
+                }
+                return Err(ConditionError::RoundLimit {
+                    rounds: self.stats.rounds + self.stats.rounds01,
+                    pending01: self.pending01(),
+                    pending2,
+                });
+            }
+            rounds_left -= 1;
+            self.stats.rounds += 1;
+            for (tail, p) in points {
+                self.split(tail, p, AddedBy::Condition2)?;
+            }
+        }
+    }
 }
 
 /// Algorithm 4: splits contour edges at their midpoints until every contour edge is a Delone
 /// edge. Inserts each midpoint into `tree` and into its contour.
 ///
 /// Precondition: every id in `contours` is a vertex of `tree`; each contour has ≥ 3 vertices and
-/// no vertex is used twice. On success, condition 0/1 holds.
+/// no vertex is used twice (checked: [`ConditionError::InvalidContour`]). On success, condition
+/// 0/1 holds. At most `max_rounds` rounds (one round inserts the midpoints of all the edges
+/// found missing in one pass). On error, `contours` holds the partial refinement (consistent
+/// with `tree`).
 pub fn satisfy_condition01(
     tree: &mut DeloneTree,
     contours: &mut [Vec<VertexId>],
     max_rounds: usize,
 ) -> Result<ConditionStats, ConditionError> {
-    let _ = (tree, contours, max_rounds);
-    todo!()
+    run_refiner(tree, contours, max_rounds, false)
 }
 
 /// Algorithm 5 (with Algorithm 4 inside, §6.1): establishes conditions 0/1 and 2. On success
-/// [`check_conditions`] passes. Same precondition as [`satisfy_condition01`].
+/// [`check_conditions`] passes. Same precondition and error behaviour as
+/// [`satisfy_condition01`]; `max_rounds` caps the rounds of both algorithms together.
+///
+/// Work is output-sensitive: after the first pass over all contour edges, only the contour
+/// edges at the neighbours of an inserted point are re-checked (every edge whose Delone status
+/// or incident triangles an insertion changes has both endpoints in the new vertex's star).
 pub fn satisfy_conditions(
     tree: &mut DeloneTree,
     contours: &mut [Vec<VertexId>],
     max_rounds: usize,
 ) -> Result<ConditionStats, ConditionError> {
-    let _ = (tree, contours, max_rounds);
-    todo!()
+    run_refiner(tree, contours, max_rounds, true)
+}
+
+fn run_refiner(
+    tree: &mut DeloneTree,
+    contours: &mut [Vec<VertexId>],
+    max_rounds: usize,
+    with_condition2: bool,
+) -> Result<ConditionStats, ConditionError> {
+    let mut r = Refiner::new(tree, contours)?;
+    let res = r.run(max_rounds, with_condition2);
+    r.links.write_back(contours);
+    res.map(|()| r.stats)
 }
 
 /// Splits the given contour edges at the given points, inserting them into the tree and the
 /// contours (for a common refinement of a level shared by two slabs). Each triple is
 /// `(a, b, p)`: `a → b` or `b → a` must be a contour edge; several points on one edge are
-/// sorted along it. Returns the new vertex id of each point, in input order. A point equal to
-/// an existing vertex is an error (`SplitPointExists`).
+/// inserted in lexicographic order along it. Returns the new vertex id of each point, in input
+/// order. A point equal to an existing vertex is an error (`SplitPointExists`), and so is a
+/// pair that is not a contour edge (`InvalidContour`).
 pub fn split_contour_edges(
     tree: &mut DeloneTree,
     contours: &mut [Vec<VertexId>],
     splits: &[(VertexId, VertexId, Point2)],
 ) -> Result<Vec<VertexId>, ConditionError> {
-    let _ = (tree, contours, splits);
-    todo!()
+    let mut r = Refiner::new(tree, contours)?;
+    // Directed edge (tail, head) → indices of its split points.
+    let mut by_edge: std::collections::BTreeMap<(u32, u32), Vec<usize>> = Default::default();
+    for (i, &(a, b, _)) in splits.iter().enumerate() {
+        let (a, b) = (a.0, b.0);
+        let key = if r.links.on_contour(a) && r.links.next[a as usize] == b {
+            (a, b)
+        } else if r.links.on_contour(b) && r.links.next[b as usize] == a {
+            (b, a)
+        } else {
+            return Err(ConditionError::InvalidContour {
+                contour: if r.links.on_contour(a) {
+                    r.links.contour[a as usize] as usize
+                } else {
+                    0
+                },
+                reason: format!("({a}, {b}) is not a contour edge (split {i})"),
+            });
+        };
+        by_edge.entry(key).or_default().push(i);
+    }
+    let mut out = vec![VertexId(NONE); splits.len()];
+    let res = (|| {
+        for ((tail, head), mut idx) in by_edge {
+            let forward = crate::predicates::lex_cmp2(r.pt(tail), r.pt(head)).is_lt();
+            idx.sort_by(|&i, &j| {
+                let o = crate::predicates::lex_cmp2(splits[i].2, splits[j].2);
+                if forward { o } else { o.reverse() }
+            });
+            let mut t = tail;
+            for i in idx {
+                t = r.split(t, splits[i].2, AddedBy::Condition01)?;
+                out[i] = VertexId(t);
+            }
+        }
+        Ok(())
+    })();
+    r.links.write_back(contours);
+    res.map(|()| out)
 }
 
 /// Exact check of conditions 0/1 and 2 and of the contours' simplicity (no vertex used twice;
-/// together with condition 0/1 this means the contours are simple and pairwise disjoint).
+/// together with condition 0/1 this means the contours are simple and pairwise disjoint, since
+/// Delone edges do not cross).
 pub fn check_conditions(
     tree: &DeloneTree,
     contours: &[Vec<VertexId>],
 ) -> Result<(), ConditionViolation> {
-    let _ = (tree, contours);
-    todo!()
+    let mut used = vec![false; tree.num_vertices()];
+    for (k, c) in contours.iter().enumerate() {
+        for &v in c {
+            match used.get_mut(v.idx()) {
+                Some(u) if !*u => *u = true,
+                _ => {
+                    return Err(ConditionViolation::RepeatedVertex {
+                        contour: k,
+                        vertex: v,
+                    });
+                }
+            }
+        }
+    }
+    for (k, c) in contours.iter().enumerate() {
+        for i in 0..c.len() {
+            let a = c[i];
+            let b = c[(i + 1) % c.len()];
+            let Some(e) = tree.edge(a, b) else {
+                return Err(ConditionViolation::MissingEdge { contour: k, a, b });
+            };
+            for t in [e.left, e.right].into_iter().flatten() {
+                let Some(&apex) = tree.triangle(t).iter().find(|v| **v != a && **v != b) else {
+                    continue;
+                };
+                if is_obtuse_at(tree.point(a), tree.point(b), tree.point(apex)) {
+                    return Err(ConditionViolation::ObtuseAngle {
+                        contour: k,
+                        a,
+                        b,
+                        apex,
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
 }
