@@ -164,7 +164,6 @@ pub enum ConditionViolation {
     RepeatedVertex { contour: usize, vertex: VertexId },
 }
 
-
 // ---------------------------------------------------------------------------------------------
 // Expansion and double-double arithmetic (Shewchuk 1997; Dekker 1971). Exact as long as no
 // product overflows or underflows, which holds for coordinates in the predicates' ranges.
