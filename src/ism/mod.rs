@@ -1,1 +1,174 @@
-//! The implicit surface method (ISM; SPEC.md §5, thesis chapters 8–10).
+//! The implicit surface method (ISM; SPEC.md §5, thesis chapters 8–10, §11.1, §12.2, §12.3).
+//!
+//! ISM reconstructs a smooth closed surface from planar contours on *any* planes (parallel,
+//! orthogonal, oblique) as the zero set of a thin-plate interpolant, after Turk and O'Brien
+//! (1999). Abbreviations: ISM implicit surface method, RBF radial basis function, FMM fast
+//! multipole method, FGMRES flexible generalised minimal residual method, LBLᵀ the
+//! Bunch–Kaufman symmetric indefinite factorisation.
+//!
+//! Pipeline ([`reconstruct`]):
+//! 1. [`constraints`] — Algorithm 13: contour vertices h = 0, inner margin h = +1, outer
+//!    margin h = −1, margins following each contour's nesting depth in its plane (holes, §12.2),
+//!    crowding filter where planes cross (§9.1).
+//! 2. [`solve`] / [`scalable`] — the r³ interpolant with a degree-one polynomial, system (8.4):
+//!    dense LBLᵀ (faer) up to [`solve::DENSE_LIMIT`] constraints, FMM-accelerated iterative
+//!    solve (`ferreus_rbf`) beyond. Both report max |f(c_i) − h_i|.
+//! 3. [`polygonise`] — continuation marching tetrahedra on a cubic lattice, seeded at the
+//!    contour vertices, bounded and closed on the contours' box plus a margin (§11.1).
+//! 4. [`slice`] — contours of the surface on given planes (§9.3.1).
+//!
+//! The library returns the mesh unchecked; callers that write it run `mesh::check` first
+//! (the CLI does).
+
+pub mod constraints;
+pub mod polygonise;
+pub mod scalable;
+pub mod slice;
+pub mod solve;
+
+use crate::contour::CrossSections;
+use crate::mesh::TriMesh;
+use crate::predicates::Point3;
+use constraints::{ConstraintKind, ConstraintOptions, ConstraintSet};
+use polygonise::{Lattice, PolygoniseOptions, PolygoniseStats};
+use solve::{Fit, Solver};
+use std::time::Instant;
+use thiserror::Error;
+
+/// Why the ISM refused or failed.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum IsmError {
+    #[error("no contour vertices in the input")]
+    NoContours,
+    #[error("section {section}: the plane's normal is zero or not finite")]
+    BadPlane { section: usize },
+    #[error("section {section}, contour {contour}: {defect}")]
+    BadContour {
+        section: usize,
+        contour: usize,
+        defect: String,
+    },
+    #[error("two constraints at ({}, {}, {}) with different values {} and {}", location.x, location.y, location.z, values.0, values.1)]
+    ConflictingConstraints { location: Point3, values: (f64, f64) },
+    #[error("all constraints lie on one plane: the ISM needs contours on at least two planes")]
+    Coplanar,
+    #[error("all constraints have the same value (no margin could be placed)")]
+    SingleValue,
+    #[error("the interpolation system (8.4) is numerically singular")]
+    Singular,
+    #[error("bad cell size: {0}")]
+    BadCell(String),
+    #[error("the implicit function is not finite at ({}, {}, {})", .0.x, .0.y, .0.z)]
+    NonFiniteValue(Point3),
+}
+
+/// All ISM options.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct IsmOptions {
+    pub constraints: ConstraintOptions,
+    pub solver: Solver,
+    pub polygonise: PolygoniseOptions,
+}
+
+/// Stage timings in seconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Timings {
+    pub constraints: f64,
+    pub solve: f64,
+    pub polygonise: f64,
+}
+
+/// Result of [`reconstruct`].
+#[derive(Debug)]
+pub struct IsmResult {
+    pub mesh: TriMesh,
+    pub constraints: ConstraintSet,
+    pub fit: Fit,
+    pub polygonise: PolygoniseStats,
+    pub timings: Timings,
+}
+
+/// Stages, for progress reporting.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    Constraints,
+    Solve,
+    Polygonise,
+}
+
+/// Step 1 and 2: constraints and the fitted function.
+pub fn fit(
+    sections: &CrossSections,
+    opts: &IsmOptions,
+) -> Result<(ConstraintSet, Fit, Timings), IsmError> {
+    let t0 = Instant::now();
+    let cs = constraints::build_constraints(sections, &opts.constraints)?;
+    let t1 = Instant::now();
+    let fit = fit_constraints(&cs.constraints, opts.solver)?;
+    let t2 = Instant::now();
+    let timings = Timings {
+        constraints: (t1 - t0).as_secs_f64(),
+        solve: (t2 - t1).as_secs_f64(),
+        polygonise: 0.0,
+    };
+    Ok((cs, fit, timings))
+}
+
+/// Fits constraints with the chosen solver.
+pub fn fit_constraints(
+    cs: &[constraints::Constraint],
+    solver: Solver,
+) -> Result<Fit, IsmError> {
+    let dense = match solver {
+        Solver::Dense => true,
+        Solver::Scalable => false,
+        Solver::Auto => cs.len() <= solve::DENSE_LIMIT,
+    };
+    if dense {
+        solve::solve_dense(cs)
+    } else {
+        scalable::solve_scalable(cs)
+    }
+}
+
+/// The whole method: contours → closed mesh (unchecked; see the module doc).
+pub fn reconstruct(sections: &CrossSections, opts: &IsmOptions) -> Result<IsmResult, IsmError> {
+    reconstruct_with_progress(sections, opts, &mut |_| {})
+}
+
+/// [`reconstruct`], calling `progress` as each stage starts.
+pub fn reconstruct_with_progress(
+    sections: &CrossSections,
+    opts: &IsmOptions,
+    progress: &mut dyn FnMut(Stage),
+) -> Result<IsmResult, IsmError> {
+    progress(Stage::Constraints);
+    let t0 = Instant::now();
+    let cs = constraints::build_constraints(sections, &opts.constraints)?;
+    let t1 = Instant::now();
+    progress(Stage::Solve);
+    let mut fit = fit_constraints(&cs.constraints, opts.solver)?;
+    let t2 = Instant::now();
+    progress(Stage::Polygonise);
+    let (lo, hi) = cs.boundary_bbox().ok_or(IsmError::NoContours)?;
+    let lattice = Lattice::new(lo, hi, &opts.polygonise)?;
+    let seeds: Vec<Point3> = cs
+        .constraints
+        .iter()
+        .filter(|c| c.kind == ConstraintKind::Boundary)
+        .map(|c| c.location)
+        .collect();
+    let (mesh, pstats) = polygonise::polygonise(&mut fit.implicit, &seeds, &lattice)?;
+    let t3 = Instant::now();
+    Ok(IsmResult {
+        mesh,
+        constraints: cs,
+        fit,
+        polygonise: pstats,
+        timings: Timings {
+            constraints: (t1 - t0).as_secs_f64(),
+            solve: (t2 - t1).as_secs_f64(),
+            polygonise: (t3 - t2).as_secs_f64(),
+        },
+    })
+}
