@@ -17,6 +17,32 @@ pub(super) enum Walk {
     Outside(u32),
 }
 
+/// Conflict with the infinite simplex of visible edge `a → b`: strictly left of it, or on its
+/// line strictly inside the segment.
+#[inline]
+pub(super) fn conflicts_half_plane(pa: Point2, pb: Point2, p: Point2) -> bool {
+    match orient2d(pa, pb, p) {
+        Sign::Positive => true,
+        Sign::Negative => false,
+        Sign::Zero => {
+            // Collinear: lexicographic order is the order along the line.
+            let ca = lex_cmp2(pa, p);
+            let cb = lex_cmp2(p, pb);
+            ca != Ordering::Equal && ca == cb
+        }
+    }
+}
+
+/// Conflict test of a DAG node.
+#[inline]
+pub(super) fn node_conflicts(n: &super::DagNode, p: Point2) -> bool {
+    if n.infinite {
+        conflicts_half_plane(n.p[0], n.p[1], p)
+    } else {
+        incircle(n.p[0], n.p[1], n.p[2], p) == Sign::Positive
+    }
+}
+
 impl DeloneTree {
     #[inline]
     pub(super) fn pt(&self, v: u32) -> Point2 {
@@ -36,12 +62,9 @@ impl DeloneTree {
         self.tn.reserve(m);
         self.mark.reserve(m);
         if let Some(d) = self.dag.as_mut() {
-            d.sons.reserve(m);
-            d.first_stepson.reserve(m);
-            d.next_stepsibling.reserve(m);
+            d.nodes.reserve(m);
             d.father.reserve(m);
             d.stepfather.reserve(m);
-            d.visit.reserve(m);
         }
     }
 
@@ -156,13 +179,13 @@ impl DeloneTree {
         self.tv.push(v);
         self.tn.push(n);
         self.mark.push(ALIVE);
-        if let Some(d) = self.dag.as_mut() {
-            d.sons.push([NONE; 3]);
-            d.first_stepson.push(NONE);
-            d.next_stepsibling.push(NONE);
-            d.father.push(NONE);
-            d.stepfather.push(NONE);
-            d.visit.push(0);
+        if self.dag.is_some() {
+            let node = self.dag_node(v);
+            if let Some(d) = self.dag.as_mut() {
+                d.nodes.push(node);
+                d.father.push(NONE);
+                d.stepfather.push(NONE);
+            }
         }
         t
     }
@@ -185,16 +208,24 @@ impl DeloneTree {
 
     #[inline]
     fn conflicts_inf(&self, a: u32, b: u32, p: Point2) -> bool {
-        let (pa, pb) = (self.pt(a), self.pt(b));
-        match orient2d(pa, pb, p) {
-            Sign::Positive => true,
-            Sign::Negative => false,
-            Sign::Zero => {
-                // Collinear: lexicographic order is the order along the line.
-                let ca = lex_cmp2(pa, p);
-                let cb = lex_cmp2(p, pb);
-                ca != Ordering::Equal && ca == cb
-            }
+        conflicts_half_plane(self.pt(a), self.pt(b), p)
+    }
+
+    /// The DAG node of a new simplex (copies of its points; visible edge first if infinite).
+    fn dag_node(&self, v: [u32; 3]) -> super::DagNode {
+        let k = v.iter().position(|&x| x == INF);
+        let w = match k {
+            Some(k) => [v[next3(k)], v[prev3(k)], v[next3(k)]],
+            None => v,
+        };
+        super::DagNode {
+            p: w.map(|x| self.pt(x)),
+            sons: [NONE; 3],
+            first_stepson: NONE,
+            next_stepsibling: NONE,
+            visit: 0,
+            killer: ALIVE,
+            infinite: k.is_some(),
         }
     }
 
@@ -283,6 +314,11 @@ impl DeloneTree {
             self.start_at.resize(self.points.len() + 1, NONE);
         }
         let slot = |v: u32| if v == INF { 0 } else { v as usize + 1 };
+        if let Some(d) = self.dag.as_mut() {
+            for &to in &cavity {
+                d.nodes[to as usize].killer = q;
+            }
+        }
         for &to in &cavity {
             if self.is_finite(to) {
                 self.num_finite -= 1;
@@ -304,11 +340,11 @@ impl DeloneTree {
                 }
                 self.start_at[slot(a)] = t;
                 if let Some(d) = self.dag.as_mut() {
-                    d.sons[to as usize][i] = t;
+                    d.nodes[to as usize].sons[i] = t;
                     d.father[t as usize] = to;
                     d.stepfather[t as usize] = nb;
-                    d.next_stepsibling[t as usize] = d.first_stepson[nb as usize];
-                    d.first_stepson[nb as usize] = t;
+                    d.nodes[t as usize].next_stepsibling = d.nodes[nb as usize].first_stepson;
+                    d.nodes[nb as usize].first_stepson = t;
                 }
                 new_tris.push(t);
             }

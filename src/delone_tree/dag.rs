@@ -1,5 +1,6 @@
 //! Location in the history DAG (thesis Algorithm 1) and insertion (Algorithm 3).
 
+use super::core::{Walk, node_conflicts};
 use super::{ALIVE, DeloneTree, NONE};
 use crate::predicates::Point2;
 
@@ -13,7 +14,7 @@ impl DeloneTree {
             return q;
         };
         if dag.query == u32::MAX {
-            dag.visit.iter_mut().for_each(|v| *v = 0);
+            dag.nodes.iter_mut().for_each(|n| n.visit = 0);
             dag.query = 0;
         }
         dag.query += 1;
@@ -23,31 +24,34 @@ impl DeloneTree {
         let mut stack = std::mem::take(&mut dag.stack);
         stack.clear();
         stack.extend_from_slice(&dag.root_sons);
+        let nodes = &mut dag.nodes;
         while let Some(t) = stack.pop() {
-            let tu = t as usize;
-            if dag.visit[tu] == stamp {
+            let node = &mut nodes[t as usize];
+            // Algorithm 1, line 1: visited once per query, and only if in conflict.
+            if node.visit == stamp {
                 continue;
             }
-            dag.visit[tu] = stamp;
-            if !self.conflicts(t, p) {
+            node.visit = stamp;
+            if !node_conflicts(node, p) {
                 continue;
             }
-            // Stepsons (their circumcircles may contain p although t's sons' do not).
-            let mut s = dag.first_stepson[tu];
-            while s != NONE {
-                stack.push(s);
-                s = dag.next_stepsibling[s as usize];
-            }
-            if self.mark[tu] != ALIVE {
-                for &s in &dag.sons[tu] {
+            // Lines 3–6: the stepsons.
+            let mut s = node.first_stepson;
+            if node.killer != ALIVE {
+                // Lines 7–11: a dead simplex passes the query to its sons.
+                for &s in &node.sons {
                     if s != NONE {
                         stack.push(s);
                     }
                 }
             } else {
-                // Killed by q.
-                self.mark[tu] = q;
+                // Lines 13–14: killed by q.
+                node.killer = q;
                 cavity.push(t);
+            }
+            while s != NONE {
+                stack.push(s);
+                s = nodes[s as usize].next_stepsibling;
             }
         }
         dag.stack = stack;
@@ -56,14 +60,17 @@ impl DeloneTree {
             self.cavity = cavity;
             // Nothing conflicts: p is an existing vertex.
             return match self.walk(self.walk_start(), p) {
-                super::core::Walk::OnVertex(v) => v,
+                Walk::OnVertex(v) => v,
                 // Unreachable on a valid triangulation; insert by the walk's seed so that the
                 // structure stays a triangulation in any case.
-                super::core::Walk::Inside(t) | super::core::Walk::Outside(t) => {
+                Walk::Inside(t) | Walk::Outside(t) => {
                     debug_assert!(false, "DAG location found no conflict for a new point");
                     self.insert_from_seed(p, t)
                 }
             };
+        }
+        for &t in &cavity {
+            self.mark[t as usize] = q;
         }
         self.cavity = cavity;
         let q2 = self.push_vertex_pub(p);

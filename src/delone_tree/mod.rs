@@ -155,19 +155,34 @@ pub(crate) const FREE: u32 = u32::MAX - 1;
 /// Maximal number of vertices: keeps every vertex and simplex id below the reserved values.
 pub const MAX_VERTICES: usize = 1 << 28;
 
-/// The history DAG of the Delone tree (absent on a bulk-built tree).
+/// One node of the history DAG: a simplex ever created, with the data Algorithm 1 reads kept
+/// together (one cache line and a half), including copies of its points so that the conflict
+/// test touches no other memory.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DagNode {
+    /// The points of the simplex; for an infinite simplex `(a, b, ∞)` its visible edge `a, b`.
+    pub(crate) p: [Point2; 3],
+    /// Son through edge i (created on edge i when this simplex was killed), or NONE.
+    pub(crate) sons: [u32; 3],
+    /// Head of the stepson list (intrusive, linked through `next_stepsibling`).
+    pub(crate) first_stepson: u32,
+    /// Next stepson of this node's stepfather.
+    pub(crate) next_stepsibling: u32,
+    /// Visited stamp of Algorithm 1.
+    pub(crate) visit: u32,
+    /// ALIVE or the id of the killer vertex.
+    pub(crate) killer: u32,
+    pub(crate) infinite: bool,
+}
+
+/// The history DAG of the Delone tree (absent on a bulk-built tree), indexed by simplex id.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Dag {
-    /// Son through edge i (the simplex created on edge i when this one was killed).
-    pub(crate) sons: Vec<[u32; 3]>,
-    /// Head of the stepson list.
-    pub(crate) first_stepson: Vec<u32>,
-    /// Next stepson of this simplex's stepfather.
-    pub(crate) next_stepsibling: Vec<u32>,
+    pub(crate) nodes: Vec<DagNode>,
+    /// The father (killed simplex that had the creation edge) of each node.
     pub(crate) father: Vec<u32>,
+    /// The stepfather (surviving simplex across the creation edge) of each node.
     pub(crate) stepfather: Vec<u32>,
-    /// Visited stamp of Algorithm 1.
-    pub(crate) visit: Vec<u32>,
     pub(crate) query: u32,
     /// The root's sons (the first triangulation).
     pub(crate) root_sons: Vec<u32>,
