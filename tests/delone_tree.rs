@@ -21,9 +21,22 @@ impl Rng {
     }
 }
 
-/// Both modes, inserting one by one, valid after every step; returns the trees.
+/// All three modes (DAG first-conflict + adjacency, full Algorithm 1, walking), inserting one
+/// by one, valid after every step; all give the same triangle count. Returns the DAG tree and
+/// the walking one.
 fn insert_all_checked(pts: &[Point2]) -> [DeloneTree; 2] {
-    let mut trees = [DeloneTree::new(), DeloneTree::new_walking()];
+    let [a, b, c] = insert_all_checked3(pts);
+    assert_eq!(a.num_triangles(), c.num_triangles());
+    assert_eq!(a.edges().len(), c.edges().len());
+    [a, b]
+}
+
+fn insert_all_checked3(pts: &[Point2]) -> [DeloneTree; 3] {
+    let mut trees = [
+        DeloneTree::new(),
+        DeloneTree::new_walking(),
+        DeloneTree::new_full_dag(),
+    ];
     for t in trees.iter_mut() {
         for (i, &q) in pts.iter().enumerate() {
             let id = t.insert(q).unwrap();

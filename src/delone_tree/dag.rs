@@ -9,6 +9,15 @@ impl DeloneTree {
     /// Algorithm 1 from the root's sons, then replaces them (Algorithm 2). A point in conflict
     /// with nothing coincides with an existing vertex, found by a walk.
     pub(super) fn insert_dag(&mut self, p: Point2) -> u32 {
+        if !self.full_localize {
+            // Algorithm 1 stopped at the first alive simplex in conflict; the rest of the
+            // conflict region is collected through the adjacency of the current triangulation
+            // (it is connected), which yields the same set T_o with far fewer DAG visits.
+            return match self.localize_first(p) {
+                Some(t) => self.insert_from_seed(p, t),
+                None => self.duplicate_of(p),
+            };
+        }
         let q = self.points.len() as u32;
         let Some(mut dag) = self.dag.take() else {
             return q;
@@ -58,16 +67,7 @@ impl DeloneTree {
         self.dag = Some(dag);
         if cavity.is_empty() {
             self.cavity = cavity;
-            // Nothing conflicts: p is an existing vertex.
-            return match self.walk(self.walk_start(), p) {
-                Walk::OnVertex(v) => v,
-                // Unreachable on a valid triangulation; insert by the walk's seed so that the
-                // structure stays a triangulation in any case.
-                Walk::Inside(t) | Walk::Outside(t) => {
-                    debug_assert!(false, "DAG location found no conflict for a new point");
-                    self.insert_from_seed(p, t)
-                }
-            };
+            return self.duplicate_of(p);
         }
         for &t in &cavity {
             self.mark[t as usize] = q;
@@ -77,5 +77,60 @@ impl DeloneTree {
         debug_assert_eq!(q, q2);
         self.retriangulate(q);
         q
+    }
+
+    /// A point in conflict with nothing coincides with an existing vertex, found by a walk.
+    fn duplicate_of(&mut self, p: Point2) -> u32 {
+        match self.walk(self.walk_start(), p) {
+            Walk::OnVertex(v) => v,
+            // Unreachable on a valid triangulation; insert by the walk's seed so that the
+            // structure stays a triangulation in any case.
+            Walk::Inside(t) | Walk::Outside(t) => {
+                debug_assert!(false, "DAG location found no conflict for a new point");
+                self.insert_from_seed(p, t)
+            }
+        }
+    }
+
+    /// Depth-first traversal of Algorithm 1 that returns the first alive simplex in conflict
+    /// with `p` (None: `p` conflicts with nothing, i.e. it is an existing vertex).
+    fn localize_first(&mut self, p: Point2) -> Option<u32> {
+        let dag = self.dag.as_mut()?;
+        if dag.query == u32::MAX {
+            dag.nodes.iter_mut().for_each(|n| n.visit = 0);
+            dag.query = 0;
+        }
+        dag.query += 1;
+        let stamp = dag.query;
+        let stack = &mut dag.stack;
+        stack.clear();
+        stack.extend_from_slice(&dag.root_sons);
+        let nodes = &mut dag.nodes;
+        while let Some(t) = stack.pop() {
+            let node = &mut nodes[t as usize];
+            if node.visit == stamp {
+                continue;
+            }
+            node.visit = stamp;
+            if !node_conflicts(node, p) {
+                continue;
+            }
+            if node.killer == ALIVE {
+                return Some(t);
+            }
+            let sons = node.sons;
+            let mut s = node.first_stepson;
+            while s != NONE {
+                stack.push(s);
+                s = nodes[s as usize].next_stepsibling;
+            }
+            // Sons last: explored first (they replaced t, the likeliest way down).
+            for s in sons {
+                if s != NONE {
+                    stack.push(s);
+                }
+            }
+        }
+        None
     }
 }

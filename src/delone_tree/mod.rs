@@ -210,6 +210,9 @@ pub struct DeloneTree {
     /// A recently created alive finite simplex (walk start).
     last: u32,
     dag: Option<Dag>,
+    /// Run Algorithm 1 in full (every affected simplex found in the DAG) instead of stopping
+    /// at the first one; for tests cross-checking both.
+    full_localize: bool,
     // Scratch buffers of an insertion.
     cavity: Vec<u32>,
     new_tris: Vec<u32>,
@@ -253,10 +256,19 @@ impl DeloneTree {
             num_finite: 0,
             last: NONE,
             dag: if dag { Some(Dag::default()) } else { None },
+            full_localize: false,
             cavity: Vec::new(),
             new_tris: Vec::new(),
             start_at: Vec::new(),
         }
+    }
+    /// An empty Delone tree whose insertions run Algorithm 1 in full: every affected simplex
+    /// is found by the DAG traversal (the default stops at the first one and collects the
+    /// rest by adjacency; both give the same triangulation).
+    pub fn new_full_dag() -> Self {
+        let mut t = Self::with_mode(true);
+        t.full_localize = true;
+        t
     }
     /// Whether this tree keeps the history DAG (built by [`new`](Self::new) /
     /// [`from_points`](Self::from_points)) or locates by walking
