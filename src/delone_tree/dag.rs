@@ -95,6 +95,10 @@ impl DeloneTree {
     /// Depth-first traversal of Algorithm 1 that returns the first alive simplex in conflict
     /// with `p` (None: `p` conflicts with nothing, i.e. it is an existing vertex).
     fn localize_first(&mut self, p: Point2) -> Option<u32> {
+        // Stack entries with the CHAIN bit continue along the stepson list of their node's
+        // stepfather when popped: the list is walked lazily, so that an early exit does not
+        // pay for the rest of it (each link is a cache miss).
+        const CHAIN: u32 = 1 << 31;
         let dag = self.dag.as_mut()?;
         if dag.query == u32::MAX {
             dag.nodes.iter_mut().for_each(|n| n.visit = 0);
@@ -106,7 +110,14 @@ impl DeloneTree {
         stack.clear();
         stack.extend_from_slice(&dag.root_sons);
         let nodes = &mut dag.nodes;
-        while let Some(t) = stack.pop() {
+        while let Some(e) = stack.pop() {
+            let t = e & !CHAIN;
+            let node = &mut nodes[t as usize];
+            if e & CHAIN != 0 && node.next_stepsibling != NONE {
+                let s = node.next_stepsibling;
+                stack.push(s | CHAIN);
+                prefetch(nodes, s);
+            }
             let node = &mut nodes[t as usize];
             if node.visit == stamp {
                 continue;
@@ -119,18 +130,36 @@ impl DeloneTree {
                 return Some(t);
             }
             let sons = node.sons;
-            let mut s = node.first_stepson;
-            while s != NONE {
-                stack.push(s);
-                s = nodes[s as usize].next_stepsibling;
+            let s = node.first_stepson;
+            if s != NONE {
+                stack.push(s | CHAIN);
+                prefetch(nodes, s);
             }
             // Sons last: explored first (they replaced t, the likeliest way down).
             for s in sons {
                 if s != NONE {
                     stack.push(s);
+                    prefetch(nodes, s);
                 }
             }
         }
         None
     }
+}
+
+/// Hints the cache to load a node that the traversal will test soon (the DAG is visited in
+/// an order unrelated to memory: each visit is otherwise a cache miss).
+#[inline(always)]
+fn prefetch(nodes: &[super::DagNode], i: u32) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(n) = nodes.get(i as usize) {
+        let ptr: *const i8 = (n as *const super::DagNode).cast();
+        // SAFETY: `_mm_prefetch` is only a hint: it never faults and reads nothing; SSE is
+        // part of the x86_64 baseline.
+        unsafe {
+            std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(ptr);
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (nodes, i);
 }
