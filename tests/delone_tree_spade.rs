@@ -27,7 +27,9 @@ fn key(p: Point2) -> (u64, u64) {
 
 /// Triangles of our tree as vertex-id triples.
 fn ours(t: &DeloneTree) -> Vec<[u32; 3]> {
-    t.triangles().map(|tr| t.triangle(tr).map(|v| v.0)).collect()
+    t.triangles()
+        .map(|tr| t.triangle(tr).map(|v| v.0))
+        .collect()
 }
 
 /// spade's triangles, mapped to our vertex ids through the coordinates.
@@ -35,8 +37,11 @@ fn spade_tris(t: &DeloneTree, bulk: bool) -> Vec<[u32; 3]> {
     let id: HashMap<(u64, u64), u32> = (0..t.num_vertices() as u32)
         .map(|v| (key(t.point(VertexId(v))), v))
         .collect();
-    let pts: Vec<spade::Point2<f64>> =
-        t.points().iter().map(|p| spade::Point2::new(p.x, p.y)).collect();
+    let pts: Vec<spade::Point2<f64>> = t
+        .points()
+        .iter()
+        .map(|p| spade::Point2::new(p.x, p.y))
+        .collect();
     let s = if bulk {
         DelaunayTriangulation::<spade::Point2<f64>>::bulk_load(pts).unwrap()
     } else {
@@ -96,7 +101,10 @@ fn subdivision(points: &[Point2], tris: &[[u32; 3]]) -> BTreeSet<Vec<u32>> {
         let r = find(&mut parent, k);
         cells.entry(r).or_default().extend(t.iter().copied());
     }
-    cells.into_values().map(|c| c.into_iter().collect()).collect()
+    cells
+        .into_values()
+        .map(|c| c.into_iter().collect())
+        .collect()
 }
 
 #[test]
@@ -124,10 +132,26 @@ fn random_general_position_equals_spade() {
                 .collect()
         };
         let expect = canonical(spade_tris(&a, true));
-        assert_eq!(canonical(ours(&a)), expect, "from_points vs spade bulk, n = {n}");
-        assert_eq!(canonical(remap(&b)), expect, "bulk_load vs spade bulk, n = {n}");
-        assert_eq!(canonical(remap(&c)), expect, "uniform vs spade bulk, n = {n}");
-        assert_eq!(canonical(spade_tris(&a, false)), expect, "spade incremental, n = {n}");
+        assert_eq!(
+            canonical(ours(&a)),
+            expect,
+            "from_points vs spade bulk, n = {n}"
+        );
+        assert_eq!(
+            canonical(remap(&b)),
+            expect,
+            "bulk_load vs spade bulk, n = {n}"
+        );
+        assert_eq!(
+            canonical(remap(&c)),
+            expect,
+            "uniform vs spade bulk, n = {n}"
+        );
+        assert_eq!(
+            canonical(spade_tris(&a, false)),
+            expect,
+            "spade incremental, n = {n}"
+        );
     }
 }
 
@@ -163,7 +187,14 @@ fn degenerate_sets() -> Vec<(String, Vec<Point2>)> {
     sets.push(("grid ± 1 ulp".into(), pts));
     // Co-circular ring (Pythagorean points on x² + y² = 625) plus centre and inner ring.
     let mut pts = vec![Point2::new(0.0, 0.0)];
-    for &(x, y) in &[(25.0, 0.0), (24.0, 7.0), (20.0, 15.0), (15.0, 20.0), (7.0, 24.0), (0.0, 25.0)] {
+    for &(x, y) in &[
+        (25.0, 0.0),
+        (24.0, 7.0),
+        (20.0, 15.0),
+        (15.0, 20.0),
+        (7.0, 24.0),
+        (0.0, 25.0),
+    ] {
         for (sx, sy) in [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
             pts.push(Point2::new(sx * x, sy * y));
             pts.push(Point2::new(sx * x / 5.0, sy * y / 5.0));
@@ -185,7 +216,8 @@ fn degenerate_inputs_have_spades_delaunay_subdivision() {
             ("from_points", DeloneTree::from_points(&pts).unwrap().0),
             ("bulk_load", DeloneTree::bulk_load(&pts).unwrap().0),
         ] {
-            t.is_valid().unwrap_or_else(|e| panic!("{name} / {mode}: {e}"));
+            t.is_valid()
+                .unwrap_or_else(|e| panic!("{name} / {mode}: {e}"));
             let mine = subdivision(t.points(), &ours(&t));
             for bulk in [true, false] {
                 let theirs = subdivision(t.points(), &spade_tris(&t, bulk));

@@ -56,16 +56,17 @@ fn hilbert_index(mut x: u32, mut y: u32) -> u32 {
     d
 }
 
-/// BRIO (Amenta, Choi, Rote 2003): the points are shuffled, split into rounds whose sizes
-/// grow by a factor 8 (the last round holds 7/8 of the points), and each round is sorted
-/// along a Hilbert curve over the bounding box.
+/// BRIO (Amenta, Choi, Rote 2003): each point is put into a random round (round sizes grow by
+/// a factor 8: the last round holds 7/8 of the points, the one before 7/64, …, at most 8
+/// rounds), the rounds are inserted in order and each round is sorted along a Hilbert curve
+/// over the bounding box. The round of point `i` comes from a seeded hash of `i`, so a single
+/// sort of 64-bit keys `(round, Hilbert index, i)` gives the whole order (the keys are computed
+/// in one sequential pass: no random access before the sort).
 pub(super) fn brio_order(points: &[Point2], seed: u64) -> Vec<u32> {
     let n = points.len();
-    let mut order: Vec<u32> = (0..n as u32).collect();
     if n < 2 {
-        return order;
+        return (0..n as u32).collect();
     }
-    shuffle(&mut order, seed);
     let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
     for p in points {
         x0 = x0.min(p.x);
@@ -76,32 +77,23 @@ pub(super) fn brio_order(points: &[Point2], seed: u64) -> Vec<u32> {
     // Scale to the grid; computed in f64 for ordering only (a constant when the box is flat).
     let sx = if x1 > x0 { 65535.0 / (x1 - x0) } else { 0.0 };
     let sy = if y1 > y0 { 65535.0 / (y1 - y0) } else { 0.0 };
-    let key = |i: u32| -> u64 {
-        let p = points[i as usize];
-        let gx = (((p.x - x0) * sx) as u32).min(65535);
-        let gy = (((p.y - y0) * sy) as u32).min(65535);
-        (u64::from(hilbert_index(gx, gy)) << 32) | u64::from(i)
-    };
-    // Round boundaries: [0, b_k), [b_k, b_{k-1}), …, [b_1, n) with b_{i+1} = b_i / 8.
-    let mut bounds = vec![n];
-    let mut b = n;
-    while b > 64 {
-        b /= 8;
-        bounds.push(b);
-    }
-    bounds.push(0);
-    bounds.reverse();
-    let mut keys: Vec<u64> = Vec::with_capacity(n);
-    for w in bounds.windows(2) {
-        let (lo, hi) = (w[0], w[1]);
-        keys.clear();
-        keys.extend(order[lo..hi].iter().map(|&i| key(i)));
-        keys.sort_unstable();
-        for (o, k) in order[lo..hi].iter_mut().zip(&keys) {
-            *o = *k as u32;
-        }
-    }
-    order
+    let mut keys: Vec<u64> = points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let gx = (((p.x - x0) * sx) as u32).min(65535);
+            let gy = (((p.y - y0) * sy) as u32).min(65535);
+            let mut h = SplitMix64::new(seed ^ (i as u64).wrapping_mul(0xD6E8_FEB8_6659_FD93));
+            let r = h.next_u64();
+            // Level = number of leading 3-bit groups that are zero (probability 1/8 each).
+            let level = ((r.leading_zeros() / 3) as u64).min(7);
+            ((7 - level) << 60) | (u64::from(hilbert_index(gx, gy)) << 28) | i as u64
+        })
+        .collect();
+    keys.sort_unstable();
+    keys.into_iter()
+        .map(|k| (k & ((1 << 28) - 1)) as u32)
+        .collect()
 }
 
 #[cfg(test)]

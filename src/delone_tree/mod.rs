@@ -302,11 +302,7 @@ impl DeloneTree {
     fn build_dag(points: &[Point2], order: &[u32]) -> Result<(Self, Vec<VertexId>), DeloneError> {
         let mut t = Self::new();
         t.reserve(points.len());
-        let mut ids = vec![VertexId(0); points.len()];
-        for &i in order {
-            ids[i as usize] = t.insert(points[i as usize])?;
-        }
-        Ok((t, ids))
+        Self::insert_in_order(t, points, order)
     }
     /// Same result kind as [`from_points`](Self::from_points), built by the fast bulk path.
     pub fn bulk_load(points: &[Point2]) -> Result<(Self, Vec<VertexId>), DeloneError> {
@@ -314,9 +310,24 @@ impl DeloneTree {
         let order = bulk::brio_order(points, 0);
         let mut t = Self::new_walking();
         t.reserve(points.len());
+        Self::insert_in_order(t, points, &order)
+    }
+    /// Inserts `points` in `order` (gathered first into one sequential array: the gather's
+    /// cache misses overlap, the insertion loop's would not).
+    fn insert_in_order(
+        mut t: Self,
+        points: &[Point2],
+        order: &[u32],
+    ) -> Result<(Self, Vec<VertexId>), DeloneError> {
+        let sorted: Vec<Point2> = order.iter().map(|&i| points[i as usize]).collect();
+        let mut out = Vec::with_capacity(points.len());
+        for &p in &sorted {
+            out.push(t.insert(p)?);
+        }
+        drop(sorted);
         let mut ids = vec![VertexId(0); points.len()];
-        for &i in &order {
-            ids[i as usize] = t.insert(points[i as usize])?;
+        for (&i, &v) in order.iter().zip(&out) {
+            ids[i as usize] = v;
         }
         Ok((t, ids))
     }
