@@ -1,0 +1,91 @@
+//! Large inputs, checked exactly at the end: the 1000 × 1000 integer grid (every cell
+//! co-circular), random sets, and incremental insertion into finished trees.
+
+use delone::delone_tree::{DeloneTree, VertexId};
+use delone::predicates::Point2;
+
+#[test]
+fn grid_1000_by_1000_bulk_is_exactly_valid() {
+    let k = 1000usize;
+    let pts: Vec<Point2> = (0..k * k)
+        .map(|i| Point2::new((i % k) as f64, (i / k) as f64))
+        .collect();
+    let (t, ids) = DeloneTree::bulk_load(&pts).unwrap();
+    t.is_valid().unwrap();
+    assert_eq!(t.num_vertices(), k * k);
+    assert_eq!(t.num_triangles(), 2 * (k - 1) * (k - 1));
+    assert_eq!(t.convex_hull().len(), 4 * (k - 1));
+    // Every Delone edge of a unit-square grid triangulation has length 1 or is a diagonal.
+    for (a, b) in t.edges().into_iter().step_by(997) {
+        let (p, q) = (t.point(a), t.point(b));
+        let (dx, dy) = ((p.x - q.x).abs(), (p.y - q.y).abs());
+        assert!(dx <= 1.0 && dy <= 1.0 && dx + dy >= 1.0);
+    }
+    let mut seen = vec![false; k * k];
+    for v in ids {
+        seen[v.idx()] = true;
+    }
+    assert!(seen.iter().all(|&s| s));
+}
+
+#[test]
+fn grid_200_by_200_delone_tree_is_exactly_valid() {
+    let k = 200usize;
+    let pts: Vec<Point2> = (0..k * k)
+        .map(|i| Point2::new((i % k) as f64 * 0.5, (i / k) as f64 * 0.25))
+        .collect();
+    let (t, _) = DeloneTree::from_points(&pts).unwrap();
+    t.is_valid().unwrap();
+    assert_eq!(t.num_triangles(), 2 * (k - 1) * (k - 1));
+}
+
+#[test]
+fn random_100k_both_paths_then_more_insertions() {
+    let mut s = 0x1234_5678_9abc_def0u64;
+    let mut f = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let pts: Vec<Point2> = (0..100_000).map(|_| Point2::new(f(), f())).collect();
+    let extra: Vec<Point2> = (0..2000)
+        .map(|i| {
+            if i % 2 == 0 {
+                Point2::new(f() * 3.0 - 1.0, f() * 3.0 - 1.0) // also outside the hull
+            } else {
+                Point2::new(f(), f())
+            }
+        })
+        .collect();
+    let (mut a, _) = DeloneTree::from_points(&pts).unwrap();
+    let (mut b, _) = DeloneTree::bulk_load(&pts).unwrap();
+    a.is_valid().unwrap();
+    b.is_valid().unwrap();
+    assert_eq!(a.num_triangles(), b.num_triangles());
+    for &p in &extra {
+        let va = a.insert(p).unwrap();
+        let vb = b.insert(p).unwrap();
+        assert_eq!(a.point(va), p);
+        assert_eq!(b.point(vb), p);
+    }
+    // Midpoints of existing edges (rounded once, then treated as input), as the PSM does.
+    let mids: Vec<Point2> = a
+        .edges()
+        .into_iter()
+        .step_by(101)
+        .map(|(u, v)| {
+            let (p, q) = (a.point(u), a.point(v));
+            Point2::new(0.5 * (p.x + q.x), 0.5 * (p.y + q.y))
+        })
+        .collect();
+    for &m in &mids {
+        a.insert(m).unwrap();
+        b.insert(m).unwrap();
+    }
+    a.is_valid().unwrap();
+    b.is_valid().unwrap();
+    assert_eq!(a.num_vertices(), b.num_vertices());
+    assert_eq!(a.num_triangles(), b.num_triangles());
+    assert_eq!(a.edge(VertexId(0), VertexId(0)), None);
+}
