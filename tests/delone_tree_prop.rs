@@ -1,0 +1,74 @@
+//! Property tests: any admissible point sequence (with many degeneracies: small integer
+//! lattices, duplicates, collinear runs, ulp steps) gives a valid Delone tree after every
+//! insertion in every mode, and the same Delaunay subdivision vertex count and triangle count.
+
+use delone::delone_tree::{DeloneTree, Location};
+use delone::predicates::Point2;
+use proptest::prelude::*;
+
+fn lattice_point() -> impl Strategy<Value = Point2> {
+    (0i32..8, 0i32..8).prop_map(|(x, y)| Point2::new(x as f64, y as f64))
+}
+
+fn ulp_point() -> impl Strategy<Value = Point2> {
+    (0u64..6, 0u64..6).prop_map(|(i, j)| {
+        Point2::new(
+            f64::from_bits(1.0f64.to_bits() + i),
+            f64::from_bits(3.0f64.to_bits() + j),
+        )
+    })
+}
+
+fn line_point() -> impl Strategy<Value = Point2> {
+    (-20i32..20).prop_map(|t| Point2::new(3.0 * t as f64, -2.0 * t as f64 + 1.0))
+}
+
+fn any_point() -> impl Strategy<Value = Point2> {
+    (-1e3f64..1e3, -1e3f64..1e3).prop_map(|(x, y)| Point2::new(x, y))
+}
+
+fn mixed() -> impl Strategy<Value = Vec<Point2>> {
+    prop_oneof![
+        prop::collection::vec(lattice_point(), 0..60),
+        prop::collection::vec(ulp_point(), 0..40),
+        prop::collection::vec(prop_oneof![line_point(), lattice_point()], 0..40),
+        prop::collection::vec(
+            prop_oneof![3 => line_point(), 1 => any_point()],
+            0..40
+        ),
+        prop::collection::vec(any_point(), 0..80),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(1000))]
+
+    #[test]
+    fn valid_after_every_insertion(pts in mixed()) {
+        let mut trees = [DeloneTree::new(), DeloneTree::new_walking(), DeloneTree::new_full_dag()];
+        for t in trees.iter_mut() {
+            for &p in &pts {
+                let v = t.insert(p).unwrap();
+                prop_assert_eq!(t.point(v), p);
+                prop_assert_eq!(t.locate(p), Location::OnVertex(v));
+                if let Err(e) = t.is_valid() {
+                    return Err(TestCaseError::fail(format!("{e} after {p:?} in {pts:?}")));
+                }
+            }
+        }
+        let [a, b, c] = &trees;
+        prop_assert_eq!(a.num_vertices(), b.num_vertices());
+        prop_assert_eq!(a.num_triangles(), b.num_triangles());
+        prop_assert_eq!(a.num_triangles(), c.num_triangles());
+        prop_assert_eq!(a.convex_hull().len(), b.convex_hull().len());
+        let (d, ids) = DeloneTree::from_points(&pts).unwrap();
+        let (e, _) = DeloneTree::bulk_load(&pts).unwrap();
+        d.is_valid().unwrap();
+        e.is_valid().unwrap();
+        prop_assert_eq!(d.num_triangles(), a.num_triangles());
+        prop_assert_eq!(e.num_triangles(), a.num_triangles());
+        for (i, &p) in pts.iter().enumerate() {
+            prop_assert_eq!(d.point(ids[i]), p);
+        }
+    }
+}
