@@ -22,7 +22,7 @@ impl SplitMix64 {
     }
     /// Uniform in `0..n` (n > 0), by Lemire's multiply-shift (the tiny bias is irrelevant here).
     fn below(&mut self, n: usize) -> usize {
-        ((self.next_u64() >> 32) * n as u64 >> 32) as usize
+        (((self.next_u64() >> 32) * n as u64) >> 32) as usize
     }
 }
 

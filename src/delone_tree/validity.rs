@@ -97,7 +97,7 @@ impl DeloneTree {
             }
         }
         // Euler's relation for a triangulated disc: V − E + F = 1.
-        if edge_sides % 2 != 0 {
+        if !edge_sides.is_multiple_of(2) {
             return err("odd number of edge sides".into());
         }
         let e = edge_sides / 2;
