@@ -32,7 +32,12 @@ fn bench(c: &mut Criterion) {
         ("grid_316x316", grid(316)),
     ] {
         g.bench_function(format!("from_points/{name}"), |b| {
-            b.iter(|| DeloneTree::from_points(black_box(&pts)).unwrap().0.num_triangles())
+            b.iter(|| {
+                DeloneTree::from_points(black_box(&pts))
+                    .unwrap()
+                    .0
+                    .num_triangles()
+            })
         });
         g.bench_function(format!("from_points_uniform/{name}"), |b| {
             b.iter(|| {
@@ -43,14 +48,24 @@ fn bench(c: &mut Criterion) {
             })
         });
         g.bench_function(format!("bulk_load/{name}"), |b| {
-            b.iter(|| DeloneTree::bulk_load(black_box(&pts)).unwrap().0.num_triangles())
+            b.iter(|| {
+                DeloneTree::bulk_load(black_box(&pts))
+                    .unwrap()
+                    .0
+                    .num_triangles()
+            })
         });
     }
     let pts = random_points(100_000, 7);
     let (t, _) = DeloneTree::bulk_load(&pts).unwrap();
     let pairs: Vec<_> = t.edges().into_iter().step_by(7).collect();
     g.bench_function("edge_lookup/random_1e5", |b| {
-        b.iter(|| pairs.iter().filter(|&&(a, v)| t.edge(a, v).is_some()).count())
+        b.iter(|| {
+            pairs
+                .iter()
+                .filter(|&&(a, v)| t.edge(a, v).is_some())
+                .count()
+        })
     });
     g.finish();
 }

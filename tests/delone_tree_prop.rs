@@ -32,10 +32,7 @@ fn mixed() -> impl Strategy<Value = Vec<Point2>> {
         prop::collection::vec(lattice_point(), 0..60),
         prop::collection::vec(ulp_point(), 0..40),
         prop::collection::vec(prop_oneof![line_point(), lattice_point()], 0..40),
-        prop::collection::vec(
-            prop_oneof![3 => line_point(), 1 => any_point()],
-            0..40
-        ),
+        prop::collection::vec(prop_oneof![3 => line_point(), 1 => any_point()], 0..40),
         prop::collection::vec(any_point(), 0..80),
     ]
 }

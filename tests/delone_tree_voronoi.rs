@@ -85,7 +85,9 @@ fn integer_grid() {
 
 #[test]
 fn collinear_points_give_parallel_lines() {
-    let pts: Vec<Point2> = (0..6).map(|i| Point2::new(i as f64, 2.0 * i as f64)).collect();
+    let pts: Vec<Point2> = (0..6)
+        .map(|i| Point2::new(i as f64, 2.0 * i as f64))
+        .collect();
     let (t, _) = DeloneTree::from_points(&pts).unwrap();
     let vor = t.voronoi();
     assert!(vor.vertices.is_empty());

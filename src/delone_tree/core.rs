@@ -76,7 +76,13 @@ impl DeloneTree {
         if self.dag.is_some() {
             return self.insert_dag(p);
         }
-        match self.walk(self.walk_start(), p) {
+        // Spatially sorted input walks from the last triangle; a lone insertion jumps first.
+        let start = if self.coherent {
+            self.walk_start()
+        } else {
+            self.walk_start_near(p)
+        };
+        match self.walk(start, p) {
             Walk::OnVertex(v) => v,
             Walk::Inside(t) | Walk::Outside(t) => self.insert_from_seed(p, t),
         }
@@ -238,6 +244,38 @@ impl DeloneTree {
         (0..self.tv.len() as u32)
             .find(|&t| self.is_alive(t) && self.is_finite(t))
             .unwrap_or(NONE)
+    }
+
+    /// A finite start for a walk towards `p` of a query without locality: the nearest, in f64
+    /// distance (a heuristic only: the walk that follows is exact), of about n^(1/3) sampled
+    /// vertices and the last created triangle ("jump and walk", Mücke, Saias, Zhu 1996), for
+    /// an expected O(n^(1/3)) location.
+    pub(super) fn walk_start_near(&self, p: Point2) -> u32 {
+        let last = self.walk_start();
+        let n = self.points.len();
+        if n < 512 || last == NONE {
+            return last;
+        }
+        let d2 = |q: Point2| (q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y);
+        let [a, _, _] = self.tv[last as usize];
+        let (mut best, mut best_d) = (a, d2(self.pt(a)));
+        let m = (n as f64).cbrt() as usize;
+        let stride = n / m.max(1);
+        let mut v = stride / 2;
+        while v < n {
+            let d = d2(self.points[v]);
+            if d < best_d {
+                best = v as u32;
+                best_d = d;
+            }
+            v += stride;
+        }
+        let t = self.vtri[best as usize];
+        if self.is_finite(t) {
+            return t;
+        }
+        // (a, b, ∞): the finite simplex across its visible edge.
+        self.tn[t as usize][self.index_in(t, INF)]
     }
 
     /// Visibility walk from the finite simplex `start` towards `p` (orient2d per edge). It
@@ -406,7 +444,7 @@ impl DeloneTree {
             }
             return Location::OutsideHull;
         }
-        match self.walk(self.walk_start(), p) {
+        match self.walk(self.walk_start_near(p), p) {
             Walk::OnVertex(v) => Location::OnVertex(VertexId(v)),
             Walk::Outside(_) => Location::OutsideHull,
             Walk::Inside(t) => {

@@ -81,7 +81,7 @@ impl DeloneTree {
 
     /// A point in conflict with nothing coincides with an existing vertex, found by a walk.
     fn duplicate_of(&mut self, p: Point2) -> u32 {
-        match self.walk(self.walk_start(), p) {
+        match self.walk(self.walk_start_near(p), p) {
             Walk::OnVertex(v) => v,
             // Unreachable on a valid triangulation; insert by the walk's seed so that the
             // structure stays a triangulation in any case.

@@ -213,6 +213,9 @@ pub struct DeloneTree {
     /// Run Algorithm 1 in full (every affected simplex found in the DAG) instead of stopping
     /// at the first one; for tests cross-checking both.
     full_localize: bool,
+    /// Insertions come in a spatially coherent order (bulk loading): walk from the last
+    /// triangle instead of jumping to a sampled vertex first.
+    coherent: bool,
     // Scratch buffers of an insertion.
     cavity: Vec<u32>,
     new_tris: Vec<u32>,
@@ -257,6 +260,7 @@ impl DeloneTree {
             last: NONE,
             dag: if dag { Some(Dag::default()) } else { None },
             full_localize: false,
+            coherent: false,
             cavity: Vec::new(),
             new_tris: Vec::new(),
             start_at: Vec::new(),
@@ -321,9 +325,11 @@ impl DeloneTree {
     ) -> Result<(Self, Vec<VertexId>), DeloneError> {
         let sorted: Vec<Point2> = order.iter().map(|&i| points[i as usize]).collect();
         let mut out = Vec::with_capacity(points.len());
+        t.coherent = true;
         for &p in &sorted {
             out.push(t.insert(p)?);
         }
+        t.coherent = false;
         drop(sorted);
         let mut ids = vec![VertexId(0); points.len()];
         for (&i, &v) in order.iter().zip(&out) {
