@@ -54,7 +54,7 @@ impl DeloneTree {
         self.vtri.reserve(n);
         self.start_at.reserve(n + 1);
         let m = if self.dag.is_some() {
-            7 * n
+            n * 13 / 2 + 16
         } else {
             2 * n + 16
         };
@@ -324,18 +324,28 @@ impl DeloneTree {
         cavity.clear();
         cavity.push(seed);
         self.mark[seed as usize] = q;
+        // Simplices found not in conflict: the cavity boundary is short, and a repeated
+        // exact-zero incircle (co-circular input) is the expensive case of the predicate.
+        let mut rejected = std::mem::take(&mut self.new_tris);
+        rejected.clear();
         let mut i = 0;
         while i < cavity.len() {
             let t = cavity[i];
             for j in 0..3 {
                 let nb = self.tn[t as usize][j];
-                if self.mark[nb as usize] != q && self.conflicts(nb, p) {
+                if self.mark[nb as usize] == q || rejected.contains(&nb) {
+                    continue;
+                }
+                if self.conflicts(nb, p) {
                     self.mark[nb as usize] = q;
                     cavity.push(nb);
+                } else {
+                    rejected.push(nb);
                 }
             }
             i += 1;
         }
+        self.new_tris = rejected;
         self.cavity = cavity;
         self.retriangulate(q);
         q
