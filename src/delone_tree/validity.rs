@@ -134,8 +134,70 @@ impl DeloneTree {
                 }
             }
         }
+        if let Some(d) = &self.dag {
+            self.check_dag(d)?;
+        }
         // V − E + F = 1 with F = finite triangles, all ccw, symmetric adjacency and a convex
         // boundary: a triangulation of the hull; locally Delone everywhere, hence Delone.
+        Ok(())
+    }
+
+    /// The history DAG: one node per simplex ever created, killed-by marks matching the
+    /// store, alive nodes without sons, every non-root node a son of its (dead) father and on
+    /// the stepson list of its stepfather.
+    fn check_dag(&self, d: &super::Dag) -> Result<(), ValidityError> {
+        let ns = self.tv.len();
+        if d.nodes.len() != ns || d.father.len() != ns || d.stepfather.len() != ns {
+            return err(format!(
+                "DAG has {} nodes for {ns} simplices",
+                d.nodes.len()
+            ));
+        }
+        let mut on_list = vec![false; ns];
+        let mut root = vec![false; ns];
+        for &r in &d.root_sons {
+            if let Some(x) = root.get_mut(r as usize) {
+                *x = true;
+            }
+        }
+        for (t, node) in d.nodes.iter().enumerate() {
+            if (node.killer == ALIVE) != (self.mark[t] == ALIVE) {
+                return err(format!("node {t}: killed-by mark differs from the store"));
+            }
+            if node.killer == ALIVE && node.sons.iter().any(|&s| s != NONE) {
+                return err(format!("alive node {t} has sons"));
+            }
+            let mut s = node.first_stepson;
+            let mut steps = 0usize;
+            while s != NONE {
+                if s as usize >= ns || d.stepfather[s as usize] != t as u32 || steps > ns {
+                    return err(format!("stepson list of {t} is broken at {s}"));
+                }
+                on_list[s as usize] = true;
+                s = d.nodes[s as usize].next_stepsibling;
+                steps += 1;
+            }
+        }
+        for t in 0..ns {
+            let f = d.father[t];
+            if f == NONE {
+                if !root[t] {
+                    return err(format!("node {t} has no father and is not a root son"));
+                }
+                continue;
+            }
+            if f as usize >= ns || d.nodes[f as usize].killer == ALIVE {
+                return err(format!("node {t}: father {f} is not dead"));
+            }
+            if !d.nodes[f as usize].sons.contains(&(t as u32)) {
+                return err(format!("node {t} is not a son of its father {f}"));
+            }
+            if !on_list[t] {
+                return err(format!(
+                    "node {t} missing from its stepfather's stepson list"
+                ));
+            }
+        }
         Ok(())
     }
 
