@@ -284,6 +284,7 @@ impl DeloneTree {
         let mut t = start;
         let mut prev = NONE;
         let mut off = 0usize;
+        let mut rng: u32 = 0x9E37_79B9 ^ start;
         loop {
             let v = self.tv[t as usize];
             let mut moved = false;
@@ -312,7 +313,13 @@ impl DeloneTree {
             if !self.is_finite(t) {
                 return Walk::Outside(t);
             }
-            off = if off == 2 { 0 } else { off + 1 };
+            // Stochastic choice of the first edge tested (Devillers–Pion–Teillaud): the walk
+            // terminates with probability 1 even where the visibility order could cycle
+            // (co-circular cells, where the lifted triangles are coplanar).
+            rng ^= rng << 13;
+            rng ^= rng >> 17;
+            rng ^= rng << 5;
+            off = (rng % 3) as usize;
         }
     }
 

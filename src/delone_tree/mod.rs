@@ -40,10 +40,25 @@
 //! **History DAG** (`dag.rs`, Algorithms 1 and 3). Every simplex created by inserting `q` from
 //! the boundary edge `e_ij` of the conflict region has one *father* (the killed simplex that had
 //! `e_ij`) and one *stepfather* (the surviving simplex across `e_ij`); it is the *son* of its
-//! father through edge `e_ij` and a *stepson* of its stepfather. Sons are stored as a fixed
-//! `[u32; 3]` per simplex (at most one son per edge), stepsons as an intrusive linked list
-//! (`first_stepson`, `next_stepsibling`): no per-node allocation. Location is the traversal of
-//! Algorithm 1 from the root's sons with a per-query visited stamp and an explicit stack.
+//! father through edge `e_ij` and a *stepson* of its stepfather. A DAG node is one record (about
+//! one cache line) holding copies of the simplex's points, its sons as a fixed `[u32; 3]` (at
+//! most one son per edge), the head of its stepson list and its link in its stepfather's list
+//! (intrusive linked lists: no per-node allocation), the visited stamp of Algorithm 1 and the
+//! killed-by mark; father and stepfather live in side arrays that location never reads.
+//!
+//! Location is the depth-first traversal of Algorithm 1 from the root's sons (explicit stack,
+//! per-query stamp, stepson lists walked lazily with a prefetch hint) *stopped at the first
+//! alive simplex in conflict*; the rest of the affected set `T_o` is collected from it through
+//! the current adjacency (the conflict region is connected), which yields exactly the set the
+//! full traversal would, at about a third of the DAG visits. The full Algorithm 1 is kept
+//! ([`DeloneTree::new_full_dag`]) and the tests check that both give the same triangulations.
+//!
+//! **Insertion order.** [`DeloneTree::from_points`] inserts in a BRIO (below), a randomised
+//! order for which Amenta, Choi and Rote (2003) prove the expected O(n log n) bound of the
+//! randomised incremental construction with a history DAG; it keeps consecutive queries in
+//! nearby, recently used DAG nodes (measured 4× faster than a uniform order on 10^5 points,
+//! where each DAG visit is a cache miss). [`DeloneTree::from_points_uniform`] is the textbook
+//! uniformly random order. Both are seeded (deterministic).
 //!
 //! **Degenerate start.** Algorithm 3 needs a first non-degenerate triangle. Until the first
 //! point off the line arrives, the distinct points are kept as a chain sorted along their common
@@ -53,16 +68,23 @@
 //! infinite simplices become the root's sons.
 //!
 //! **Bulk path** (`bulk.rs`, [`DeloneTree::bulk_load`]). No DAG: the points are put in a BRIO
-//! (random rounds growing by a factor 8, each round sorted along a Hilbert curve on a
-//! 2^16 × 2^16 grid over the bounding box; the sort is an ordering heuristic only and decides
-//! nothing topological) and each point is located by a visibility walk (orient2d per edge)
-//! from the last created triangle, then inserted by the same conflict-region replacement found
-//! by a breadth-first search. Dead simplices are recycled through a free list, so the store
-//! stays at about `2n` simplices. A tree built this way keeps inserting by walking.
+//! (each point in a random round by a seeded hash, round sizes growing by a factor 8, each
+//! round sorted along a Hilbert curve on a 2^16 × 2^16 grid over the bounding box: one sort of
+//! 64-bit keys; the order is a heuristic and decides nothing topological) and each point is
+//! located by a visibility walk (orient2d per edge, Devillers–Pion–Teillaud 2002) from the last
+//! created triangle, then inserted by the same conflict-region replacement, the region found by
+//! a breadth-first search. Dead simplices are recycled through a free list, so the store stays
+//! at about `2n` simplices of 28 bytes. A tree built this way keeps inserting by walking.
 //!
 //! **Queries.** Each vertex remembers one incident alive simplex; turning around it gives its
-//! star, so `edge(a, b)` is O(degree) = O(1) expected. [`DeloneTree::locate`] walks from the
-//! last created triangle in both modes.
+//! star, so `edge(a, b)` is O(degree) = O(1) expected. [`DeloneTree::locate`], a lone
+//! insertion in walking mode and the duplicate lookup of the DAG mode walk from the nearest
+//! (f64 distance, a heuristic) of about n^(1/3) sampled vertices ("jump and walk").
+//!
+//! **Measured** (release, 10^6 uniform random points, user time on the shared 2-core machine,
+//! same run): bulk path 0.47–0.55 s vs spade `bulk_load` 0.70–0.77 s, peak RSS 119 MB vs 166
+//! MB; Delone tree (`from_points`) 1.8–2.3 s vs spade incremental insert with its hierarchy
+//! 8.6 s (peak RSS 766 MB: the DAG keeps about 6.2n nodes of 80 bytes).
 //!
 //! **Refused input.** Coordinates outside `predicates::EXACT_RANGE` (or non-finite) are refused
 //! before anything is touched; the structure is unchanged.
