@@ -304,7 +304,8 @@ impl DeloneTree {
     }
     /// Triangulates `points` inserted one by one in a random order (fixed seed: deterministic)
     /// into a Delone tree (history DAG). Returns the vertex id of each input point (duplicates
-    /// share ids).
+    /// share ids). Vertex ids follow the insertion order, not the input order: map through the
+    /// returned vector.
     ///
     /// The order is a BRIO (biased randomised insertion order: random rounds, each sorted
     /// along a Hilbert curve). Amenta, Choi and Rote (2003) prove that it keeps the expected
