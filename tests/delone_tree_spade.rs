@@ -226,3 +226,50 @@ fn degenerate_inputs_have_spades_delaunay_subdivision() {
         }
     }
 }
+
+mod proptests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn lattice() -> impl Strategy<Value = Vec<Point2>> {
+        proptest::collection::vec(
+            (0i32..10, 0i32..10).prop_map(|(x, y)| Point2::new(x as f64, y as f64)),
+            3..80,
+        )
+    }
+
+    fn ulps() -> impl Strategy<Value = Vec<Point2>> {
+        proptest::collection::vec(
+            (0u64..8, 0u64..8).prop_map(|(i, j)| {
+                Point2::new(
+                    f64::from_bits(0.5f64.to_bits() + i),
+                    f64::from_bits(0.75f64.to_bits() + j),
+                )
+            }),
+            3..50,
+        )
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        #[test]
+        fn degenerate_sets_match_spade(pts in prop_oneof![lattice(), ulps()]) {
+            let (t, _) = DeloneTree::from_points(&pts).unwrap();
+            let (b, _) = DeloneTree::bulk_load(&pts).unwrap();
+            t.is_valid().unwrap();
+            b.is_valid().unwrap();
+            if t.is_collinear() {
+                prop_assert!(b.is_collinear());
+                prop_assert_eq!(spade_tris(&t, true).len(), 0);
+                return Ok(());
+            }
+            let mine = subdivision(t.points(), &ours(&t));
+            let theirs = subdivision(t.points(), &spade_tris(&t, true));
+            prop_assert_eq!(&mine, &theirs);
+            let bulk = subdivision(b.points(), &ours(&b));
+            let theirs_b = subdivision(b.points(), &spade_tris(&b, false));
+            prop_assert_eq!(bulk, theirs_b);
+        }
+    }
+}
