@@ -89,3 +89,28 @@ fn random_100k_both_paths_then_more_insertions() {
     assert_eq!(a.num_triangles(), b.num_triangles());
     assert_eq!(a.edge(VertexId(0), VertexId(0)), None);
 }
+
+#[test]
+fn long_collinear_inputs() {
+    // All collinear (with duplicates and −0.0), then the same line plus one point off it.
+    let line: Vec<Point2> = (0..100_000)
+        .map(|i| {
+            let t = ((i * 7919) % 50_000) as f64 - 25_000.0;
+            Point2::new(2.0 * t, if t == 0.0 { -0.0 } else { -t })
+        })
+        .collect();
+    for build in [DeloneTree::from_points, DeloneTree::bulk_load] {
+        let (t, ids) = build(&line).unwrap();
+        t.is_valid().unwrap();
+        assert!(t.is_collinear());
+        assert_eq!(t.num_vertices(), 50_000);
+        assert_eq!(t.edges().len(), 49_999);
+        assert_eq!(ids[0], ids[50_000]);
+        let mut with_apex = line.clone();
+        with_apex.push(Point2::new(1.0, 3.0));
+        let (t, _) = build(&with_apex).unwrap();
+        t.is_valid().unwrap();
+        assert_eq!(t.num_triangles(), 49_999);
+        assert_eq!(t.convex_hull().len(), 50_001);
+    }
+}

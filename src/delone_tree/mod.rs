@@ -316,7 +316,7 @@ impl DeloneTree {
     pub fn from_points(points: &[Point2]) -> Result<(Self, Vec<VertexId>), DeloneError> {
         Self::check_all(points)?;
         let order = bulk::brio_order(points, 0);
-        Self::build_dag(points, &order)
+        Self::build_dag(points, order)
     }
     /// [`from_points`](Self::from_points) with a uniformly random insertion order (seeded
     /// Fisher–Yates shuffle, deterministic).
@@ -324,9 +324,9 @@ impl DeloneTree {
         Self::check_all(points)?;
         let mut order: Vec<u32> = (0..points.len() as u32).collect();
         bulk::shuffle(&mut order, 0);
-        Self::build_dag(points, &order)
+        Self::build_dag(points, order)
     }
-    fn build_dag(points: &[Point2], order: &[u32]) -> Result<(Self, Vec<VertexId>), DeloneError> {
+    fn build_dag(points: &[Point2], order: Vec<u32>) -> Result<(Self, Vec<VertexId>), DeloneError> {
         let mut t = Self::new();
         t.reserve(points.len());
         Self::insert_in_order(t, points, order)
@@ -337,15 +337,23 @@ impl DeloneTree {
         let order = bulk::brio_order(points, 0);
         let mut t = Self::new_walking();
         t.reserve(points.len());
-        Self::insert_in_order(t, points, &order)
+        Self::insert_in_order(t, points, order)
     }
     /// Inserts `points` in `order` (gathered first into one sequential array: the gather's
     /// cache misses overlap, the insertion loop's would not).
+    ///
+    /// The collinear start keeps a sorted chain (O(k) per insertion), so the order is adjusted
+    /// to keep it short: the first point off the line of the first two distinct points is moved
+    /// right after them, and input that is collinear throughout is inserted in sorted order
+    /// (each chain insertion at the end). Deterministic, and no decision depends on it.
     fn insert_in_order(
         mut t: Self,
         points: &[Point2],
-        order: &[u32],
+        mut order: Vec<u32>,
     ) -> Result<(Self, Vec<VertexId>), DeloneError> {
+        if t.is_collinear() {
+            Self::shorten_collinear_start(points, &mut order);
+        }
         let sorted: Vec<Point2> = order.iter().map(|&i| points[i as usize]).collect();
         let mut out = Vec::with_capacity(points.len());
         t.coherent = true;
@@ -359,6 +367,28 @@ impl DeloneTree {
             ids[i as usize] = v;
         }
         Ok((t, ids))
+    }
+    fn shorten_collinear_start(points: &[Point2], order: &mut [u32]) {
+        use crate::predicates::{Sign, lex_cmp2, orient2d};
+        let pt = |k: usize| {
+            let p = points[order[k] as usize];
+            Point2::new(p.x + 0.0, p.y + 0.0)
+        };
+        let Some(j) = (1..order.len()).find(|&k| pt(k) != pt(0)) else {
+            return;
+        };
+        let (a, b) = (pt(0), pt(j));
+        match (j + 1..order.len()).find(|&k| orient2d(a, b, pt(k)) != Sign::Zero) {
+            Some(k) => order[j + 1..=k].rotate_right(1),
+            None => order.sort_by(|&u, &v| {
+                let (p, q) = (points[u as usize], points[v as usize]);
+                lex_cmp2(
+                    Point2::new(p.x + 0.0, p.y + 0.0),
+                    Point2::new(q.x + 0.0, q.y + 0.0),
+                )
+                .then(u.cmp(&v))
+            }),
+        }
     }
     fn check_all(points: &[Point2]) -> Result<(), DeloneError> {
         if points.len() > MAX_VERTICES {
