@@ -69,3 +69,34 @@ proptest! {
         }
     }
 }
+
+fn half_lattice_point() -> impl Strategy<Value = Point2> {
+    (-2i32..18, -2i32..18).prop_map(|(x, y)| Point2::new(x as f64 * 0.5, y as f64 * 0.5))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// Insertion keeps working on finished trees of both kinds (the PSM inserts midpoints and
+    /// projections into a finished triangulation): on-vertex, on-edge, on-hull-line and
+    /// outside points on a half-step lattice.
+    #[test]
+    fn insertion_into_finished_trees(
+        base in proptest::collection::vec(lattice_point(), 0..50),
+        extra in proptest::collection::vec(half_lattice_point(), 1..30),
+    ) {
+        let (mut a, _) = DeloneTree::from_points(&base).unwrap();
+        let (mut b, _) = DeloneTree::bulk_load(&base).unwrap();
+        for &p in &extra {
+            let va = a.insert(p).unwrap();
+            let vb = b.insert(p).unwrap();
+            prop_assert_eq!(a.point(va), p);
+            prop_assert_eq!(b.point(vb), p);
+            if let Err(e) = a.is_valid().and(b.is_valid()) {
+                return Err(TestCaseError::fail(format!("{e} after {p:?}; base {base:?}")));
+            }
+        }
+        prop_assert_eq!(a.num_vertices(), b.num_vertices());
+        prop_assert_eq!(a.num_triangles(), b.num_triangles());
+    }
+}
