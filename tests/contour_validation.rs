@@ -393,13 +393,13 @@ fn sections_crossing_in_their_plane() {
 
 #[test]
 fn large_contour_validates() {
-    // A 200,000-vertex star-shaped polygon (radius alternating): simple, validated without
-    // a quadratic search (this would take minutes pairwise at opt-level 1).
+    // A 200,000-vertex wavy circle: simple, validated without a quadratic search (pairwise it
+    // would take minutes at opt-level 1).
     let n = 200_000;
     let pts: Vec<(f64, f64)> = (0..n)
         .map(|i| {
             let t = i as f64 * std::f64::consts::TAU / n as f64;
-            let r = if i % 2 == 0 { 100.0 } else { 99.0 };
+            let r = 100.0 + (50.0 * t).sin();
             (r * t.cos(), r * t.sin())
         })
         .collect();

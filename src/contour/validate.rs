@@ -6,10 +6,13 @@
 //! function of the coordinates, hence a conservative filter: two segments that meet share a
 //! cell, so the exact [`segment_intersection`] test sees every candidate pair. Each pair is
 //! tested once, in the cell holding the lower-left corner of the intersection of their cell
-//! ranges. The grid has about one cell per edge and is coarsened while the edges' cell ranges
-//! would hold more than 32 entries per edge, so memory stays linear; on realistic contours the
-//! search is near-linear (a 10⁶-vertex contour validates in well under a second in release
-//! builds).
+//! ranges. The cells are squares of about the mean edge extent, stored sparsely as sorted
+//! (cell, segment) entries; the side starts at half the mean edge extent and is doubled
+//! while the edges' cell ranges would hold more than 16 entries per edge, so memory stays
+//! linear. On contours whose edges are not much longer than the distance between neighbouring
+//! edges (sampled curves: RT structures, sliced meshes) the search is O(n log n); see
+//! `benches/contour_validation.rs` for 10⁶ vertices. Dense zigzags whose edges are far longer
+//! than their spacing crowd the cells and degrade towards quadratic.
 
 use super::{ContourStack, Level, SourceRef};
 use crate::predicates::{
@@ -434,15 +437,13 @@ pub(crate) fn check_level_edges(contours: &[&[Point2]]) -> Result<(), LevelHit> 
     grid.find_meeting(contours)
 }
 
-/// The uniform grid of the edge search.
+/// The sparse uniform grid of the edge search: cells about the mean edge extent, stored as
+/// sorted (cell, segment) entries, so only occupied cells cost memory.
 struct SegmentGrid {
     /// Segments: (contour, edge, cell range x0..=x1, y0..=y1).
     segs: Vec<(u32, u32, [u32; 4])>,
-    nx: usize,
-    ny: usize,
-    /// CSR layout: `start[c]..start[c+1]` indexes `entries` for cell `c = y * nx + x`.
-    start: Vec<usize>,
-    entries: Vec<u32>,
+    /// (cell x, cell y, segment), sorted.
+    entries: Vec<(u32, u32, u32)>,
 }
 
 impl SegmentGrid {
@@ -453,34 +454,35 @@ impl SegmentGrid {
             f64::NEG_INFINITY,
             f64::NEG_INFINITY,
         );
-        for p in contours.iter().flat_map(|c| c.iter()) {
-            minx = minx.min(p.x);
-            miny = miny.min(p.y);
-            maxx = maxx.max(p.x);
-            maxy = maxy.max(p.y);
+        let mut extent_sum = 0.0;
+        for pts in contours {
+            let n = pts.len();
+            for e in 0..n {
+                let (a, b) = (pts[e], pts[(e + 1) % n]);
+                minx = minx.min(a.x);
+                miny = miny.min(a.y);
+                maxx = maxx.max(a.x);
+                maxy = maxy.max(a.y);
+                extent_sum += (a.x - b.x).abs().max((a.y - b.y).abs());
+            }
         }
-        let w = maxx - minx;
-        let h = maxy - miny;
-        // About one cell per edge, shaped after the bounding box.
-        let (mut nx, mut ny) = if w > 0.0 && h > 0.0 {
-            let nxf = ((total as f64) * w / h).sqrt().ceil();
-            let nx = (nxf as usize).clamp(1, total);
-            (nx, total.div_ceil(nx).max(1))
-        } else if w > 0.0 {
-            (total, 1)
-        } else {
-            (1, total.max(1))
-        };
+        let span = (maxx - minx).max(maxy - miny);
+        // Cell side: half the mean edge extent, doubled below until the load bound
+        // holds (a heuristic: only the filter's efficiency depends on it), at least
+        // span / 2^30 so cell indices fit in u32.
+        let mut side = (0.5 * extent_sum / total as f64).max(span / (1u64 << 30) as f64);
+        if side.is_nan() || side <= 0.0 || side.is_infinite() {
+            side = 1.0;
+        }
         loop {
-            // The cell of a coordinate: a monotone non-decreasing function of it (rounded
+            // The cell of a coordinate is a monotone non-decreasing function of it (rounded
             // subtraction and multiplication by a positive constant are monotone), so the
-            // cell ranges of two meeting segments overlap.
-            let sx = if w > 0.0 { nx as f64 / w } else { 0.0 };
-            let sy = if h > 0.0 { ny as f64 / h } else { 0.0 };
-            let cx = |x: f64| (((x - minx) * sx) as usize).min(nx - 1) as u32;
-            let cy = |y: f64| (((y - miny) * sy) as usize).min(ny - 1) as u32;
+            // cell ranges of two segments with overlapping boxes overlap: a conservative filter.
+            let inv = 1.0 / side;
+            let cx = |x: f64| (((x - minx) * inv) as u64).min(u32::MAX as u64) as u32;
+            let cy = |y: f64| (((y - miny) * inv) as u64).min(u32::MAX as u64) as u32;
             let mut segs = Vec::with_capacity(total);
-            let mut load: usize = 0;
+            let mut load: u64 = 0;
             for (ci, pts) in contours.iter().enumerate() {
                 let n = pts.len();
                 for e in 0..n {
@@ -492,61 +494,43 @@ impl SegmentGrid {
                         cy(a.y.min(b.y)),
                         cy(a.y.max(b.y)),
                     ];
-                    load += (r[1] - r[0] + 1) as usize * (r[3] - r[2] + 1) as usize;
+                    load += (r[1] - r[0] + 1) as u64 * (r[3] - r[2] + 1) as u64;
                     segs.push((ci as u32, e as u32, r));
                 }
             }
-            if load > 32 * total + 4096 && (nx > 1 || ny > 1) {
-                nx = nx.div_ceil(2);
-                ny = ny.div_ceil(2);
+            if load > 16 * total as u64 + 4096 && side < span {
+                side *= 2.0;
                 continue;
             }
-            let cells = nx * ny;
-            let mut start = vec![0usize; cells + 1];
-            for (_, _, r) in &segs {
+            let mut entries = Vec::with_capacity(load as usize);
+            for (k, (_, _, r)) in segs.iter().enumerate() {
                 for y in r[2]..=r[3] {
                     for x in r[0]..=r[1] {
-                        start[y as usize * nx + x as usize + 1] += 1;
+                        entries.push((x, y, k as u32));
                     }
                 }
             }
-            for c in 0..cells {
-                start[c + 1] += start[c];
-            }
-            let mut fill = start.clone();
-            let mut entries = vec![0u32; load];
-            for (s, (_, _, r)) in segs.iter().enumerate() {
-                for y in r[2]..=r[3] {
-                    for x in r[0]..=r[1] {
-                        let c = y as usize * nx + x as usize;
-                        entries[fill[c]] = s as u32;
-                        fill[c] += 1;
-                    }
-                }
-            }
-            return SegmentGrid {
-                segs,
-                nx,
-                ny,
-                start,
-                entries,
-            };
+            entries.sort_unstable();
+            return SegmentGrid { segs, entries };
         }
     }
 
     fn find_meeting(&self, contours: &[&[Point2]]) -> Result<(), LevelHit> {
-        for cell in 0..self.nx * self.ny {
-            let (x, y) = ((cell % self.nx) as u32, (cell / self.nx) as u32);
-            let list = &self.entries[self.start[cell]..self.start[cell + 1]];
-            for (k, &si) in list.iter().enumerate() {
+        let mut start = 0;
+        while start < self.entries.len() {
+            let (x, y, _) = self.entries[start];
+            let mut end = start + 1;
+            while end < self.entries.len() && self.entries[end].0 == x && self.entries[end].1 == y {
+                end += 1;
+            }
+            let list = &self.entries[start..end];
+            start = end;
+            for (k, &(_, _, si)) in list.iter().enumerate() {
                 let (ci, ei, ri) = self.segs[si as usize];
-                for &sj in &list[k + 1..] {
+                for &(_, _, sj) in &list[k + 1..] {
                     let (cj, ej, rj) = self.segs[sj as usize];
                     // Test each pair once: in the lower-left cell of their common range.
                     if ri[0].max(rj[0]) != x || ri[2].max(rj[2]) != y {
-                        continue;
-                    }
-                    if ri[1] < rj[0] || rj[1] < ri[0] || ri[3] < rj[2] || rj[3] < ri[2] {
                         continue;
                     }
                     let pi = contours[ci as usize];
@@ -558,12 +542,17 @@ impl SegmentGrid {
                             continue; // consecutive: checked separately
                         }
                     }
-                    let hit = segment_intersection(
-                        pi[ei],
-                        pi[(ei + 1) % pi.len()],
-                        pj[ej],
-                        pj[(ej + 1) % pj.len()],
-                    );
+                    let (a, b) = (pi[ei], pi[(ei + 1) % pi.len()]);
+                    let (c, d) = (pj[ej], pj[(ej + 1) % pj.len()]);
+                    // Exact box rejection before the predicates.
+                    if a.x.max(b.x) < c.x.min(d.x)
+                        || c.x.max(d.x) < a.x.min(b.x)
+                        || a.y.max(b.y) < c.y.min(d.y)
+                        || c.y.max(d.y) < a.y.min(b.y)
+                    {
+                        continue;
+                    }
+                    let hit = segment_intersection(a, b, c, d);
                     if hit == SegmentIntersection::Disjoint {
                         continue;
                     }
