@@ -286,3 +286,58 @@ fn contour_file_self_intersection_at_line() {
     ));
     assert_eq!((e.line, e.contour), (Some(4), Some(0)));
 }
+
+mod no_panic {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn token() -> impl Strategy<Value = String> {
+        prop_oneof![
+            Just("SLC".to_string()),
+            Just("S".to_string()),
+            Just("v".to_string()),
+            Just("z".to_string()),
+            Just("o".to_string()),
+            Just("n".to_string()),
+            Just("{".to_string()),
+            Just("}".to_string()),
+            Just("\n".to_string()),
+            (0u32..6).prop_map(|v| v.to_string()),
+            (-3i32..4).prop_map(|v| format!("{}.5", v)),
+            Just("1e300".to_string()),
+            Just("nan".to_string()),
+            Just("18446744073709551615".to_string()),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+        /// Token soup never panics any text reader: it reads or is refused with an error.
+        #[test]
+        fn text_readers_never_panic(tokens in prop::collection::vec(token(), 0..60)) {
+            let text = tokens.join(" ");
+            for f in [Format::Slc, Format::Cnt, Format::Contour] {
+                let _ = read_contours_from_bytes(text.as_bytes(), f, &ReadOptions::default());
+            }
+            let with_header = format!("SLC 0 S 1 v 4 z 0 {{ {text}");
+            let _ = read_contours_from_bytes(with_header.as_bytes(), Format::Slc, &ReadOptions::default());
+        }
+
+        /// Truncated RT files (both layouts) are refused or read, never a panic. (Byte flips
+        /// are not tried: a flipped element length makes dicom-parser reserve up to 4 GiB.)
+        #[test]
+        fn rt_reader_never_panics(cut in 0usize..2534, big_cut in 0usize..1_940_626) {
+            let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/rtstruct");
+            let small = std::fs::read(dir.join("pydicom_rtstruct.dcm")).unwrap();
+            let b = &small[..cut.min(small.len())];
+            let _ = read_contours_from_bytes(
+                b,
+                Format::RtStruct,
+                &ReadOptions { roi: Some("patient".into()), fix_repeated: true, ..Default::default() },
+            );
+            let _ = delone::io::rtstruct::list_rois(b);
+            let big = std::fs::read(dir.join("dicompyler_rtss.dcm")).unwrap();
+            let _ = delone::io::rtstruct::list_rois(&big[..big_cut.min(big.len())]);
+        }
+    }
+}

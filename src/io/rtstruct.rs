@@ -8,7 +8,10 @@
 //!
 //! * The file may have the 128-byte preamble and `DICM` magic, only the magic, or neither (a
 //!   bare data set, as pydicom writes with `write_like_original`): the reader tries those
-//!   layouts in that order, the bare data set in implicit then explicit VR little endian.
+//!   layouts in that order; a bare data set is read in explicit VR little endian when its
+//!   first element header carries a VR, in implicit VR little endian otherwise.
+//! * Element lengths are trusted by `dicom-parser` (it reserves what a length declares, with
+//!   `try_reserve`): a corrupted length can cost memory up to 4 GiB before the read fails.
 //! * A surface needs CLOSED_PLANAR contours: an ROI with any other geometric type (OPEN_PLANAR,
 //!   POINT, …) is refused with [`ReadErrorKind::NotClosedPlanar`], an ROI without contours with
 //!   [`ReadErrorKind::EmptyRoi`].
@@ -71,20 +74,28 @@ pub fn open_bytes(bytes: &[u8]) -> Result<InMemDicomObject, ReadError> {
     use dicom_transfer_syntax_registry::entries::{
         EXPLICIT_VR_LITTLE_ENDIAN, IMPLICIT_VR_LITTLE_ENDIAN,
     };
-    for ts in [IMPLICIT_VR_LITTLE_ENDIAN, EXPLICIT_VR_LITTLE_ENDIAN] {
-        let name = ts.name();
-        match InMemDicomObject::read_dataset_with_ts(bytes, &ts.erased()) {
-            Ok(o)
-                if o.element_opt(STRUCTURE_SET_ROI_SEQUENCE)
-                    .ok()
-                    .flatten()
-                    .is_some() =>
-            {
-                return Ok(o);
-            }
-            Ok(_) => errors.push(format!("as a bare {} data set: no structure set", name)),
-            Err(e) => errors.push(format!("as a bare {} data set: {e}", name)),
+    // A bare data set: explicit VR when the first element's bytes 4..6 are a VR (two upper
+    // case letters), implicit otherwise. Only the sniffed one is tried: decoding with the wrong
+    // one reads garbage lengths (and the parser would reserve buffers that large).
+    let explicit =
+        bytes.len() >= 6 && bytes[4].is_ascii_uppercase() && bytes[5].is_ascii_uppercase();
+    let ts = if explicit {
+        EXPLICIT_VR_LITTLE_ENDIAN
+    } else {
+        IMPLICIT_VR_LITTLE_ENDIAN
+    };
+    let name = ts.name();
+    match InMemDicomObject::read_dataset_with_ts(bytes, &ts.erased()) {
+        Ok(o)
+            if o.element_opt(STRUCTURE_SET_ROI_SEQUENCE)
+                .ok()
+                .flatten()
+                .is_some() =>
+        {
+            return Ok(o);
         }
+        Ok(_) => errors.push(format!("as a bare {name} data set: no structure set")),
+        Err(e) => errors.push(format!("as a bare {name} data set: {e}")),
     }
     Err(dicom_err(format!(
         "not a readable DICOM file ({})",
