@@ -64,9 +64,12 @@ impl Bvh {
         if self.nodes.is_empty() {
             return;
         }
-        let mut stack = vec![0u32];
-        while let Some(n) = stack.pop() {
-            let node = &self.nodes[n as usize];
+        // The tree is balanced (median splits): depth ≤ log2(n) + 1 < 64.
+        let mut stack = [0u32; 64];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let node = &self.nodes[stack[top] as usize];
             if !node.bbox.overlaps(q) {
                 continue;
             }
@@ -77,8 +80,9 @@ impl Bvh {
                     }
                 }
             } else {
-                stack.push(node.left);
-                stack.push(node.right);
+                stack[top] = node.left;
+                stack[top + 1] = node.right;
+                top += 2;
             }
         }
     }

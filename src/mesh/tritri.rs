@@ -122,11 +122,17 @@ pub fn triangles_meet(t: [Point3; 3], u: [Point3; 3]) -> bool {
 /// the element (vertex or edge) they share by index. Faces with the same three indices are
 /// duplicates and are not decided here (returns `false`; the checker reports them).
 pub fn faces_intersect(ti: [u32; 3], tp: [Point3; 3], ui: [u32; 3], up: [Point3; 3]) -> bool {
-    let shared: Vec<(usize, usize)> = (0..3)
-        .flat_map(|i| (0..3).map(move |j| (i, j)))
-        .filter(|&(i, j)| ti[i] == ui[j])
-        .collect();
-    match shared.len() {
+    let mut shared = [(0usize, 0usize); 3];
+    let mut n = 0;
+    for (i, &a) in ti.iter().enumerate() {
+        for (j, &b) in ui.iter().enumerate() {
+            if a == b && n < 3 {
+                shared[n] = (i, j);
+                n += 1;
+            }
+        }
+    }
+    match n {
         0 => triangles_meet(tp, up),
         1 => {
             let (i, j) = shared[0];
