@@ -1,0 +1,314 @@
+//! Mesh files: write → read round trips for every format, `write_mesh` refusing broken meshes,
+//! readers refusing malformed files with typed errors, and the thesis B-Rep fixture.
+
+use delone::io::ReadErrorKind;
+use delone::io::brep::{Brep, Shell, parse_brep, write_brep};
+use delone::io::mesh_formats::{
+    MeshFormat, WriteError, parse_obj, parse_off, parse_ply, parse_stl, read_mesh, write_mesh,
+    write_mesh_as, write_mesh_unchecked, write_to,
+};
+use delone::mesh::{TriMesh, check};
+use delone::predicates::Point3;
+use std::path::PathBuf;
+
+fn data(rel: &str) -> PathBuf {
+    PathBuf::from(format!("{}/tests/data/{rel}", env!("CARGO_MANIFEST_DIR")))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("delone-io-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn sphere() -> TriMesh {
+    read_mesh(data("meshes/sphere966.off")).unwrap()
+}
+
+#[test]
+fn exact_formats_round_trip_bit_for_bit() {
+    let knot = read_mesh(data("meshes/knot1.off")).unwrap();
+    for m in [sphere(), knot] {
+        for (ext, format) in [
+            ("ply", MeshFormat::Ply),
+            ("ply", MeshFormat::PlyAscii),
+            ("obj", MeshFormat::Obj),
+            ("off", MeshFormat::Off),
+            ("brep", MeshFormat::Brep),
+        ] {
+            let p = tmp(&format!("rt-{format:?}.{ext}"));
+            write_mesh_as(&p, &m, format).unwrap();
+            let back = read_mesh(&p).unwrap();
+            assert_eq!(back, m, "{format:?}");
+        }
+    }
+}
+
+#[test]
+fn write_mesh_chooses_the_format_by_extension() {
+    let m = sphere();
+    let p = tmp("by-ext.PLY");
+    write_mesh(&p, &m).unwrap();
+    let bytes = std::fs::read(&p).unwrap();
+    assert!(bytes.starts_with(b"ply\nformat binary_little_endian 1.0\n"));
+    let p = tmp("by-ext.off");
+    write_mesh(&p, &m).unwrap();
+    assert!(
+        std::fs::read_to_string(&p)
+            .unwrap()
+            .starts_with("OFF\n926 1848 0\n")
+    );
+    assert!(matches!(
+        write_mesh(tmp("x.xyz"), &m),
+        Err(WriteError::UnknownExtension { .. })
+    ));
+}
+
+#[test]
+fn stl_round_trips_the_f32_rounded_mesh() {
+    let m = sphere();
+    let p = tmp("rt.stl");
+    write_mesh(&p, &m).unwrap();
+    let back = read_mesh(&p).unwrap();
+    let mut want = m.clone();
+    for v in &mut want.vertices {
+        *v = Point3::new(v.x as f32 as f64, v.y as f32 as f64, v.z as f32 as f64);
+    }
+    want.reindex_by_first_use();
+    assert_eq!(back, want);
+    assert_eq!(std::fs::metadata(&p).unwrap().len(), 84 + 50 * 1848);
+    assert!(check(&back).is_ok());
+}
+
+#[test]
+fn write_mesh_refuses_a_broken_mesh_and_writes_nothing() {
+    let mut m = sphere();
+    m.triangles.pop();
+    let p = tmp("broken.obj");
+    let _ = std::fs::remove_file(&p);
+    match write_mesh(&p, &m) {
+        Err(WriteError::Check { source, .. }) => {
+            assert_eq!(source.report().boundary_edges.len(), 3);
+            assert!(source.to_string().contains("3 boundary edges"), "{source}");
+        }
+        other => panic!("expected a check error, got {other:?}"),
+    }
+    assert!(!p.exists());
+    // The unchecked variant writes it.
+    write_mesh_unchecked(&p, &m).unwrap();
+    assert_eq!(read_mesh(&p).unwrap(), m);
+}
+
+#[test]
+fn stl_refuses_a_mesh_that_f32_rounding_breaks() {
+    // Two faces 1e-12 apart: distinct in f64, coincident after rounding to f32.
+    let s = sphere();
+    let mut two = s.clone();
+    let mut other = s.clone();
+    for p in &mut other.vertices {
+        p.x += 20.0 + 1e-12;
+    }
+    two.append(&other);
+    assert!(check(&two).is_ok());
+    assert!(write_mesh(tmp("ok.ply"), &two).is_ok());
+    assert!(matches!(
+        write_mesh(tmp("rounded.stl"), &two),
+        Err(WriteError::Check { .. })
+    ));
+}
+
+#[test]
+fn ply_reader_handles_other_properties_and_big_endian() {
+    let ascii = "ply\nformat ascii 1.0\ncomment x\nelement vertex 3\nproperty float x\n\
+        property float y\nproperty uchar red\nproperty float z\nelement face 1\n\
+        property uchar flags\nproperty list uchar int vertex_index\nend_header\n\
+        0 0 255 0\n1 0 0 0.5\n0 1 7 0\n9 3 0 1 2\n";
+    let m = parse_ply(ascii.as_bytes()).unwrap();
+    assert_eq!(m.vertices[1], Point3::new(1.0, 0.0, 0.5));
+    assert_eq!(m.triangles, vec![[0, 1, 2]]);
+
+    let mut be = b"ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\n\
+        property double y\nproperty double z\nelement face 1\n\
+        property list uchar uint vertex_indices\nend_header\n"
+        .to_vec();
+    for p in &m.vertices {
+        for c in [p.x, p.y, p.z] {
+            be.extend_from_slice(&c.to_be_bytes());
+        }
+    }
+    be.push(3);
+    for i in [0u32, 1, 2] {
+        be.extend_from_slice(&i.to_be_bytes());
+    }
+    assert_eq!(parse_ply(&be).unwrap(), m);
+    // Truncated binary body.
+    let e = parse_ply(&be[..be.len() - 2]).unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::UnexpectedEof { .. }), "{e}");
+}
+
+#[test]
+fn malformed_files_give_typed_errors_with_lines() {
+    let e = parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n").unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::Syntax(_)), "{e}");
+    assert_eq!(e.line, Some(6));
+    let e = parse_off("OFF\n1000000000 1 0\n0 0 0\n").unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::CountTooLarge { .. }), "{e}");
+    let e = parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2 0\n").unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::Unsupported(_)), "{e}");
+    let e = parse_off("OFF\n3 1 0\n0 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n").unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::NonFinite { .. }), "{e}");
+    assert_eq!(e.line, Some(4));
+    let e = parse_off("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::CountMismatch { .. }), "{e}");
+    let e = parse_off("OFF\n3 1 0\n0 0 0\n1e300 0 0\n0 1 0\n3 0 1 2\n").unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::OutOfRange { .. }), "{e}");
+
+    let e = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3 4\n").unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::Unsupported(_)), "{e}");
+    assert_eq!(e.line, Some(5));
+    let e = parse_obj("v 0 0 0\nf 1 2 3\n").unwrap_err();
+    assert_eq!(e.line, Some(2));
+    let e = parse_obj("v 0 0 x\n").unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::BadNumber { .. }), "{e}");
+    let m = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3/1/1 -2//2 -1\n").unwrap();
+    assert_eq!(m.triangles, vec![[0, 1, 2]]);
+
+    let mut stl = vec![0u8; 84];
+    stl[80] = 200; // 200 facets declared, none present
+    let e = parse_stl(&stl).unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::CountMismatch { .. }), "{e}");
+    let e = parse_stl(b"solid x\nfacet normal 0 0 0\n").unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::Unsupported(_)), "{e}");
+
+    let e = parse_ply(
+        b"ply\nformat ascii 1.0\nelement vertex 99999999\nproperty float x\nend_header\n",
+    )
+    .unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::CountTooLarge { .. }), "{e}");
+
+    let e = read_mesh(data("meshes/does-not-exist.off")).unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::Io(_)), "{e}");
+    assert!(e.to_string().contains("does-not-exist.off"));
+}
+
+#[test]
+fn stl_reader_welds_exactly_equal_vertices_only() {
+    // Two facets sharing an edge, plus a third whose vertex differs from one of them by 1 ulp.
+    let facets: [[[f32; 3]; 3]; 3] = [
+        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        [[1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+        [
+            [-0.0, 0.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [f32::from_bits(1.0f32.to_bits() + 1), 0.0, 0.0],
+        ],
+    ];
+    let mut b = vec![0u8; 80];
+    b.extend_from_slice(&3u32.to_le_bytes());
+    for f in facets {
+        b.extend_from_slice(&[0u8; 12]);
+        for p in f {
+            for c in p {
+                b.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+        b.extend_from_slice(&[0, 0]);
+    }
+    let m = parse_stl(&b).unwrap();
+    assert_eq!(m.vertices.len(), 6);
+    assert_eq!(m.triangles, vec![[0, 1, 2], [1, 3, 2], [0, 4, 5]]);
+}
+
+#[test]
+fn the_thesis_example_reads_and_writes_back_to_an_equivalent_shell_set() {
+    let text = std::fs::read_to_string(data("brep/thesis_example.brep")).unwrap();
+    let b = parse_brep(&text).unwrap();
+    assert_eq!(b.shell_sets.len(), 1);
+    let shells = &b.shell_sets[0].shells;
+    assert_eq!(shells.len(), 2);
+    assert_eq!(
+        (shells[0].vertices.len(), shells[0].half_edges.len()),
+        (8, 36)
+    );
+    assert_eq!(
+        (shells[1].vertices.len(), shells[1].half_edges.len()),
+        (18, 60)
+    );
+    assert_eq!(shells[0].vertices[1], Point3::new(2.404294, -2.154735, 0.0));
+    assert!(shells[0].contours.is_empty());
+    assert_eq!(
+        shells[1].contours,
+        vec![
+            vec![0, 6, 15, 18, 25, 31, 35, 41, 48],
+            vec![43, 36, 27, 23, 13, 59, 54]
+        ]
+    );
+
+    // Write, read back: equal (the writer keeps what it is given).
+    let mut out = Vec::new();
+    write_brep(&mut out, &b).unwrap();
+    let back = parse_brep(std::str::from_utf8(&out).unwrap()).unwrap();
+    assert_eq!(back, b);
+
+    // Recomputing each shell from its mesh gives the same partners and the same loops (up to
+    // rotation and order): the file's links agree with the conventions.
+    let recomputed = Brep {
+        shell_sets: vec![delone::io::brep::ShellSet {
+            shells: shells
+                .iter()
+                .map(|s| Shell::from_mesh(&s.to_mesh()).unwrap())
+                .collect(),
+        }],
+    };
+    assert!(recomputed.equivalent(&b));
+    assert_ne!(recomputed, b); // the second loop is listed from another start in the file
+
+    // The box is a closed, outward genus-0 shell; the band an open annulus.
+    let r0 = check(&shells[0].to_mesh());
+    assert!(r0.is_ok(), "{r0}");
+    let r1 = check(&shells[1].to_mesh());
+    assert_eq!(r1.components[0].boundary_loops, 2);
+    assert_eq!(r1.components[0].euler_characteristic, 0);
+    assert_eq!(r1.components[0].genus, Some(0));
+    assert_eq!(r1.boundary_edges.len(), 16);
+}
+
+#[test]
+fn brep_of_an_open_mesh_lists_its_boundary_loop() {
+    let mut m = sphere();
+    let t = m.triangles.remove(0);
+    let b = Brep::from_mesh(&m).unwrap();
+    let s = &b.shell_sets[0].shells[0];
+    assert_eq!(s.contours.len(), 1);
+    let l = &s.contours[0];
+    assert_eq!(l.len(), 3);
+    // The loop runs along the hole, opposite to the removed face.
+    for (i, &h) in l.iter().enumerate() {
+        let next = l[(i + 1) % 3];
+        assert_eq!(s.partners[h as usize], next);
+        assert_eq!(s.half_edges[h as usize][1], s.half_edges[next as usize][0]);
+        let [a, b] = s.half_edges[h as usize];
+        assert!((0..3).any(|k| t[k] == b && t[(k + 1) % 3] == a));
+    }
+    let mut out = Vec::new();
+    write_to(&mut out, &m, MeshFormat::Brep).unwrap();
+    let back = parse_brep(std::str::from_utf8(&out).unwrap()).unwrap();
+    assert_eq!(back, b);
+    assert_eq!(back.to_mesh(), m);
+}
+
+#[test]
+fn brep_refuses_broken_links() {
+    let text = std::fs::read_to_string(data("brep/thesis_example.brep")).unwrap();
+    // Break a twin link (0's twin is 3) and a contour.
+    for (from, to) in [
+        ("0(3) 1(22)", "0(4) 1(22)"),
+        ("(7) 43 36 27", "(7) 43 27 36"),
+        ("CONTOURS 2", "CONTOURS 1"),
+        ("EDGES 36", "EDGES 35"),
+    ] {
+        assert!(text.contains(from));
+        let e = parse_brep(&text.replacen(from, to, 1)).unwrap_err();
+        assert!(e.line.is_some(), "{from}: {e}");
+    }
+}
