@@ -116,18 +116,38 @@ pub fn slice_z(mesh: &TriMesh, z: f64) -> Result<Vec<Vec<Point2>>, SliceError> {
     Ok(loops)
 }
 
-/// `n` planes evenly spaced strictly inside the z extent of the mesh's vertices:
-/// `z_k = z_min + (k + 1) (z_max − z_min) / (n + 1)`. Empty for an empty or flat mesh.
+/// `n` planes evenly spaced strictly inside the z extent of the referenced vertices:
+/// `z_k = z_min + (k + 1) (z_max − z_min) / (n + 1)`, except that a plane landing exactly on a
+/// vertex z value is moved to the midpoint between that value and the next larger vertex z
+/// value (so the automatic planes are never refused; a plane is dropped in the pathological
+/// case that no f64 lies strictly between two adjacent vertex z values). Empty for an empty or
+/// flat mesh.
 pub fn even_planes(mesh: &TriMesh, n: usize) -> Vec<f64> {
-    let Some(b) = mesh.bounding_box() else {
+    let mut zs: Vec<f64> = mesh
+        .triangles
+        .iter()
+        .flatten()
+        .filter_map(|&i| mesh.vertices.get(i as usize))
+        .map(|p| p.z)
+        .filter(|z| z.is_finite())
+        .collect();
+    zs.sort_by(f64::total_cmp);
+    zs.dedup_by(|a, b| a == b);
+    let (Some(&lo), Some(&hi)) = (zs.first(), zs.last()) else {
         return Vec::new();
     };
-    let (lo, hi) = (b.min[2], b.max[2]);
-    if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
+    if lo >= hi {
         return Vec::new();
     }
     (0..n)
-        .map(|k| lo + (k + 1) as f64 * (hi - lo) / (n + 1) as f64)
+        .map(|k| {
+            let z = lo + (k + 1) as f64 * (hi - lo) / (n + 1) as f64;
+            match zs.binary_search_by(|v| v.total_cmp(&z)) {
+                Ok(i) if i + 1 < zs.len() => 0.5 * (zs[i] + zs[i + 1]),
+                _ => z,
+            }
+        })
+        .filter(|z| zs.binary_search_by(|v| v.total_cmp(z)).is_err())
         .collect()
 }
 

@@ -1,0 +1,151 @@
+//! The slicer: sections of the shared sphere and of composite meshes, and the SLC 0 writer.
+
+use delone::io::mesh_formats::read_mesh;
+use delone::mesh::TriMesh;
+use delone::mesh::slice::{SliceError, even_planes, slice_z, write_slc0};
+use delone::predicates::{Point2, SegmentIntersection, segment_intersection};
+
+fn sphere() -> TriMesh {
+    read_mesh(format!(
+        "{}/tests/data/meshes/sphere966.off",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+fn area(l: &[Point2]) -> f64 {
+    (0..l.len())
+        .map(|i| {
+            let (a, b) = (l[i], l[(i + 1) % l.len()]);
+            a.x * b.y - a.y * b.x
+        })
+        .sum::<f64>()
+        / 2.0
+}
+
+/// Exact simplicity: non-adjacent edges disjoint, adjacent ones meet only at their vertex.
+fn is_simple(l: &[Point2]) -> bool {
+    let n = l.len();
+    for i in 0..n {
+        for j in i + 1..n {
+            let (a, b) = (l[i], l[(i + 1) % n]);
+            let (c, d) = (l[j], l[(j + 1) % n]);
+            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+            let s = segment_intersection(a, b, c, d);
+            if !adjacent && s != SegmentIntersection::Disjoint {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+#[test]
+fn each_plane_cuts_the_sphere_in_one_ccw_simple_contour() {
+    let m = sphere();
+    for z in [-9.3, -5.1, 0.37, 4.9, 9.4] {
+        let loops = slice_z(&m, z).unwrap();
+        assert_eq!(loops.len(), 1, "z = {z}");
+        let l = &loops[0];
+        assert!(l.len() >= 3);
+        assert!(area(l) > 0.0, "z = {z}: counter-clockwise");
+        assert!(is_simple(l), "z = {z}");
+        let r = (100.0 - z * z).sqrt();
+        for p in l {
+            let d = (p.x * p.x + p.y * p.y).sqrt();
+            assert!(
+                d <= r + 1e-9 && d >= 0.9 * r,
+                "z = {z}: point at {d}, circle {r}"
+            );
+        }
+    }
+    assert!(slice_z(&m, 10.5).unwrap().is_empty());
+}
+
+#[test]
+fn even_planes_avoid_the_poles_and_all_cut() {
+    let m = sphere();
+    let planes = even_planes(&m, 7);
+    assert_eq!(planes.len(), 7);
+    assert!(planes.iter().all(|&z| z > -10.0 && z < 10.0));
+    for z in planes {
+        assert_eq!(slice_z(&m, z).unwrap().len(), 1);
+    }
+}
+
+#[test]
+fn automatic_planes_step_off_vertex_z_values() {
+    let m = sphere();
+    // 5 even planes of [-10, 10] would include z = 0, the equator's vertices.
+    assert!(m.vertices.iter().any(|p| p.z == 0.0));
+    let planes = even_planes(&m, 5);
+    assert_eq!(planes.len(), 5);
+    assert!(planes[2] != 0.0 && planes[2].abs() < 1.0, "{planes:?}");
+    for z in planes {
+        assert!(m.vertices.iter().all(|p| p.z != z));
+        assert_eq!(slice_z(&m, z).unwrap().len(), 1);
+    }
+}
+
+#[test]
+fn a_plane_through_a_vertex_is_refused() {
+    let m = sphere();
+    let z = m.vertices[0].z;
+    assert_eq!(
+        slice_z(&m, z),
+        Err(SliceError::VertexOnPlane { z, vertex: 0 })
+    );
+}
+
+#[test]
+fn a_hollow_sphere_gives_an_outer_ccw_and_an_inner_cw_contour() {
+    let s = sphere();
+    let mut inner = s.flipped();
+    for p in &mut inner.vertices {
+        p.x *= 0.5;
+        p.y *= 0.5;
+        p.z *= 0.5;
+    }
+    let mut m = s.clone();
+    m.append(&inner);
+    let loops = slice_z(&m, 1.3).unwrap();
+    assert_eq!(loops.len(), 2);
+    let mut areas: Vec<f64> = loops.iter().map(|l| area(l)).collect();
+    areas.sort_by(f64::total_cmp);
+    assert!(areas[0] < 0.0 && areas[1] > 0.0);
+    assert!(areas[1] > -areas[0]);
+}
+
+#[test]
+fn slc0_output_reads_back_exactly() {
+    let m = sphere();
+    let slices: Vec<(f64, Vec<Vec<Point2>>)> = [-3.3, 2.7]
+        .iter()
+        .map(|&z| (z, slice_z(&m, z).unwrap()))
+        .collect();
+    let mut out = Vec::new();
+    write_slc0(&mut out, &slices).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("SLC 0"));
+    assert_eq!(lines.next(), Some("S 2"));
+    for (z, loops) in &slices {
+        let head: Vec<&str> = lines.next().unwrap().split_whitespace().collect();
+        assert_eq!(head[0], "v");
+        assert_eq!(head[1].parse::<usize>().unwrap(), loops[0].len());
+        assert_eq!(head[2], "z");
+        assert_eq!(head[3].parse::<f64>().unwrap(), *z);
+        assert_eq!(lines.next(), Some("{"));
+        for p in &loops[0] {
+            let xy: Vec<f64> = lines
+                .next()
+                .unwrap()
+                .split_whitespace()
+                .map(|t| t.parse().unwrap())
+                .collect();
+            assert_eq!(xy, vec![p.x, p.y]);
+        }
+        assert_eq!(lines.next(), Some("}"));
+    }
+    assert_eq!(lines.next(), None);
+}
