@@ -279,3 +279,32 @@ fn a_torus_pushed_through_itself_is_caught() {
     assert!(!r.self_intersections.is_empty(), "{r}");
     assert!(r.boundary_edges.is_empty() && r.inconsistent_edges.is_empty());
 }
+
+#[test]
+fn two_tetrahedra_sharing_a_vertex_make_it_non_manifold() {
+    let v = vec![
+        Point3::new(0.0, 0.0, 0.0),
+        Point3::new(1.0, 0.0, 0.0),
+        Point3::new(0.0, 1.0, 0.0),
+        Point3::new(0.0, 0.0, 1.0),
+        Point3::new(-1.0, 0.0, 0.0),
+        Point3::new(0.0, -1.0, 0.0),
+        Point3::new(0.0, 0.0, -1.0),
+    ];
+    // Tetrahedron 0,1,2,3 (outward) and its point reflection through vertex 0: 0,4,5,6.
+    let tet = [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]];
+    let mut t: Vec<[u32; 3]> = tet.to_vec();
+    t.extend(
+        tet.iter()
+            .map(|f| f.map(|i| if i == 0 { 0 } else { i + 3 })),
+    );
+    let m = TriMesh::new(v, t);
+    let r = check(&m);
+    assert!(r.boundary_edges.is_empty() && r.non_manifold_edges.is_empty());
+    assert!(r.inconsistent_edges.is_empty());
+    assert_eq!(r.non_manifold_vertices, vec![VertexId(0)]);
+    assert_eq!(r.components.len(), 1);
+    assert_eq!(r.components[0].genus, None);
+    assert!(r.self_intersections.is_empty(), "{r}");
+    assert!(!r.is_ok());
+}

@@ -26,7 +26,7 @@ pub mod hausdorff;
 pub mod slice;
 pub mod tritri;
 
-pub use check::{ComponentReport, MeshCheckError, MeshReport, check};
+pub use check::{ComponentReport, MeshCheckError, MeshReport, check, require_ok};
 pub use hausdorff::{HausdorffDistance, hausdorff};
 pub use slice::{SliceError, slice_z, write_slc0};
 
