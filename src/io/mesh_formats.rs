@@ -928,7 +928,9 @@ pub fn parse_ply(b: &[u8]) -> Result<TriMesh, ReadError> {
                         for tk in &mut t {
                             let i = body.value(*it)?;
                             if !(i >= 0.0 && i < u32::MAX as f64 && i.fract() == 0.0) {
-                                return Err(body.here(index_error(f, i as i64, usize::MAX)));
+                                return Err(body.here(ReadErrorKind::Syntax(format!(
+                                    "face {f}: vertex index {i} is not a valid index"
+                                ))));
                             }
                             *tk = i as u32;
                         }
