@@ -310,3 +310,48 @@ pub fn tree_triangles_on(dt: &DeloneTree, distinct: &[Point2]) -> Vec<[u32; 3]> 
         })
         .collect()
 }
+
+/// Reads a test mesh (trusted files in `tests/data/meshes`): OFF (`3 i j k` faces) or OBJ
+/// (`v x y z`, `f a b c` with 1-based indices, `a/t/n` forms allowed). Panics on anything else.
+pub fn read_test_mesh(name: &str) -> delone::mesh::TriMesh {
+    let path = format!("{}/tests/data/meshes/{name}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let num = |t: &str| -> f64 { t.parse().unwrap_or_else(|e| panic!("{path}: {t}: {e}")) };
+    let idx = |t: &str| -> u32 {
+        let first = t.split('/').next().unwrap_or(t);
+        first.parse().unwrap_or_else(|e| panic!("{path}: {t}: {e}"))
+    };
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    if name.ends_with(".obj") {
+        for line in text.lines() {
+            let f: Vec<&str> = line.split_whitespace().collect();
+            match f.first() {
+                Some(&"v") => vertices.push(Point3::new(num(f[1]), num(f[2]), num(f[3]))),
+                Some(&"f") => {
+                    assert_eq!(f.len(), 4, "{path}: not a triangle: {line}");
+                    triangles.push([idx(f[1]) - 1, idx(f[2]) - 1, idx(f[3]) - 1]);
+                }
+                _ => {}
+            }
+        }
+    } else {
+        let mut tokens = text
+            .lines()
+            .map(|l| l.split('#').next().unwrap_or(""))
+            .flat_map(|l| l.split_whitespace());
+        assert_eq!(tokens.next(), Some("OFF"), "{path}: no OFF header");
+        let nv = num(tokens.next().unwrap()) as usize;
+        let nf = num(tokens.next().unwrap()) as usize;
+        let _ne = tokens.next();
+        for _ in 0..nv {
+            let c: Vec<f64> = (0..3).map(|_| num(tokens.next().unwrap())).collect();
+            vertices.push(Point3::new(c[0], c[1], c[2]));
+        }
+        for _ in 0..nf {
+            assert_eq!(tokens.next(), Some("3"), "{path}: not a triangle");
+            triangles.push([0, 0, 0].map(|_: u32| idx(tokens.next().unwrap())));
+        }
+    }
+    delone::mesh::TriMesh::new(vertices, triangles)
+}
