@@ -27,3 +27,4 @@ pub mod predicates;
 pub mod psm;
 #[cfg(feature = "cgal")]
 pub mod reference;
+pub mod render;
