@@ -82,34 +82,41 @@ fn nearest(
     }
 }
 
-/// Walk along the Voronoi edge of the level-0 edge `e0` across the level-1 diagram, from the
-/// cell of `start` (which contains the edge's start point) to the cell of `target` (`NONE`:
-/// a ray, to the cell containing its end at infinity). Every Voronoi edge of level 1 crossed
-/// is a T12 node, pushed as `(e0, e1)`. In each cell the edge enters through the Voronoi edge
-/// shared with the previous cell and leaves through exactly one other (cells are convex).
+/// Walk along the Voronoi edge of the edge `ew` of the walking level `w` across the diagram
+/// of the other level, from the cell of `start` (which contains the edge's start point) to the
+/// cell of `target` (`NONE`: a ray, to the cell containing its end at infinity). Every Voronoi
+/// edge of the other level crossed is a T12 node, pushed as `(level-0 edge, level-1 edge)`. In
+/// each cell the edge enters through the Voronoi edge shared with the previous cell and leaves
+/// through exactly one other (cells are convex; the perturbed overlay is generic).
 fn follow(
     geo: &Geo,
-    e0: u32,
+    w: usize,
+    ew: u32,
     start: u32,
     target: u32,
     out: &mut Vec<(u32, u32)>,
 ) -> Result<(), JvdError> {
-    let (l0, l1) = (geo.l[0], geo.l[1]);
-    let e = l0.edges[e0 as usize];
-    let fa = [e.c, e.d];
+    let (lw, lo) = (geo.l[w], geo.l[1 - w]);
+    let e = lw.edges[ew as usize];
+    let fw = [e.c, e.d];
     let mut prev = NONE;
     let mut p = start;
     let mut steps = 0usize;
     while p != target {
         let mut next = NONE;
-        for &(q, f) in l1.neighbors(p) {
+        for &(q, f) in lo.neighbors(p) {
             if q == prev {
                 continue;
             }
-            let fe = &l1.edges[f as usize];
-            if geo.crossing(e.a, e.b, fa, p, q, [fe.c, fe.d]) {
+            let fe = &lo.edges[f as usize];
+            let hit = if w == 0 {
+                geo.crossing(e.a, e.b, fw, p, q, [fe.c, fe.d])
+            } else {
+                geo.crossing(p, q, [fe.c, fe.d], e.a, e.b, fw)
+            };
+            if hit {
                 next = q;
-                out.push((e0, f));
+                out.push(if w == 0 { (ew, f) } else { (f, ew) });
                 break;
             }
         }
@@ -118,52 +125,84 @@ fn follow(
                 return Ok(());
             }
             return Err(JvdError::Internal(format!(
-                "Voronoi edge of level-0 edge ({}, {}) does not reach the cell of {target}",
+                "Voronoi edge of level-{w} edge ({}, {}) does not reach the cell of {target}",
                 e.a, e.b
             )));
         }
         prev = p;
         p = next;
         steps += 1;
-        if steps > l1.pts.len() {
+        if steps > lo.pts.len() {
             return Err(JvdError::Internal("Voronoi-edge walk does not end".into()));
         }
     }
     Ok(())
 }
 
-/// All T12 nodes as `(level-0 edge id, level-1 edge id)`.
-fn t12_nodes(geo: &Geo, apex0: &[u32]) -> Result<Vec<(u32, u32)>, JvdError> {
+/// All T12 nodes as `(level-0 edge id, level-1 edge id)`, sorted.
+fn t12_nodes(geo: &Geo, apex: [&[u32]; 2]) -> Result<Vec<(u32, u32)>, JvdError> {
     let (l0, l1) = (geo.l[0], geo.l[1]);
     let mut out = Vec::new();
-    if l1.edges.is_empty() {
+    if l0.edges.is_empty() || l1.edges.is_empty() {
         return Ok(out);
     }
-    if l0.tris.is_empty() {
-        // Level 0 has no triangle: its Voronoi diagram is a set of parallel lines. Each is
-        // tested against every Voronoi edge of level 1 (O(n·m), only for this degenerate
-        // level; with level 1 also collinear every non-parallel pair crosses, so it is
-        // output-sensitive there).
+    // The walking level must have triangles (finite Voronoi vertices to start from).
+    let w = if !l0.tris.is_empty() {
+        0
+    } else if !l1.tris.is_empty() {
+        1
+    } else {
+        // Neither level has a triangle: both Voronoi diagrams are sets of parallel lines and
+        // every non-parallel pair crosses, so testing all pairs is output-sensitive (up to the
+        // parallel case, where nothing crosses).
         for (i, e) in l0.edges.iter().enumerate() {
             for (j, f) in l1.edges.iter().enumerate() {
-                if geo.crossing(e.a, e.b, [NONE, NONE], f.a, f.b, [f.c, f.d]) {
+                if geo.crossing(e.a, e.b, [NONE, NONE], f.a, f.b, [NONE, NONE]) {
                     out.push((i as u32, j as u32));
                 }
             }
         }
         return Ok(out);
-    }
-    for (i, e) in l0.edges.iter().enumerate() {
-        match (e.left, e.right) {
-            (NONE, NONE) => {}
-            (t, NONE) | (NONE, t) => follow(geo, i as u32, apex0[t as usize], NONE, &mut out)?,
-            (l, r) => {
-                let (pl, pr) = (apex0[l as usize], apex0[r as usize]);
-                if pl != pr {
-                    follow(geo, i as u32, pr, pl, &mut out)?;
+    };
+    let lw = geo.l[w];
+    let aw = apex[w];
+    // Independent walks, one per Voronoi edge of the walking level, in parallel chunks; the
+    // output is sorted, so it does not depend on scheduling.
+    use rayon::prelude::*;
+    const CHUNK: usize = 4096;
+    let parts: Vec<Result<Vec<(u32, u32)>, JvdError>> = (0..lw.edges.len())
+        .step_by(CHUNK)
+        .collect::<Vec<_>>()
+        .into_par_iter()
+        .map(|lo| {
+            let mut part = Vec::new();
+            for i in lo..(lo + CHUNK).min(lw.edges.len()) {
+                let e = lw.edges[i];
+                match (e.left, e.right) {
+                    (NONE, NONE) => {
+                        return Err(JvdError::Internal(
+                            "edge without triangles on a triangulated level".into(),
+                        ));
+                    }
+                    (t, NONE) | (NONE, t) => {
+                        follow(geo, w, i as u32, aw[t as usize], NONE, &mut part)?
+                    }
+                    (l, r) => {
+                        let (pl, pr) = (aw[l as usize], aw[r as usize]);
+                        if pl != pr {
+                            follow(geo, w, i as u32, pr, pl, &mut part)?;
+                        }
+                    }
                 }
             }
-        }
+            Ok(part)
+        })
+        .collect();
+    for part in parts {
+        out.extend(part?);
+    }
+    if w == 1 {
+        out.sort_unstable();
     }
     Ok(out)
 }
@@ -215,8 +254,9 @@ pub(crate) fn build(l0: Level, l1: Level) -> Result<Jvd, JvdError> {
         });
     }
     let geo = Geo::new(&l0, &l1);
-    let ((apex0, ties0), (apex1, ties1)) = (apexes(&geo, 0)?, apexes(&geo, 1)?);
-    let t12 = t12_nodes(&geo, &apex0)?;
+    let (r0, r1) = rayon::join(|| apexes(&geo, 0), || apexes(&geo, 1));
+    let ((apex0, ties0), (apex1, ties1)) = (r0?, r1?);
+    let t12 = t12_nodes(&geo, [&apex0, &apex1])?;
 
     let n_t1 = l0.tris.len();
     let n_t2 = l1.tris.len();

@@ -163,3 +163,46 @@ impl<'a> Geo<'a> {
         true
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cross_dirs_is_the_cross_product_sign() {
+        let p = Point2::new;
+        let pts = [
+            p(0., 0.),
+            p(1., 0.),
+            p(0., 1.),
+            p(2., 3.),
+            p(-1., 2.),
+            p(3., -1.),
+        ];
+        for &a in &pts {
+            for &b in &pts {
+                for &c in &pts {
+                    for &d in &pts {
+                        let v = (b.x - a.x) * (d.y - c.y) - (b.y - a.y) * (d.x - c.x);
+                        let want = if v > 0.0 {
+                            Sign::Positive
+                        } else if v < 0.0 {
+                            Sign::Negative
+                        } else {
+                            Sign::Zero
+                        };
+                        assert_eq!(cross_dirs(a, b, c, d), want, "{a:?} {b:?} {c:?} {d:?}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn lex_sign_orders_x_then_y() {
+        let p = Point2::new;
+        assert_eq!(lex_sign(p(1., 0.), p(0., 5.)), Sign::Positive);
+        assert_eq!(lex_sign(p(0., 1.), p(0., 5.)), Sign::Negative);
+        assert_eq!(lex_sign(p(0., 5.), p(0., 5.)), Sign::Zero);
+    }
+}

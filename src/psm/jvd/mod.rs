@@ -61,8 +61,11 @@
 //! followed across the cells of level 1 from the cell of one endpoint to the cell of the
 //! other (rays: until no further crossing), each step testing the Delone neighbours of the
 //! current cell's vertex. Cost O(n + m + k·Δ) after the two Delone trees, Δ the mean degree,
-//! k the number of tetrahedra. A level without triangles (≤ 2 points, or collinear) has
-//! parallel Voronoi lines; those are tested against every Voronoi edge of the other level.
+//! k the number of tetrahedra. If level 0 has no triangle (≤ 2 points, or collinear) the
+//! Voronoi edges of level 1 are followed across level 0's parallel Voronoi lines instead; if
+//! neither level has a triangle, all pairs of Voronoi lines are tested (every non-parallel
+//! pair crosses, so that is output-sensitive but for parallel levels). The walks run in
+//! parallel (rayon) in fixed chunks; the output does not depend on the scheduling.
 
 mod build;
 pub(crate) mod decide;
@@ -309,20 +312,31 @@ fn check_heights(z0: f64, z1: f64) -> Result<(), JvdError> {
 }
 
 /// Builds both Delone trees (bulk load) and the JVD of the slab: `level1` at `z1` becomes
-/// level 0, `level2` at `z2` level 1. Duplicate points within a level are merged by the
-/// tree (they share a vertex id).
+/// level 0, `level2` at `z2` level 1. Vertex ids are the trees' (insertion order); duplicate
+/// points within a level share a vertex id. See [`build_jvd_from_points_with_ids`] for the
+/// input-to-id maps.
 pub fn build_jvd_from_points(
     level1: &[Point2],
     z1: f64,
     level2: &[Point2],
     z2: f64,
 ) -> Result<Jvd, JvdError> {
+    build_jvd_from_points_with_ids(level1, z1, level2, z2).map(|(j, _)| j)
+}
+
+/// [`build_jvd_from_points`], also returning for each level the vertex id of every input point.
+pub fn build_jvd_from_points_with_ids(
+    level1: &[Point2],
+    z1: f64,
+    level2: &[Point2],
+    z2: f64,
+) -> Result<(Jvd, [Vec<VertexId>; 2]), JvdError> {
     check_heights(z1, z2)?;
     let (t0, t1) = rayon::join(
         || DeloneTree::bulk_load(level1),
         || DeloneTree::bulk_load(level2),
     );
-    let (t0, _) = t0.map_err(|source| JvdError::Delone { level: 0, source })?;
-    let (t1, _) = t1.map_err(|source| JvdError::Delone { level: 1, source })?;
-    Jvd::build(&t0, z1, &t1, z2)
+    let (t0, ids0) = t0.map_err(|source| JvdError::Delone { level: 0, source })?;
+    let (t1, ids1) = t1.map_err(|source| JvdError::Delone { level: 1, source })?;
+    Ok((Jvd::build(&t0, z1, &t1, z2)?, [ids0, ids1]))
 }
