@@ -6,7 +6,7 @@
 //! `w.x`, or of `w.y` when `w.x = 0`: a lexicographic comparison of input coordinates.
 
 use super::level::{Level, NONE};
-use crate::predicates::{Point2, Sign, insphere, lex_cmp2, orient2d, orient3d};
+use crate::predicates::{Point2, Point3, Sign, incircle, insphere, lex_cmp2, orient2d, orient3d};
 use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
 
 /// Sign of `δ·(u − w)`.
@@ -25,6 +25,12 @@ pub(crate) fn lex_sign(u: Point2, w: Point2) -> Sign {
 #[inline]
 pub(crate) fn cross_dirs(a: Point2, b: Point2, c: Point2, d: Point2) -> Sign {
     orient3d(a.lift(0.0), b.lift(0.0), c.lift(1.0), d.lift(1.0))
+}
+
+/// Same projection (exact comparison of input coordinates).
+#[inline]
+fn same_xy(u: Point3, v: Point3) -> bool {
+    u.x == v.x && u.y == v.y
 }
 
 /// Degenerate-path counters (updated only when an exact zero is met).
@@ -71,12 +77,8 @@ impl<'a> Geo<'a> {
     /// points): `q` nearer iff `δ·(p − q) < 0` (the larger wins).
     #[inline]
     pub fn nearer(&self, lv: usize, t: [u32; 3], p: u32, q: u32) -> (bool, bool) {
-        let a = self.l[lv];
         let o = &self.l[1 - lv];
-        let s = insphere(a.p3(t[0]), a.p3(t[1]), a.p3(t[2]), o.p3(p), o.p3(q));
-        // orient3d(t, p): Positive iff p's plane is below t's plane.
-        let below = if lv == 0 { self.sk.reversed() } else { self.sk };
-        match s.times(below) {
+        match self.nearer_sign(lv, t, p, q) {
             Sign::Positive => (true, false),
             Sign::Negative => (false, false),
             Sign::Zero => {
@@ -92,13 +94,37 @@ impl<'a> Geo<'a> {
         }
     }
 
+    /// Unperturbed sign of "`q` nearer than `p` to the circumcenter of `t`". A vertex of the
+    /// other level with the projection of a vertex of `t` lies on the circumcircle, so for
+    /// such `p` (or `q`) the 3D test reduces exactly to the 2D in-circle test of the other
+    /// point (and to `Zero` for both): the same sign, far cheaper on the degenerate inputs
+    /// (levels sharing points) where the exact path of insphere would be taken.
+    #[inline]
+    fn nearer_sign(&self, lv: usize, t: [u32; 3], p: u32, q: u32) -> Sign {
+        let a = self.l[lv];
+        let o = &self.l[1 - lv];
+        let (ta, tb, tc) = (a.p3(t[0]), a.p3(t[1]), a.p3(t[2]));
+        let (pp, qq) = (o.p3(p), o.p3(q));
+        let on = |x: Point3| same_xy(x, ta) || same_xy(x, tb) || same_xy(x, tc);
+        match (on(pp), on(qq)) {
+            (true, true) => Sign::Zero,
+            // |v − p| = R: q nearer iff strictly inside the circumcircle (t is ccw).
+            (true, false) => incircle(ta.xy(), tb.xy(), tc.xy(), qq.xy()),
+            // |v − q| = R: q nearer iff p strictly outside.
+            (false, true) => incircle(ta.xy(), tb.xy(), tc.xy(), pp.xy()).reversed(),
+            (false, false) => {
+                // orient3d(t, p): Positive iff p's plane is below t's plane.
+                let below = if lv == 0 { self.sk.reversed() } else { self.sk };
+                insphere(ta, tb, tc, pp, qq).times(below)
+            }
+        }
+    }
+
     /// Exact tie only (no perturbation): is `q` at the same distance as `p` from the
     /// circumcenter of `t`?
     #[inline]
     pub fn tied(&self, lv: usize, t: [u32; 3], p: u32, q: u32) -> bool {
-        let a = self.l[lv];
-        let o = &self.l[1 - lv];
-        insphere(a.p3(t[0]), a.p3(t[1]), a.p3(t[2]), o.p3(p), o.p3(q)) == Sign::Zero
+        self.nearer_sign(lv, t, p, q) == Sign::Zero
     }
 
     /// Do the Voronoi edge of the level-0 Delone edge `(a, b)` (flanking vertices `fa`) and
@@ -126,18 +152,29 @@ impl<'a> Geo<'a> {
             return false;
         }
         let sk = o.times(self.sk);
+        // If a vertex of one edge has the projection of a vertex of the other, x is at the
+        // same distance from all four, and a flank with the projection of any of them lies on
+        // the sphere: an exact zero known without the exact path of insphere.
+        let coincide = same_xy(a3, p3) || same_xy(a3, q3) || same_xy(b3, p3) || same_xy(b3, q3);
+        let side = |f: Point3| {
+            if coincide && (same_xy(f, a3) || same_xy(f, b3) || same_xy(f, p3) || same_xy(f, q3)) {
+                Sign::Zero
+            } else {
+                insphere(a3, b3, p3, q3, f).times(o)
+            }
+        };
         for &r in &fb {
             if r == NONE {
                 continue;
             }
-            match insphere(a3, b3, p3, q3, l1.p3(r)).times(o) {
+            match side(l1.p3(r)) {
                 Sign::Negative => {}
                 Sign::Positive => return false,
                 Sign::Zero => {
                     self.ties.crossing.fetch_add(1, Relaxed);
                     let s = lex_sign(l0.p2(b), l0.p2(a)).times(sk);
-                    let side = orient2d(l1.p2(p), l1.p2(q), l1.p2(r));
-                    if s.times(side) != Sign::Negative {
+                    let turn = orient2d(l1.p2(p), l1.p2(q), l1.p2(r));
+                    if s.times(turn) != Sign::Negative {
                         return false;
                     }
                 }
@@ -147,14 +184,14 @@ impl<'a> Geo<'a> {
             if c == NONE {
                 continue;
             }
-            match insphere(a3, b3, p3, q3, l0.p3(c)).times(o) {
+            match side(l0.p3(c)) {
                 Sign::Negative => {}
                 Sign::Positive => return false,
                 Sign::Zero => {
                     self.ties.crossing.fetch_add(1, Relaxed);
                     let t = lex_sign(l1.p2(q), l1.p2(p)).times(sk);
-                    let side = orient2d(l0.p2(a), l0.p2(b), l0.p2(c));
-                    if t.times(side) != Sign::Negative {
+                    let turn = orient2d(l0.p2(a), l0.p2(b), l0.p2(c));
+                    if t.times(turn) != Sign::Negative {
                         return false;
                     }
                 }

@@ -209,12 +209,12 @@ pub(crate) fn check(j: &Jvd) -> Result<(), JvdError> {
             };
             (0..3).all(|k| orient2d(pr(a, k), pr(b, k), pr(c, k)) == Sign::Zero)
         };
-        if let Some(&c) = pts.iter().find(|&&c| !collinear(c)) {
-            if let Some(d) = pts.iter().find(|&&d| orient3d(a, b, c, d) != Sign::Zero) {
-                return bad(format!(
-                    "no tetrahedron, but the points are not coplanar ({d:?})"
-                ));
-            }
+        if let Some(&c) = pts.iter().find(|&&c| !collinear(c))
+            && let Some(d) = pts.iter().find(|&&d| orient3d(a, b, c, d) != Sign::Zero)
+        {
+            return bad(format!(
+                "no tetrahedron, but the points are not coplanar ({d:?})"
+            ));
         }
         return Ok(());
     }
