@@ -276,6 +276,21 @@ fn from_points_with_the_delone_tree() {
         .unwrap()
         .is_valid()
         .unwrap();
+    // Duplicates (merged by the tree), collinear and one-point levels through the tree.
+    let mut dup = random_points(300, 33, 5.0);
+    dup.extend_from_slice(&dup.clone()[..100]);
+    let line: Vec<Point2> = (0..50).map(|i| p(i as f64, 2.0 * i as f64)).collect();
+    for lv in [&dup[..], &line, &[p(1.0, 1.0)], &g] {
+        for other in [&dup[..], &line] {
+            let (j, ids) =
+                delone::psm::jvd::build_jvd_from_points_with_ids(lv, 0.0, other, 1.0).unwrap();
+            j.is_valid().unwrap();
+            assert_eq!(ids[0].len(), lv.len());
+            for (k, id) in ids[1].iter().enumerate() {
+                assert_eq!(j.points[1][id.idx()], other[k]);
+            }
+        }
+    }
 }
 
 #[test]
