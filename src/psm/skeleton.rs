@@ -30,9 +30,9 @@
 //! or on a vertex is not strictly inside and is skipped, counted). The accepted points are
 //! inserted and then the conditions are established again (§6.1).
 
-use crate::delone_tree::{DeloneTree, TriangleId, VertexId};
-use crate::predicates::Point2;
-use crate::psm::conditions::{ConditionError, ConditionStats};
+use crate::delone_tree::{DeloneError, DeloneTree, Location, TriangleId, VertexId};
+use crate::predicates::{Point2, check_point2, lex_cmp2};
+use crate::psm::conditions::{ConditionError, ConditionStats, Dd, satisfy_conditions};
 use std::collections::HashMap;
 use thiserror::Error;
 
@@ -65,40 +65,78 @@ pub enum SkeletonError {
         a: VertexId,
         b: VertexId,
     },
+    /// The flood fill reached a triangle with both sides (the contour lists do not form closed
+    /// cycles of Delone edges, or two contours share an edge).
+    #[error("inconsistent classification across the Delone edge ({a:?}, {b:?})")]
+    Inconsistent { a: VertexId, b: VertexId },
+    /// A contour list is unusable (fewer than 3 vertices, unknown vertex, repeated edge).
+    #[error("contour {contour}: {reason}")]
+    InvalidContour { contour: usize, reason: String },
+    /// The Delone tree refused an internal point.
+    #[error("cannot insert internal point ({x}, {y}): {source}")]
+    Delone {
+        x: f64,
+        y: f64,
+        #[source]
+        source: DeloneError,
+    },
     /// The conditions could not be re-established after inserting internal points.
     #[error(transparent)]
     Conditions(#[from] ConditionError),
 }
 
-/// The side of every current triangle of a level, plus its contour edges.
+const NO_SIDE: u8 = 0;
+const INTERNAL: u8 = 1;
+const EXTERNAL: u8 = 2;
+
+/// The side of every current triangle of a level, plus its contour edges. Valid for the tree it
+/// was computed from until the next insertion.
 #[derive(Clone, Debug, Default)]
 pub struct Classification {
-    side: HashMap<TriangleId, Side>,
+    /// Indexed by triangle id (`NO_SIDE` for ids that are not current finite triangles).
+    side: Vec<u8>,
+    /// Undirected contour edge → its contour.
     contour_edges: HashMap<(VertexId, VertexId), usize>,
+    internal: usize,
+    external: usize,
 }
 
 impl Classification {
-    /// The side of the triangle `t` (a current triangle of the classified tree).
+    /// The side of the triangle `t` (None if `t` is not a current triangle of the classified
+    /// tree).
     pub fn side(&self, t: TriangleId) -> Option<Side> {
-        self.side.get(&t).copied()
+        match self.side.get(t.idx()).copied() {
+            Some(INTERNAL) => Some(Side::Internal),
+            Some(EXTERNAL) => Some(Side::External),
+            _ => None,
+        }
     }
     /// Whether `(a, b)` (either direction) is a contour edge; returns its contour.
     pub fn contour_of_edge(&self, a: VertexId, b: VertexId) -> Option<usize> {
         self.contour_edges.get(&(a.min(b), a.max(b))).copied()
     }
-    /// The internal triangles.
-    pub fn internal(&self) -> impl Iterator<Item = TriangleId> + '_ {
-        self.side
-            .iter()
-            .filter(|(_, s)| **s == Side::Internal)
-            .map(|(t, _)| *t)
+    /// Number of internal triangles.
+    pub fn num_internal(&self) -> usize {
+        self.internal
     }
-    /// The external triangles.
+    /// Number of external triangles.
+    pub fn num_external(&self) -> usize {
+        self.external
+    }
+    /// The internal triangles, in id order.
+    pub fn internal(&self) -> impl Iterator<Item = TriangleId> + '_ {
+        self.with(INTERNAL)
+    }
+    /// The external triangles, in id order.
     pub fn external(&self) -> impl Iterator<Item = TriangleId> + '_ {
+        self.with(EXTERNAL)
+    }
+    fn with(&self, s: u8) -> impl Iterator<Item = TriangleId> + '_ {
         self.side
             .iter()
-            .filter(|(_, s)| **s == Side::External)
-            .map(|(t, _)| *t)
+            .enumerate()
+            .filter(move |(_, v)| **v == s)
+            .map(|(t, _)| TriangleId(t as u32))
     }
 }
 
@@ -106,13 +144,106 @@ impl Classification {
 ///
 /// Precondition: condition 0/1 holds for `contours` (checked: [`SkeletonError::ConditionMissing`]);
 /// contours oriented with the material to their left (checked:
-/// [`SkeletonError::Orientation`]).
+/// [`SkeletonError::Orientation`]). Cost O(n) plus one `edge` query per contour edge.
 pub fn classify(
     tree: &DeloneTree,
     contours: &[Vec<VertexId>],
 ) -> Result<Classification, SkeletonError> {
-    let _ = (tree, contours);
-    todo!()
+    let mut contour_edges = HashMap::new();
+    for (k, c) in contours.iter().enumerate() {
+        if c.len() < 3 {
+            return Err(SkeletonError::InvalidContour {
+                contour: k,
+                reason: format!("{} vertices (at least 3 needed)", c.len()),
+            });
+        }
+        for i in 0..c.len() {
+            let (a, b) = (c[i], c[(i + 1) % c.len()]);
+            if tree.edge(a, b).is_none() {
+                return Err(SkeletonError::ConditionMissing { contour: k, a, b });
+            }
+            if contour_edges.insert((a.min(b), a.max(b)), k).is_some() {
+                return Err(SkeletonError::InvalidContour {
+                    contour: k,
+                    reason: format!("edge ({a:?}, {b:?}) is used twice"),
+                });
+            }
+        }
+    }
+    let mut cls = Classification {
+        side: vec![NO_SIDE; tree.triangle_id_bound()],
+        contour_edges,
+        internal: 0,
+        external: 0,
+    };
+    let is_contour = |cls: &Classification, a: VertexId, b: VertexId| {
+        cls.contour_edges.contains_key(&(a.min(b), a.max(b)))
+    };
+    // Seeds: the triangles along the hull (outside is external; crossing a contour edge flips).
+    let hull = tree.convex_hull();
+    let mut stack: Vec<TriangleId> = Vec::new();
+    for i in 0..hull.len() {
+        let (u, v) = (hull[i], hull[(i + 1) % hull.len()]);
+        let Some(t) = tree.edge(u, v).and_then(|e| e.left) else {
+            continue;
+        };
+        let s = if is_contour(&cls, u, v) {
+            INTERNAL
+        } else {
+            EXTERNAL
+        };
+        let cur = cls.side[t.idx()];
+        if cur == NO_SIDE {
+            cls.side[t.idx()] = s;
+            stack.push(t);
+        } else if cur != s {
+            return Err(SkeletonError::Inconsistent { a: u, b: v });
+        }
+    }
+    while let Some(t) = stack.pop() {
+        let tv = tree.triangle(t);
+        let s = cls.side[t.idx()];
+        for i in 0..3 {
+            let Some(n) = tree.neighbor(t, i) else {
+                continue;
+            };
+            let (a, b) = (tv[(i + 1) % 3], tv[(i + 2) % 3]);
+            let sn = if is_contour(&cls, a, b) {
+                INTERNAL + EXTERNAL - s
+            } else {
+                s
+            };
+            let cur = cls.side[n.idx()];
+            if cur == NO_SIDE {
+                cls.side[n.idx()] = sn;
+                stack.push(n);
+            } else if cur != sn {
+                return Err(SkeletonError::Inconsistent { a, b });
+            }
+        }
+    }
+    for s in &cls.side {
+        match *s {
+            INTERNAL => cls.internal += 1,
+            EXTERNAL => cls.external += 1,
+            _ => {}
+        }
+    }
+    // The orientation must agree: material (internal) to the left of each directed edge.
+    for (k, c) in contours.iter().enumerate() {
+        for i in 0..c.len() {
+            let (a, b) = (c[i], c[(i + 1) % c.len()]);
+            let Some(e) = tree.edge(a, b) else {
+                return Err(SkeletonError::ConditionMissing { contour: k, a, b });
+            };
+            let left_ok = e.left.is_some_and(|t| cls.side[t.idx()] == INTERNAL);
+            let right_ok = e.right.is_none_or(|t| cls.side[t.idx()] == EXTERNAL);
+            if !left_ok || !right_ok {
+                return Err(SkeletonError::Orientation { contour: k, a, b });
+            }
+        }
+    }
+    Ok(cls)
 }
 
 /// The Voronoi skeletons of a classified level, as the dual Delone elements (Voronoi vertices
@@ -134,24 +265,64 @@ pub struct VoronoiSkeletons {
 
 /// Computes the IVS and EVS of a classified level (§5.3.1).
 pub fn skeletons(tree: &DeloneTree, classification: &Classification) -> VoronoiSkeletons {
-    let _ = (tree, classification);
-    todo!()
+    let mut sk = VoronoiSkeletons {
+        ivs_vertices: classification.internal().collect(),
+        evs_vertices: classification.external().collect(),
+        ..Default::default()
+    };
+    for (a, b) in tree.edges() {
+        if classification.contour_of_edge(a, b).is_some() {
+            continue;
+        }
+        let Some(e) = tree.edge(a, b) else { continue };
+        let l = e.left.and_then(|t| classification.side(t));
+        let r = e.right.and_then(|t| classification.side(t));
+        match (l, r) {
+            (Some(Side::Internal), Some(Side::Internal)) => sk.ivs_edges.push((a, b)),
+            (Some(Side::External), Some(Side::External)) => sk.evs_edges.push((a, b)),
+            (Some(Side::External), None) | (None, Some(Side::External)) => sk.evs_rays.push((a, b)),
+            // Across a non-contour edge both sides agree (flood fill); a hull edge borders
+            // the outside, which is external.
+            _ => {}
+        }
+    }
+    sk
 }
 
 /// The circumcenter of the triangle `(a, b, c)` (not collinear), computed in double-double
 /// arithmetic and rounded to f64 (within about one ulp of the exact circumcenter). A
 /// construction: never used in a decision about `a, b, c`.
 pub fn circumcenter(a: Point2, b: Point2, c: Point2) -> Point2 {
-    let _ = (a, b, c);
-    todo!()
+    let bx = Dd::diff(b.x, a.x);
+    let by = Dd::diff(b.y, a.y);
+    let cx = Dd::diff(c.x, a.x);
+    let cy = Dd::diff(c.y, a.y);
+    let d = bx.mul(cy).sub(by.mul(cx));
+    let d = d.add(d);
+    let b2 = bx.mul(bx).add(by.mul(by));
+    let c2 = cx.mul(cx).add(cy.mul(cy));
+    let ux = cy.mul(b2).sub(by.mul(c2)).div(d);
+    let uy = bx.mul(c2).sub(cx.mul(b2)).div(d);
+    Point2::new(
+        Dd::from_f64(a.x).add(ux).to_f64(),
+        Dd::from_f64(a.y).add(uy).to_f64(),
+    )
 }
 
 /// The EVS vertices of a classified level as points (rounded circumcenters of its external
 /// triangles), sorted lexicographically and deduplicated: the candidates that Algorithm 6
 /// offers to the adjacent level.
 pub fn evs_points(tree: &DeloneTree, classification: &Classification) -> Vec<Point2> {
-    let _ = (tree, classification);
-    todo!()
+    let mut pts: Vec<Point2> = classification
+        .external()
+        .map(|t| {
+            let [a, b, c] = tree.triangle(t);
+            circumcenter(tree.point(a), tree.point(b), tree.point(c))
+        })
+        .collect();
+    pts.sort_by(|p, q| lex_cmp2(*p, *q));
+    pts.dedup_by(|p, q| lex_cmp2(*p, *q).is_eq());
+    pts
 }
 
 /// Where a point lies with respect to a classified level's solid, decided exactly.
@@ -173,8 +344,25 @@ pub enum PointSide {
 /// Exact location of `p` against the solid of a classified level (the classification must be
 /// of the current `tree`).
 pub fn point_side(tree: &DeloneTree, classification: &Classification, p: Point2) -> PointSide {
-    let _ = (tree, classification, p);
-    todo!()
+    if check_point2(p).is_err() {
+        return PointSide::Inadmissible;
+    }
+    let side_of = |t: Option<TriangleId>| match t.and_then(|t| classification.side(t)) {
+        Some(Side::Internal) => PointSide::Inside,
+        _ => PointSide::Outside,
+    };
+    match tree.locate(p) {
+        Location::Empty | Location::OutsideHull => PointSide::Outside,
+        Location::OnVertex(v) => PointSide::OnVertex(v),
+        Location::OnEdge(a, b) => {
+            if classification.contour_of_edge(a, b).is_some() {
+                PointSide::OnContour
+            } else {
+                side_of(tree.edge(a, b).and_then(|e| e.left.or(e.right)))
+            }
+        }
+        Location::InTriangle(t) => side_of(Some(t)),
+    }
 }
 
 /// What [`add_internal_points`] did.
@@ -188,7 +376,7 @@ pub struct InternalPointsStats {
     pub outside: usize,
     /// Candidates on a contour edge (not strictly inside: skipped).
     pub on_contour: usize,
-    /// Candidates coinciding with an existing vertex (skipped).
+    /// Candidates coinciding with an existing vertex or with another candidate (skipped).
     pub on_vertex: usize,
     /// Candidates with an inadmissible coordinate (skipped).
     pub inadmissible: usize,
@@ -207,6 +395,38 @@ pub fn add_internal_points(
     candidates: &[Point2],
     max_rounds: usize,
 ) -> Result<InternalPointsStats, SkeletonError> {
-    let _ = (tree, contours, candidates, max_rounds);
-    todo!()
+    let cls = classify(tree, contours)?;
+    let mut stats = InternalPointsStats {
+        candidates: candidates.len(),
+        ..Default::default()
+    };
+    let mut inside = Vec::new();
+    for &p in candidates {
+        match point_side(tree, &cls, p) {
+            PointSide::Inside => inside.push(p),
+            PointSide::Outside => stats.outside += 1,
+            PointSide::OnContour => stats.on_contour += 1,
+            PointSide::OnVertex(_) => stats.on_vertex += 1,
+            PointSide::Inadmissible => stats.inadmissible += 1,
+        }
+    }
+    inside.sort_by(|p, q| lex_cmp2(*p, *q));
+    let before_dedup = inside.len();
+    inside.dedup_by(|p, q| lex_cmp2(*p, *q).is_eq());
+    stats.on_vertex += before_dedup - inside.len();
+    for p in inside {
+        let n = tree.num_vertices();
+        let v = tree.insert(p).map_err(|source| SkeletonError::Delone {
+            x: p.x,
+            y: p.y,
+            source,
+        })?;
+        if v.idx() < n {
+            stats.on_vertex += 1;
+        } else {
+            stats.inserted.push(v);
+        }
+    }
+    stats.conditions = satisfy_conditions(tree, contours, max_rounds)?;
+    Ok(stats)
 }
