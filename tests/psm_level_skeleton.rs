@@ -5,10 +5,12 @@ mod psm_level_common;
 
 use delone::delone_tree::{DeloneTree, VertexId};
 use delone::predicates::Point2;
-use delone::psm::conditions::{DEFAULT_MAX_ROUNDS, check_conditions, satisfy_conditions};
+use delone::psm::conditions::{
+    DEFAULT_MAX_ROUNDS, check_conditions, satisfy_conditions, sync_refinements,
+};
 use delone::psm::skeleton::{
     PointSide, Side, SkeletonError, add_internal_points, circumcenter, classify, evs_points,
-    point_side, skeletons,
+    point_side, skeletons, slab_internal_points,
 };
 use psm_level_common::*;
 use rand::{Rng, SeedableRng};
@@ -284,4 +286,87 @@ fn internal_points_between_offset_shapes() {
             }
         }
     }
+}
+
+fn points_of(tree: &DeloneTree, c: &[VertexId]) -> Vec<(u64, u64)> {
+    c.iter()
+        .map(|v| {
+            let q = tree.point(*v);
+            (q.x.to_bits(), q.y.to_bits())
+        })
+        .collect()
+}
+
+/// Rotates a cycle to start at its smallest element.
+fn canonical(mut v: Vec<(u64, u64)>) -> Vec<(u64, u64)> {
+    let i = (0..v.len()).min_by_key(|&i| v[i]).unwrap_or(0);
+    v.rotate_left(i);
+    v
+}
+
+#[test]
+fn slab_internal_points_and_common_refinement() {
+    // Level i is shared by the slab below (with level h) and the slab above (with level j):
+    // each slab inserts different internal points, whose conditions split i's contour edges
+    // differently; `sync_refinements` brings the two copies of i to one contour refinement.
+    let mut differed = 0;
+    for seed in 0..8 {
+        let shift = |s: Vec<Point2>, dx: f64, dy: f64| -> Vec<Point2> {
+            s.into_iter().map(|q| p(q.x + dx, q.y + dy)).collect()
+        };
+        let level_i = vec![star(40, 5.0, 10.0, seed)];
+        let level_h = vec![shift(star(40, 5.0, 10.0, seed + 50), 3.0, -2.0)];
+        let level_j = vec![shift(star(40, 5.0, 10.0, seed + 90), -3.0, 2.5)];
+        let (mut ti_lo, mut ci_lo) = refined_level(&level_i); // i in the slab (h, i)
+        let (mut ti_up, mut ci_up) = refined_level(&level_i); // i in the slab (i, j)
+        let (mut th, mut ch) = refined_level(&level_h);
+        let (mut tj, mut cj) = refined_level(&level_j);
+        let below =
+            slab_internal_points(&mut th, &mut ch, &mut ti_lo, &mut ci_lo, DEFAULT_MAX_ROUNDS)
+                .expect("slab (h, i)");
+        let above =
+            slab_internal_points(&mut ti_up, &mut ci_up, &mut tj, &mut cj, DEFAULT_MAX_ROUNDS)
+                .expect("slab (i, j)");
+        assert!(!below.upper.inserted.is_empty() || !above.lower.inserted.is_empty());
+        for (t, c) in [(&th, &ch), (&ti_lo, &ci_lo), (&ti_up, &ci_up), (&tj, &cj)] {
+            check_conditions(t, c).expect("conditions after internal points");
+        }
+        let before_lo = canonical(points_of(&ti_lo, &ci_lo[0]));
+        let before_up = canonical(points_of(&ti_up, &ci_up[0]));
+        if before_lo != before_up {
+            differed += 1;
+        }
+        let stats = sync_refinements(
+            &mut ti_lo,
+            &mut ci_lo,
+            &mut ti_up,
+            &mut ci_up,
+            DEFAULT_MAX_ROUNDS,
+        )
+        .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let after_lo = canonical(points_of(&ti_lo, &ci_lo[0]));
+        let after_up = canonical(points_of(&ti_up, &ci_up[0]));
+        assert_eq!(
+            after_lo, after_up,
+            "seed {seed}: common refinement ({stats:?})"
+        );
+        // Both refinements survive in the common one.
+        for q in before_lo.iter().chain(&before_up) {
+            assert!(
+                after_lo.contains(q),
+                "seed {seed}: a contour point was lost"
+            );
+        }
+        for (t, c) in [(&ti_lo, &ci_lo), (&ti_up, &ci_up)] {
+            t.is_valid().expect("valid");
+            check_conditions(t, c).expect("conditions after sync");
+            classify(t, c).expect("classified after sync");
+        }
+        // Internal points stay in their own slab's copy.
+        for v in &below.upper.inserted {
+            let q = ti_lo.point(*v);
+            assert!(!after_lo.contains(&(q.x.to_bits(), q.y.to_bits())));
+        }
+    }
+    assert!(differed > 0, "some case needed a synchronisation");
 }

@@ -302,10 +302,17 @@ impl Dd {
 /// because that module is not this helper's file. Tested against exact rationals in
 /// `tests/psm_level_conditions.rs`.
 pub fn dot_sign(a: Point2, b: Point2, c: Point2) -> Sign {
-    let ux = a.x - c.x;
-    let uy = a.y - c.y;
-    let vx = b.x - c.x;
-    let vy = b.y - c.y;
+    dot_diff_sign(a, c, b, c)
+}
+
+/// Exact sign of `(a − b)·(c − d)`, by the same method as [`dot_sign`] (which is
+/// `dot_diff_sign(a, c, b, c)`). Used to order points along a direction exactly: `p` comes
+/// before `q` along `t → h` iff `dot_diff_sign(q, p, h, t)` is `Positive`.
+pub fn dot_diff_sign(a: Point2, b: Point2, c: Point2, d: Point2) -> Sign {
+    let ux = a.x - b.x;
+    let uy = a.y - b.y;
+    let vx = c.x - d.x;
+    let vy = c.y - d.y;
     let px = ux * vx;
     let py = uy * vy;
     let det = px + py;
@@ -318,10 +325,10 @@ pub fn dot_sign(a: Point2, b: Point2, c: Point2) -> Sign {
     if -det > bound {
         return Sign::Negative;
     }
-    let (ux, uxl) = two_diff(a.x, c.x);
-    let (uy, uyl) = two_diff(a.y, c.y);
-    let (vx, vxl) = two_diff(b.x, c.x);
-    let (vy, vyl) = two_diff(b.y, c.y);
+    let (ux, uxl) = two_diff(a.x, b.x);
+    let (uy, uyl) = two_diff(a.y, b.y);
+    let (vx, vxl) = two_diff(c.x, d.x);
+    let (vy, vyl) = two_diff(c.y, d.y);
     let mut e: Vec<f64> = Vec::with_capacity(16);
     for (p, q) in [
         (ux, vx),
@@ -338,6 +345,16 @@ pub fn dot_sign(a: Point2, b: Point2, c: Point2) -> Sign {
         grow_expansion(&mut e, h);
     }
     expansion_sign(&e)
+}
+
+/// Exact order of `p` and `q` along the direction `t → h`: by the parameter of their
+/// orthogonal projections, ties broken lexicographically (total order on distinct points).
+pub fn cmp_along(t: Point2, h: Point2, p: Point2, q: Point2) -> std::cmp::Ordering {
+    match dot_diff_sign(p, q, h, t) {
+        Sign::Negative => std::cmp::Ordering::Less,
+        Sign::Positive => std::cmp::Ordering::Greater,
+        Sign::Zero => crate::predicates::lex_cmp2(p, q),
+    }
 }
 
 /// Whether the angle at `c` in the triangle `(a, b, c)` is obtuse (strictly), exactly.
@@ -777,7 +794,7 @@ fn run_refiner(
 /// Splits the given contour edges at the given points, inserting them into the tree and the
 /// contours (for a common refinement of a level shared by two slabs). Each triple is
 /// `(a, b, p)`: `a → b` or `b → a` must be a contour edge; several points on one edge are
-/// inserted in lexicographic order along it. Returns the new vertex id of each point, in input
+/// inserted in their exact order along it ([`cmp_along`]). Returns the new vertex id of each point, in input
 /// order. A point equal to an existing vertex is an error (`SplitPointExists`), and so is a
 /// pair that is not a contour edge (`InvalidContour`).
 pub fn split_contour_edges(
@@ -809,11 +826,8 @@ pub fn split_contour_edges(
     let mut out = vec![VertexId(NONE); splits.len()];
     let res = (|| {
         for ((tail, head), mut idx) in by_edge {
-            let forward = crate::predicates::lex_cmp2(r.pt(tail), r.pt(head)).is_lt();
-            idx.sort_by(|&i, &j| {
-                let o = crate::predicates::lex_cmp2(splits[i].2, splits[j].2);
-                if forward { o } else { o.reverse() }
-            });
+            let (pt, ph) = (r.pt(tail), r.pt(head));
+            idx.sort_by(|&i, &j| cmp_along(pt, ph, splits[i].2, splits[j].2));
             let mut t = tail;
             for i in idx {
                 t = r.split(t, splits[i].2, AddedBy::Condition01)?;
@@ -870,4 +884,159 @@ pub fn check_conditions(
         }
     }
     Ok(())
+}
+
+/// What [`sync_refinements`] did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SyncStats {
+    /// Exchange rounds (0 if the copies already agreed).
+    pub rounds: usize,
+    /// Contour points copied from `b` into `a`.
+    pub copied_into_a: usize,
+    /// Contour points copied from `a` into `b`.
+    pub copied_into_b: usize,
+    /// Conditions re-established on `a` after each copy (accumulated).
+    pub conditions_a: ConditionStats,
+    /// Conditions re-established on `b` after each copy (accumulated).
+    pub conditions_b: ConditionStats,
+}
+
+fn key(p: Point2) -> (u64, u64) {
+    ((p.x + 0.0).to_bits(), (p.y + 0.0).to_bits())
+}
+
+/// The splits that bring the contours of `a` to contain every contour vertex of `b`.
+///
+/// Contour `k` of both copies refines the same input contour, so the vertices common to both
+/// appear in the same cyclic order in each; between two consecutive common vertices `pa`, `na`
+/// the vertices of `a` alone and of `b` alone are merged by their exact order along
+/// `pa → na` ([`cmp_along`]), each sequence keeping its own order.
+fn missing_splits(
+    a_tree: &DeloneTree,
+    a: &[Vec<VertexId>],
+    b_tree: &DeloneTree,
+    b: &[Vec<VertexId>],
+) -> Result<Vec<(VertexId, VertexId, Point2)>, ConditionError> {
+    if a.len() != b.len() {
+        return Err(ConditionError::InvalidContour {
+            contour: a.len().min(b.len()),
+            reason: format!("the copies have {} and {} contours", a.len(), b.len()),
+        });
+    }
+    let mut out = Vec::new();
+    for (k, (ca, cb)) in a.iter().zip(b).enumerate() {
+        let in_a: std::collections::HashMap<(u64, u64), usize> = ca
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (key(a_tree.point(*v)), i))
+            .collect();
+        let in_b: std::collections::HashSet<(u64, u64)> =
+            cb.iter().map(|v| key(b_tree.point(*v))).collect();
+        let Some(start) = cb
+            .iter()
+            .position(|v| in_a.contains_key(&key(b_tree.point(*v))))
+        else {
+            return Err(ConditionError::InvalidContour {
+                contour: k,
+                reason: "the two copies share no contour vertex".into(),
+            });
+        };
+        let nb = cb.len();
+        let na = ca.len();
+        let mut i = 0;
+        while i < nb {
+            // cb[start + i] is common; collect the b-only run after it.
+            let pa_b = cb[(start + i) % nb];
+            let ia = in_a[&key(b_tree.point(pa_b))];
+            let mut run = Vec::new();
+            let mut j = i + 1;
+            while j < nb && !in_a.contains_key(&key(b_tree.point(cb[(start + j) % nb]))) {
+                run.push(b_tree.point(cb[(start + j) % nb]));
+                j += 1;
+            }
+            let na_b = cb[(start + j) % nb];
+            let ja = in_a[&key(b_tree.point(na_b))];
+            if !run.is_empty() {
+                // The a-chain from ia to ja: vertices of a alone.
+                let mut chain = vec![ca[ia]];
+                let mut t = (ia + 1) % na;
+                while t != ja {
+                    if in_b.contains(&key(a_tree.point(ca[t]))) {
+                        return Err(ConditionError::InvalidContour {
+                            contour: k,
+                            reason: "the common vertices are not in the same order in both copies"
+                                .into(),
+                        });
+                    }
+                    chain.push(ca[t]);
+                    t = (t + 1) % na;
+                    if chain.len() > na {
+                        break;
+                    }
+                }
+                chain.push(ca[ja]);
+                let (pt, ph) = (a_tree.point(ca[ia]), a_tree.point(ca[ja]));
+                // Merge: each run point goes into the a-edge whose head is the first chain
+                // vertex after it along pt → ph.
+                let mut e = 0; // edge chain[e] → chain[e + 1]
+                for q in run {
+                    while e + 2 < chain.len()
+                        && cmp_along(pt, ph, a_tree.point(chain[e + 1]), q).is_lt()
+                    {
+                        e += 1;
+                    }
+                    out.push((chain[e], chain[e + 1], q));
+                }
+            }
+            i = j;
+        }
+    }
+    Ok(out)
+}
+
+/// Brings two copies of one level to a common contour refinement: `a` and `b` hold the same
+/// contours (contour `k` of each refines the same input contour, e.g. the level as refined in
+/// the slab below and in the slab above), each refined independently. Every contour vertex of
+/// one is spliced into the other at the same coordinates (by the exact order along the edge),
+/// then the conditions are re-established on both, and so on until both have the same contour
+/// vertices — at most `max_rounds` exchanges (then [`ConditionError::RoundLimit`]).
+///
+/// Non-contour vertices (internal points) are not exchanged: they belong to their slab.
+/// On success, contour `k` of `a` and of `b` list the same points in the same cyclic order, and
+/// conditions 0/1 and 2 hold on both.
+pub fn sync_refinements(
+    a_tree: &mut DeloneTree,
+    a_contours: &mut [Vec<VertexId>],
+    b_tree: &mut DeloneTree,
+    b_contours: &mut [Vec<VertexId>],
+    max_rounds: usize,
+) -> Result<SyncStats, ConditionError> {
+    let mut stats = SyncStats::default();
+    loop {
+        let into_a = missing_splits(a_tree, a_contours, b_tree, b_contours)?;
+        let into_b = missing_splits(b_tree, b_contours, a_tree, a_contours)?;
+        if into_a.is_empty() && into_b.is_empty() {
+            return Ok(stats);
+        }
+        if stats.rounds >= max_rounds {
+            return Err(ConditionError::RoundLimit {
+                rounds: stats.rounds,
+                pending01: into_a.len() + into_b.len(),
+                pending2: 0,
+            });
+        }
+        stats.rounds += 1;
+        if !into_a.is_empty() {
+            split_contour_edges(a_tree, a_contours, &into_a)?;
+            stats.copied_into_a += into_a.len();
+            let s = satisfy_conditions(a_tree, a_contours, max_rounds)?;
+            stats.conditions_a.accumulate(&s);
+        }
+        if !into_b.is_empty() {
+            split_contour_edges(b_tree, b_contours, &into_b)?;
+            stats.copied_into_b += into_b.len();
+            let s = satisfy_conditions(b_tree, b_contours, max_rounds)?;
+            stats.conditions_b.accumulate(&s);
+        }
+    }
 }

@@ -430,3 +430,42 @@ pub fn add_internal_points(
     stats.conditions = satisfy_conditions(tree, contours, max_rounds)?;
     Ok(stats)
 }
+
+/// What [`slab_internal_points`] did on the two levels of a slab.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SlabInternalPoints {
+    /// Internal points added to the lower level (from the upper level's EVS).
+    pub lower: InternalPointsStats,
+    /// Internal points added to the upper level (from the lower level's EVS).
+    pub upper: InternalPointsStats,
+}
+
+/// Algorithm 6 for both levels of a slab (§5.3: "the External Voronoi Vertices on level i whose
+/// projections fall inside any contour on level j are added to the triangulation of level j and
+/// vice versa"). Both candidate sets are taken from the levels as they are on entry (before
+/// either receives internal points), then each level gets the other's and its conditions are
+/// re-established.
+///
+/// The trees and contours passed here are the slab's own copies: internal points belong to one
+/// slab (they are lifted to its mid-plane, §6.2), so a level shared by two slabs gets different
+/// internal points in each. The re-established conditions may split contour edges differently
+/// in the two copies; [`crate::psm::conditions::sync_refinements`] brings two copies of a level
+/// to a common contour refinement.
+///
+/// Precondition: conditions 0/1 and 2 hold on both levels; contours oriented (material to the
+/// left).
+pub fn slab_internal_points(
+    lower_tree: &mut DeloneTree,
+    lower_contours: &mut [Vec<VertexId>],
+    upper_tree: &mut DeloneTree,
+    upper_contours: &mut [Vec<VertexId>],
+    max_rounds: usize,
+) -> Result<SlabInternalPoints, SkeletonError> {
+    let lower_cls = classify(lower_tree, lower_contours)?;
+    let upper_cls = classify(upper_tree, upper_contours)?;
+    let from_lower = evs_points(lower_tree, &lower_cls);
+    let from_upper = evs_points(upper_tree, &upper_cls);
+    let lower = add_internal_points(lower_tree, lower_contours, &from_upper, max_rounds)?;
+    let upper = add_internal_points(upper_tree, upper_contours, &from_lower, max_rounds)?;
+    Ok(SlabInternalPoints { lower, upper })
+}
