@@ -9,8 +9,9 @@ use delone::psm::conditions::{
     DEFAULT_MAX_ROUNDS, check_conditions, satisfy_conditions, sync_refinements,
 };
 use delone::psm::skeleton::{
-    PointSide, Side, SkeletonError, add_internal_points, circumcenter, classify, evs_points,
-    point_side, skeletons, slab_internal_points,
+    InternalPointPolicy, PointSide, Side, SkeletonError, add_internal_points,
+    add_internal_points_with, circumcenter, classify, evs_points, point_side, skeletons,
+    slab_internal_points,
 };
 use psm_level_common::*;
 use rand::{Rng, SeedableRng};
@@ -34,6 +35,13 @@ fn centroid(tree: &DeloneTree, t: delone::delone_tree::TriangleId) -> RPoint {
         x: (rat(a.x) + rat(b.x) + rat(c.x)) / 3,
         y: (rat(a.y) + rat(b.y) + rat(c.y)) / 3,
     }
+}
+
+/// Exact oracle: `q` strictly inside the diametral circle of some contour edge.
+fn encroaches_exact(shape: &[Vec<Point2>], q: Point2) -> bool {
+    shape
+        .iter()
+        .any(|c| (0..c.len()).any(|i| dot_exact(c[i], c[(i + 1) % c.len()], q) < 0))
 }
 
 /// Classification, skeletons and their invariants against the exact oracle.
@@ -213,17 +221,46 @@ fn internal_points_from_a_branching_level() {
     assert!(!cand.is_empty());
     let (mut ti, mut idi) = refined_level(&level_i);
     let shape_i = polys(&ti, &idi);
-    let expected: Vec<Point2> = cand
+    let inside: Vec<Point2> = cand
         .iter()
         .copied()
         .filter(|c| solid_exact(&shape_i, &rp(*c)) == Pip::Inside)
         .filter(|c| !ti.points().contains(c))
         .collect();
-    assert!(!expected.is_empty(), "some EVS vertices of j fall inside i");
+    assert!(!inside.is_empty(), "some EVS vertices of j fall inside i");
+    let expected: Vec<Point2> = inside
+        .iter()
+        .copied()
+        .filter(|c| !encroaches_exact(&shape_i, *c))
+        .collect();
+    assert!(!expected.is_empty());
+    // The thesis's policy on a copy: every inside candidate, then the conditions again.
+    let (mut ta, mut ida) = (ti.clone(), idi.clone());
+    let all = add_internal_points_with(
+        &mut ta,
+        &mut ida,
+        &cand,
+        DEFAULT_MAX_ROUNDS,
+        InternalPointPolicy::All,
+    )
+    .expect("all");
+    assert_eq!(all.inserted.len(), inside.len());
+    assert_eq!(all.encroaching, 0);
+    ta.is_valid().expect("valid");
+    check_conditions(&ta, &ida).expect("conditions after All");
+    // The default: the encroaching ones are skipped, and the contours stay as they are.
     let n_before = ti.num_vertices();
+    let contours_before = idi.clone();
     let stats = add_internal_points(&mut ti, &mut idi, &cand, DEFAULT_MAX_ROUNDS).expect("ok");
     assert_eq!(stats.candidates, cand.len());
     assert_eq!(stats.inserted.len(), expected.len(), "{stats:?}");
+    assert_eq!(stats.encroaching, inside.len() - expected.len());
+    assert_eq!(
+        stats.conditions.added.len(),
+        0,
+        "non-encroaching points need no split"
+    );
+    assert_eq!(idi, contours_before);
     for v in &stats.inserted {
         let q = ti.point(*v);
         assert!(v.idx() >= n_before);
@@ -260,7 +297,11 @@ fn internal_points_between_offset_shapes() {
         let shape_i = polys(&ti, &idi);
         let inside = cand
             .iter()
-            .filter(|c| solid_exact(&shape_i, &rp(**c)) == Pip::Inside && !ti.points().contains(c))
+            .filter(|c| {
+                solid_exact(&shape_i, &rp(**c)) == Pip::Inside
+                    && !ti.points().contains(c)
+                    && !encroaches_exact(&shape_i, **c)
+            })
             .count();
         let stats = add_internal_points(&mut ti, &mut idi, &cand, DEFAULT_MAX_ROUNDS)
             .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
@@ -270,7 +311,8 @@ fn internal_points_between_offset_shapes() {
                 + stats.outside
                 + stats.on_contour
                 + stats.on_vertex
-                + stats.inadmissible,
+                + stats.inadmissible
+                + stats.encroaching,
             cand.len()
         );
         for v in &stats.inserted {
@@ -321,12 +363,24 @@ fn slab_internal_points_and_common_refinement() {
         let (mut ti_up, mut ci_up) = refined_level(&level_i); // i in the slab (i, j)
         let (mut th, mut ch) = refined_level(&level_h);
         let (mut tj, mut cj) = refined_level(&level_j);
-        let below =
-            slab_internal_points(&mut th, &mut ch, &mut ti_lo, &mut ci_lo, DEFAULT_MAX_ROUNDS)
-                .expect("slab (h, i)");
-        let above =
-            slab_internal_points(&mut ti_up, &mut ci_up, &mut tj, &mut cj, DEFAULT_MAX_ROUNDS)
-                .expect("slab (i, j)");
+        let below = slab_internal_points(
+            &mut th,
+            &mut ch,
+            &mut ti_lo,
+            &mut ci_lo,
+            DEFAULT_MAX_ROUNDS,
+            InternalPointPolicy::All,
+        )
+        .expect("slab (h, i)");
+        let above = slab_internal_points(
+            &mut ti_up,
+            &mut ci_up,
+            &mut tj,
+            &mut cj,
+            DEFAULT_MAX_ROUNDS,
+            InternalPointPolicy::All,
+        )
+        .expect("slab (i, j)");
         assert!(!below.upper.inserted.is_empty() || !above.lower.inserted.is_empty());
         for (t, c) in [(&th, &ch), (&ti_lo, &ci_lo), (&ti_up, &ci_up), (&tj, &cj)] {
             check_conditions(t, c).expect("conditions after internal points");

@@ -31,8 +31,8 @@
 //! inserted and then the conditions are established again (§6.1).
 
 use crate::delone_tree::{DeloneError, DeloneTree, Location, TriangleId, VertexId};
-use crate::predicates::{Point2, check_point2, lex_cmp2};
-use crate::psm::conditions::{ConditionError, ConditionStats, Dd, satisfy_conditions};
+use crate::predicates::{Point2, Sign, check_point2, incircle, lex_cmp2};
+use crate::psm::conditions::{ConditionError, ConditionStats, Dd, dot_sign, satisfy_conditions};
 use std::collections::HashMap;
 use thiserror::Error;
 
@@ -380,20 +380,111 @@ pub struct InternalPointsStats {
     pub on_vertex: usize,
     /// Candidates with an inadmissible coordinate (skipped).
     pub inadmissible: usize,
+    /// Candidates inside the solid but strictly inside the diametral circle of a contour edge
+    /// (skipped under [`InternalPointPolicy::NonEncroaching`]).
+    pub encroaching: usize,
     /// The conditions re-established after the insertion.
     pub conditions: ConditionStats,
 }
 
-/// Algorithm 6: inserts into level i (`tree`, `contours`) every candidate (the EVS vertices of
-/// the adjacent level j, see [`evs_points`]) that lies strictly inside level i's solid, then
-/// establishes conditions 0/1 and 2 again (at most `max_rounds` rounds).
-///
-/// Precondition: conditions 0/1 (at least) hold; contours oriented (material to the left).
+/// Which candidates [`add_internal_points_with`] inserts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum InternalPointPolicy {
+    /// Every candidate strictly inside the solid that does not encroach a contour edge, i.e.
+    /// does not lie strictly inside the diametral circle of a contour edge (decided exactly
+    /// with [`crate::psm::conditions::dot_sign`]). Such a point breaks neither condition 0/1
+    /// nor condition 2 (a contour edge with an empty diametral circle stays a Delone edge with
+    /// no obtuse angle in front), so the contours are not refined again and a level shared by
+    /// two slabs keeps one contour refinement. The default: with [`Self::All`], an EVS vertex
+    /// of the adjacent level that falls within rounding distance of a contour vertex (common
+    /// when adjacent levels share grid coordinates, as in RT structure sets) makes condition 2
+    /// ask for a projection that is not representable (seen on "Lt Lung").
+    #[default]
+    NonEncroaching,
+    /// The thesis's Algorithm 6: every candidate strictly inside the solid; the conditions
+    /// re-established afterwards may then split contour edges.
+    All,
+}
+
+/// Algorithm 6 with the default [`InternalPointPolicy::NonEncroaching`]: see
+/// [`add_internal_points_with`].
 pub fn add_internal_points(
     tree: &mut DeloneTree,
     contours: &mut [Vec<VertexId>],
     candidates: &[Point2],
     max_rounds: usize,
+) -> Result<InternalPointsStats, SkeletonError> {
+    add_internal_points_with(
+        tree,
+        contours,
+        candidates,
+        max_rounds,
+        InternalPointPolicy::default(),
+    )
+}
+
+/// Whether `p`, located in the triangles `start`, lies strictly inside the diametral circle of
+/// a contour edge. That circle's disk, on each side of the edge, lies in the circumdisk of the
+/// triangle on that side (its apex angle is not obtuse: condition 2), so such an edge belongs to
+/// a triangle whose circumcircle strictly contains `p`; those triangles form a connected set
+/// (the conflict region) containing `start`, searched by exact in-circle tests.
+fn encroaches(
+    tree: &DeloneTree,
+    classification: &Classification,
+    p: Point2,
+    start: &[TriangleId],
+) -> bool {
+    let mut seen: std::collections::HashSet<TriangleId> = start.iter().copied().collect();
+    let mut stack: Vec<TriangleId> = start.to_vec();
+    while let Some(t) = stack.pop() {
+        let tv = tree.triangle(t);
+        for i in 0..3 {
+            let (a, b) = (tv[(i + 1) % 3], tv[(i + 2) % 3]);
+            if classification.contour_of_edge(a, b).is_some()
+                && dot_sign(tree.point(a), tree.point(b), p) == Sign::Negative
+            {
+                return true;
+            }
+            if let Some(n) = tree.neighbor(t, i) {
+                if seen.contains(&n) {
+                    continue;
+                }
+                let [u, v, w] = tree.triangle(n).map(|x| tree.point(x));
+                if incircle(u, v, w, p) == Sign::Positive {
+                    seen.insert(n);
+                    stack.push(n);
+                }
+            }
+        }
+    }
+    false
+}
+
+/// The triangles containing `p` (one, or two for a point on an edge), by exact location.
+fn containing_triangles(tree: &DeloneTree, p: Point2) -> Vec<TriangleId> {
+    match tree.locate(p) {
+        Location::InTriangle(t) => vec![t],
+        Location::OnEdge(a, b) => tree
+            .edge(a, b)
+            .map(|e| [e.left, e.right].into_iter().flatten().collect())
+            .unwrap_or_default(),
+        _ => Vec::new(),
+    }
+}
+
+/// Algorithm 6: inserts into level i (`tree`, `contours`) the candidates (the EVS vertices of
+/// the adjacent level j, see [`evs_points`]) that lie strictly inside level i's solid and that
+/// `policy` admits, then establishes conditions 0/1 and 2 again (at most `max_rounds` rounds;
+/// under the default policy this adds nothing). All decisions are made on the tree as it is on
+/// entry (the admitted candidates do not change the contour edges).
+///
+/// Precondition: conditions 0/1 and 2 hold; contours oriented (material to the left).
+pub fn add_internal_points_with(
+    tree: &mut DeloneTree,
+    contours: &mut [Vec<VertexId>],
+    candidates: &[Point2],
+    max_rounds: usize,
+    policy: InternalPointPolicy,
 ) -> Result<InternalPointsStats, SkeletonError> {
     let cls = classify(tree, contours)?;
     let mut stats = InternalPointsStats {
@@ -403,7 +494,15 @@ pub fn add_internal_points(
     let mut inside = Vec::new();
     for &p in candidates {
         match point_side(tree, &cls, p) {
-            PointSide::Inside => inside.push(p),
+            PointSide::Inside => {
+                if policy == InternalPointPolicy::NonEncroaching
+                    && encroaches(tree, &cls, p, &containing_triangles(tree, p))
+                {
+                    stats.encroaching += 1;
+                } else {
+                    inside.push(p);
+                }
+            }
             PointSide::Outside => stats.outside += 1,
             PointSide::OnContour => stats.on_contour += 1,
             PointSide::OnVertex(_) => stats.on_vertex += 1,
@@ -443,14 +542,14 @@ pub struct SlabInternalPoints {
 /// Algorithm 6 for both levels of a slab (§5.3: "the External Voronoi Vertices on level i whose
 /// projections fall inside any contour on level j are added to the triangulation of level j and
 /// vice versa"). Both candidate sets are taken from the levels as they are on entry (before
-/// either receives internal points), then each level gets the other's and its conditions are
-/// re-established.
+/// either receives internal points), then each level gets the other's under `policy` and its
+/// conditions are re-established.
 ///
-/// The trees and contours passed here are the slab's own copies: internal points belong to one
-/// slab (they are lifted to its mid-plane, §6.2), so a level shared by two slabs gets different
-/// internal points in each. The re-established conditions may split contour edges differently
-/// in the two copies; [`crate::psm::conditions::sync_refinements`] brings two copies of a level
-/// to a common contour refinement.
+/// With [`InternalPointPolicy::NonEncroaching`] the contours are left as they are. With
+/// [`InternalPointPolicy::All`] the re-established conditions may split contour edges, and a
+/// level shared by two slabs, given different internal points in each, may end with two
+/// contour refinements: [`crate::psm::conditions::sync_refinements`] brings two copies of a
+/// level to a common one.
 ///
 /// Precondition: conditions 0/1 and 2 hold on both levels; contours oriented (material to the
 /// left).
@@ -460,12 +559,15 @@ pub fn slab_internal_points(
     upper_tree: &mut DeloneTree,
     upper_contours: &mut [Vec<VertexId>],
     max_rounds: usize,
+    policy: InternalPointPolicy,
 ) -> Result<SlabInternalPoints, SkeletonError> {
     let lower_cls = classify(lower_tree, lower_contours)?;
     let upper_cls = classify(upper_tree, upper_contours)?;
     let from_lower = evs_points(lower_tree, &lower_cls);
     let from_upper = evs_points(upper_tree, &upper_cls);
-    let lower = add_internal_points(lower_tree, lower_contours, &from_upper, max_rounds)?;
-    let upper = add_internal_points(upper_tree, upper_contours, &from_lower, max_rounds)?;
+    let lower =
+        add_internal_points_with(lower_tree, lower_contours, &from_upper, max_rounds, policy)?;
+    let upper =
+        add_internal_points_with(upper_tree, upper_contours, &from_lower, max_rounds, policy)?;
     Ok(SlabInternalPoints { lower, upper })
 }
