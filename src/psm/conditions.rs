@@ -29,6 +29,18 @@
 //! are checked exactly to still be simple and pairwise disjoint (every contour edge is a Delone
 //! edge, so no two contour edges cross; every vertex is used by at most one contour position).
 //!
+//! # Cost
+//! After a first pass over all contour edges the loop is output-sensitive: only the contour
+//! edges at the neighbours of an inserted point are re-checked. The number of added points
+//! depends on the shape: about 0.9 per input vertex on a noisy 5,000-vertex circle, but
+//! ~160 per vertex on a 5,000-vertex random star with radii in [50, 100] (hundreds of needle
+//! spikes whose sharp corners are refined down to the size of their neighbours).
+//!
+//! # Levels shared by two slabs
+//! [`split_contour_edges`] splices given points into contour edges, in their exact order along
+//! the edge ([`cmp_along`], [`dot_diff_sign`]); [`sync_refinements`] uses it to bring two
+//! independently refined copies of one level to a common contour refinement.
+//!
 //! # Termination
 //! The loop is capped at `max_rounds` rounds ([`DEFAULT_MAX_ROUNDS`]); reaching the cap is the
 //! typed error [`ConditionError::RoundLimit`]. A constructed point that coincides with an
