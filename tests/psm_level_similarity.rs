@@ -330,3 +330,47 @@ fn bad_forests_are_typed_errors() {
     };
     assert!(mapping_groups(ok, flat, 0.1).is_err());
 }
+
+#[test]
+fn nesting_depth_three_islands_and_a_closing_hole() {
+    // Lower: A ⊃ hole B ⊃ island F ⊃ hole G; upper: the same without G (cf. thesis fig. 3.2,
+    // regions (F G) vs (7) and (G) vs Φ). The solid groups survive, the hole groups are
+    // redundant, G is tiled.
+    let lower = vec![
+        rect(0.0, 0.0, 20.0, 20.0),
+        cw(rect(2.0, 2.0, 18.0, 18.0)),
+        rect(5.0, 5.0, 15.0, 15.0),
+        cw(rect(8.0, 8.0, 12.0, 12.0)),
+    ];
+    let upper = vec![
+        rect(0.0, 0.0, 20.0, 20.0),
+        cw(rect(2.0, 2.0, 18.0, 18.0)),
+        rect(5.5, 5.0, 15.5, 15.0),
+    ];
+    let s = run(
+        &lower,
+        &[None, Some(0), Some(1), Some(2)],
+        &upper,
+        &[None, Some(0), Some(1)],
+    );
+    let mut kept: Vec<(Vec<usize>, Vec<usize>, usize)> = s
+        .groups
+        .iter()
+        .map(|g| (g.lower.clone(), g.upper.clone(), g.level))
+        .collect();
+    kept.sort();
+    assert_eq!(
+        kept,
+        vec![(vec![0, 1], vec![0, 1], 0), (vec![2, 3], vec![2], 2)],
+        "{s:?}"
+    );
+    assert!(s.groups.iter().all(|g| g.kind == RegionKind::Solid));
+    assert!(
+        s.filtered
+            .iter()
+            .all(|(g, r)| *r == FilterReason::Redundant && g.kind == RegionKind::NonSolid)
+    );
+    assert_eq!(s.phi_holes.len(), 1);
+    assert_eq!(s.phi_holes[0].contour, 3);
+    assert_eq!(s.phi_holes[0].decision, HoleDecision::Tiled);
+}
