@@ -114,9 +114,9 @@ fn branching_pipe_fixture() {
     // on parallel planes.
     assert_eq!(r.constraints.constraints.len(), 276);
     assert!(r.fit.residual <= 1e-8, "residual {}", r.fit.residual);
-    let t = assert_closed_outward(&r.mesh, "branching pipe");
-    assert_eq!(t.components, 1, "one branching surface, got {:?}", t.volumes);
-    assert_eq!(t.euler, vec![2], "genus 0 (ends closed on the box)");
+    let t = assert_checked(&r.mesh, "branching pipe");
+    assert_eq!(t.components.len(), 1, "one branching surface, got {:?}", volumes(&t));
+    assert_eq!(t.components[0].genus, Some(0), "genus 0 (ends closed on the box)");
     // The surface passes near every contour vertex: re-slice at the input planes.
     let mut worst: f64 = 0.0;
     for s in &cs.sections {
@@ -137,11 +137,11 @@ fn tamarind_fixture() {
     report("tamarind", &r, ext);
     assert!(r.constraints.merged_groups > 0, "orthogonal planes cross: filter must act");
     assert!(r.fit.residual <= 1e-8, "residual {}", r.fit.residual);
-    let t = assert_closed_outward(&r.mesh, "tamarind");
-    assert_eq!(t.components, 1, "{:?}", t.volumes);
-    assert_eq!(t.euler, vec![2]);
+    let t = assert_checked(&r.mesh, "tamarind");
+    assert_eq!(t.components.len(), 1, "{:?}", volumes(&t));
+    assert_eq!(t.components[0].genus, Some(0));
     // Pod volume: between the inscribed and a generous bound of the described solid.
-    let v = t.volumes[0];
+    let v = t.signed_volume;
     println!("tamarind: volume {v:.3}");
     assert!(v > 5.0 && v < 40.0, "volume {v}");
 }
@@ -160,9 +160,9 @@ fn two_balls_give_two_shells() {
     let cs = sphere_sections(&balls, &cuts, 16);
     let r = reconstruct(&cs, &opts(48.0, 4.0)).unwrap();
     report("two balls", &r, 4.0);
-    let t = assert_closed_outward(&r.mesh, "two balls");
-    assert_eq!(t.components, 2, "volumes {:?}", t.volumes);
-    for v in &t.volumes {
+    let t = assert_checked(&r.mesh, "two balls");
+    assert_eq!(t.components.len(), 2, "volumes {:?}", volumes(&t));
+    for v in &volumes(&t) {
         // Unit ball: 4.19; a smooth interpolant of 3 orientations of sections stays close.
         assert!(*v > 3.0 && *v < 5.5, "ball volume {v}");
     }
@@ -185,13 +185,11 @@ fn hollow_sphere_has_inner_shell() {
     report("hollow sphere", &r, 2.0);
     // Inner rings are at odd depth: holes.
     assert!(r.constraints.depths.iter().any(|d| d.contains(&1)));
-    let t = assert_closed_outward(&r.mesh, "hollow sphere");
-    assert_eq!(t.components, 2, "volumes {:?}", t.volumes);
-    let (outer, inner) = if t.volumes[0] > t.volumes[1] {
-        (t.volumes[0], t.volumes[1])
-    } else {
-        (t.volumes[1], t.volumes[0])
-    };
+    let t = assert_checked(&r.mesh, "hollow sphere");
+    assert_eq!(t.components.len(), 2, "volumes {:?}", volumes(&t));
+    let v = volumes(&t);
+    let (outer, inner) = (v[0], v[1]);
+    assert!(t.components.iter().any(|c| c.nesting_depth == Some(1)));
     println!("hollow sphere: outer shell {outer:.3}, inner shell {inner:.3}");
     // The cavity is a shell oriented towards the cavity (negative volume) of about
     // 4/3 π 0.55³ = 0.70.
