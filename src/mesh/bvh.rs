@@ -64,9 +64,12 @@ impl Bvh {
         if self.nodes.is_empty() {
             return;
         }
-        let mut stack = vec![0u32];
-        while let Some(n) = stack.pop() {
-            let node = &self.nodes[n as usize];
+        // The tree is balanced (median splits): depth ≤ log2(n) + 1 < 64.
+        let mut stack = [0u32; 64];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let node = &self.nodes[stack[top] as usize];
             if !node.bbox.overlaps(q) {
                 continue;
             }
@@ -77,8 +80,9 @@ impl Bvh {
                     }
                 }
             } else {
-                stack.push(node.left);
-                stack.push(node.right);
+                stack[top] = node.left;
+                stack[top + 1] = node.right;
+                top += 2;
             }
         }
     }
@@ -148,7 +152,7 @@ fn build_rec(
     }
     let cb = slice.iter().fold(Aabb::EMPTY, |b, &i| {
         let c = centers[i as usize];
-        b.add(crate::predicates::Point3::new(c[0], c[1], c[2]))
+        b.with_point(crate::predicates::Point3::new(c[0], c[1], c[2]))
     });
     let ext = [0, 1, 2].map(|k| cb.max[k] - cb.min[k]);
     let axis = if ext[0] >= ext[1] && ext[0] >= ext[2] {
@@ -189,7 +193,7 @@ mod tests {
         for _ in 0..300 {
             let p = Point3::new(rnd(), rnd(), rnd());
             let q = Point3::new(p.x + rnd() / 10.0, p.y + rnd() / 10.0, p.z + rnd() / 10.0);
-            boxes.push(Aabb::of_point(p).add(q));
+            boxes.push(Aabb::of_point(p).with_point(q));
         }
         let bvh = Bvh::build(boxes.clone(), |i| i % 7 != 3);
         for (i, q) in boxes.iter().enumerate().take(50) {
