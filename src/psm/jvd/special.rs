@@ -4,25 +4,8 @@
 
 use super::JvdStats;
 use super::decide::{Geo, cross_dirs};
+use super::level::NONE;
 use crate::predicates::{Point2, Sign, incircle, orient2d};
-
-/// Vertices of level `lv` reachable from `seeds` through Delone edges whose far end satisfies
-/// `on` (the vertices of a co-circular cell are connected by its boundary edges).
-fn flood(geo: &Geo, lv: usize, seeds: &[u32], on: impl Fn(u32) -> bool) -> Vec<u32> {
-    let l = geo.l[lv];
-    let mut set: Vec<u32> = seeds.to_vec();
-    let mut k = 0;
-    while k < set.len() {
-        let v = set[k];
-        k += 1;
-        for &(w, _) in l.neighbors(v) {
-            if !set.contains(&w) && on(w) {
-                set.push(w);
-            }
-        }
-    }
-    set
-}
 
 /// Half-plane of a direction: 0 for angles in [0, π), 1 for [π, 2π).
 fn half(from: Point2, to: Point2) -> u8 {
@@ -98,10 +81,35 @@ pub(crate) fn classify(geo: &Geo, apex0: &[u32], ties0: &[u8], ties1: &[u8], sta
         }
         let tri = l0.tris[t];
         let p = apex0[t];
-        let s1 = flood(geo, 1, &[p], |w| geo.tied(0, tri, p, w));
         let [a, b, c] = tri.map(|v| l0.p2(v));
-        let s0 = flood(geo, 0, &tri, |w| incircle(a, b, c, l0.p2(w)) == Sign::Zero);
-        if s0.len() != 3 || s1.len() != 3 {
+        // A fourth co-circular point of level 0 would be the apex of a neighbouring triangle
+        // (the co-circular cell is triangulated); of level 1, a neighbour of one of the two
+        // tied neighbours of p (the cell's boundary edges are Delone edges).
+        let more0 = l0.tri_nbr[t].iter().any(|&nb| {
+            nb != NONE
+                && l0.tris[nb as usize]
+                    .iter()
+                    .any(|&w| !tri.contains(&w) && incircle(a, b, c, l0.p2(w)) == Sign::Zero)
+        });
+        let tied: Vec<u32> = l1
+            .neighbors(p)
+            .iter()
+            .map(|&(w, _)| w)
+            .filter(|&w| geo.tied(0, tri, p, w))
+            .collect();
+        let Some(&q1) = tied.first() else {
+            continue;
+        };
+        let s1 = [p, q1, tied.get(1).copied().unwrap_or(NONE)];
+        let more1 = tied.len() != 2 || {
+            let [x, y, z] = s1.map(|v| l1.p2(v));
+            [s1[1], s1[2]].iter().any(|&m| {
+                l1.neighbors(m)
+                    .iter()
+                    .any(|&(w, _)| !s1.contains(&w) && incircle(x, y, z, l1.p2(w)) == Sign::Zero)
+            })
+        };
+        if more0 || more1 {
             stats.vertex_on_vertex_more += 1;
             continue;
         }
