@@ -223,9 +223,11 @@ impl Jvd {
         z1: f64,
     ) -> Result<Jvd, JvdError> {
         check_heights(z0, z1)?;
-        let l0 = level::Level::from_tree(0, tree0, z0)?;
-        let l1 = level::Level::from_tree(1, tree1, z1)?;
-        build::build(l0, l1)
+        let (l0, l1) = rayon::join(
+            || level::Level::from_tree(0, tree0, z0),
+            || level::Level::from_tree(1, tree1, z1),
+        );
+        build::build(l0?, l1?)
     }
 
     /// The same from raw Delone triangulations (counter-clockwise triangles over distinct
