@@ -40,10 +40,25 @@
 //! **History DAG** (`dag.rs`, Algorithms 1 and 3). Every simplex created by inserting `q` from
 //! the boundary edge `e_ij` of the conflict region has one *father* (the killed simplex that had
 //! `e_ij`) and one *stepfather* (the surviving simplex across `e_ij`); it is the *son* of its
-//! father through edge `e_ij` and a *stepson* of its stepfather. Sons are stored as a fixed
-//! `[u32; 3]` per simplex (at most one son per edge), stepsons as an intrusive linked list
-//! (`first_stepson`, `next_stepsibling`): no per-node allocation. Location is the traversal of
-//! Algorithm 1 from the root's sons with a per-query visited stamp and an explicit stack.
+//! father through edge `e_ij` and a *stepson* of its stepfather. A DAG node is one record (about
+//! one cache line) holding copies of the simplex's points, its sons as a fixed `[u32; 3]` (at
+//! most one son per edge), the head of its stepson list and its link in its stepfather's list
+//! (intrusive linked lists: no per-node allocation), the visited stamp of Algorithm 1 and the
+//! killed-by mark; father and stepfather live in side arrays that location never reads.
+//!
+//! Location is the depth-first traversal of Algorithm 1 from the root's sons (explicit stack,
+//! per-query stamp, stepson lists walked lazily with a prefetch hint) *stopped at the first
+//! alive simplex in conflict*; the rest of the affected set `T_o` is collected from it through
+//! the current adjacency (the conflict region is connected), which yields exactly the set the
+//! full traversal would, at about a third of the DAG visits. The full Algorithm 1 is kept
+//! ([`DeloneTree::new_full_dag`]) and the tests check that both give the same triangulations.
+//!
+//! **Insertion order.** [`DeloneTree::from_points`] inserts in a BRIO (below), a randomised
+//! order for which Amenta, Choi and Rote (2003) prove the expected O(n log n) bound of the
+//! randomised incremental construction with a history DAG; it keeps consecutive queries in
+//! nearby, recently used DAG nodes (measured 4× faster than a uniform order on 10^5 points,
+//! where each DAG visit is a cache miss). [`DeloneTree::from_points_uniform`] is the textbook
+//! uniformly random order. Both are seeded (deterministic).
 //!
 //! **Degenerate start.** Algorithm 3 needs a first non-degenerate triangle. Until the first
 //! point off the line arrives, the distinct points are kept as a chain sorted along their common
@@ -53,16 +68,23 @@
 //! infinite simplices become the root's sons.
 //!
 //! **Bulk path** (`bulk.rs`, [`DeloneTree::bulk_load`]). No DAG: the points are put in a BRIO
-//! (random rounds growing by a factor 8, each round sorted along a Hilbert curve on a
-//! 2^16 × 2^16 grid over the bounding box; the sort is an ordering heuristic only and decides
-//! nothing topological) and each point is located by a visibility walk (orient2d per edge)
-//! from the last created triangle, then inserted by the same conflict-region replacement found
-//! by a breadth-first search. Dead simplices are recycled through a free list, so the store
-//! stays at about `2n` simplices. A tree built this way keeps inserting by walking.
+//! (each point in a random round by a seeded hash, round sizes growing by a factor 8, each
+//! round sorted along a Hilbert curve on a 2^16 × 2^16 grid over the bounding box: one sort of
+//! 64-bit keys; the order is a heuristic and decides nothing topological) and each point is
+//! located by a visibility walk (orient2d per edge, Devillers–Pion–Teillaud 2002) from the last
+//! created triangle, then inserted by the same conflict-region replacement, the region found by
+//! a breadth-first search. Dead simplices are recycled through a free list, so the store stays
+//! at about `2n` simplices of 28 bytes. A tree built this way keeps inserting by walking.
 //!
 //! **Queries.** Each vertex remembers one incident alive simplex; turning around it gives its
-//! star, so `edge(a, b)` is O(degree) = O(1) expected. [`DeloneTree::locate`] walks from the
-//! last created triangle in both modes.
+//! star, so `edge(a, b)` is O(degree) = O(1) expected. [`DeloneTree::locate`], a lone
+//! insertion in walking mode and the duplicate lookup of the DAG mode walk from the nearest
+//! (f64 distance, a heuristic) of about n^(1/3) sampled vertices ("jump and walk").
+//!
+//! **Measured** (release, 10^6 uniform random points, user time on the shared 2-core machine,
+//! same run): bulk path 0.47–0.55 s vs spade `bulk_load` 0.70–0.77 s, peak RSS 119 MB vs 166
+//! MB; Delone tree (`from_points`) 1.8–2.3 s vs spade incremental insert with its hierarchy
+//! 8.6 s (peak RSS 766 MB: the DAG keeps about 6.2n nodes of 80 bytes).
 //!
 //! **Refused input.** Coordinates outside `predicates::EXACT_RANGE` (or non-finite) are refused
 //! before anything is touched; the structure is unchanged.
@@ -155,19 +177,34 @@ pub(crate) const FREE: u32 = u32::MAX - 1;
 /// Maximal number of vertices: keeps every vertex and simplex id below the reserved values.
 pub const MAX_VERTICES: usize = 1 << 28;
 
-/// The history DAG of the Delone tree (absent on a bulk-built tree).
+/// One node of the history DAG: a simplex ever created, with the data Algorithm 1 reads kept
+/// together (one cache line and a half), including copies of its points so that the conflict
+/// test touches no other memory.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DagNode {
+    /// The points of the simplex; for an infinite simplex `(a, b, ∞)` its visible edge `a, b`.
+    pub(crate) p: [Point2; 3],
+    /// Son through edge i (created on edge i when this simplex was killed), or NONE.
+    pub(crate) sons: [u32; 3],
+    /// Head of the stepson list (intrusive, linked through `next_stepsibling`).
+    pub(crate) first_stepson: u32,
+    /// Next stepson of this node's stepfather.
+    pub(crate) next_stepsibling: u32,
+    /// Visited stamp of Algorithm 1.
+    pub(crate) visit: u32,
+    /// ALIVE or the id of the killer vertex.
+    pub(crate) killer: u32,
+    pub(crate) infinite: bool,
+}
+
+/// The history DAG of the Delone tree (absent on a bulk-built tree), indexed by simplex id.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Dag {
-    /// Son through edge i (the simplex created on edge i when this one was killed).
-    pub(crate) sons: Vec<[u32; 3]>,
-    /// Head of the stepson list.
-    pub(crate) first_stepson: Vec<u32>,
-    /// Next stepson of this simplex's stepfather.
-    pub(crate) next_stepsibling: Vec<u32>,
+    pub(crate) nodes: Vec<DagNode>,
+    /// The father (killed simplex that had the creation edge) of each node.
     pub(crate) father: Vec<u32>,
+    /// The stepfather (surviving simplex across the creation edge) of each node.
     pub(crate) stepfather: Vec<u32>,
-    /// Visited stamp of Algorithm 1.
-    pub(crate) visit: Vec<u32>,
     pub(crate) query: u32,
     /// The root's sons (the first triangulation).
     pub(crate) root_sons: Vec<u32>,
@@ -195,6 +232,12 @@ pub struct DeloneTree {
     /// A recently created alive finite simplex (walk start).
     last: u32,
     dag: Option<Dag>,
+    /// Run Algorithm 1 in full (every affected simplex found in the DAG) instead of stopping
+    /// at the first one; for tests cross-checking both.
+    full_localize: bool,
+    /// Insertions come in a spatially coherent order (bulk loading): walk from the last
+    /// triangle instead of jumping to a sampled vertex first.
+    coherent: bool,
     // Scratch buffers of an insertion.
     cavity: Vec<u32>,
     new_tris: Vec<u32>,
@@ -238,10 +281,20 @@ impl DeloneTree {
             num_finite: 0,
             last: NONE,
             dag: if dag { Some(Dag::default()) } else { None },
+            full_localize: false,
+            coherent: false,
             cavity: Vec::new(),
             new_tris: Vec::new(),
             start_at: Vec::new(),
         }
+    }
+    /// An empty Delone tree whose insertions run Algorithm 1 in full: every affected simplex
+    /// is found by the DAG traversal (the default stops at the first one and collects the
+    /// rest by adjacency; both give the same triangulation).
+    pub fn new_full_dag() -> Self {
+        let mut t = Self::with_mode(true);
+        t.full_localize = true;
+        t
     }
     /// Whether this tree keeps the history DAG (built by [`new`](Self::new) /
     /// [`from_points`](Self::from_points)) or locates by walking
@@ -249,19 +302,34 @@ impl DeloneTree {
     pub fn has_dag(&self) -> bool {
         self.dag.is_some()
     }
-    /// Triangulates `points` inserted one by one in a random order (fixed seed: deterministic).
-    /// Returns the vertex id of each input point (duplicates share ids).
+    /// Triangulates `points` inserted one by one in a random order (fixed seed: deterministic)
+    /// into a Delone tree (history DAG). Returns the vertex id of each input point (duplicates
+    /// share ids). Vertex ids follow the insertion order, not the input order: map through the
+    /// returned vector.
+    ///
+    /// The order is a BRIO (biased randomised insertion order: random rounds, each sorted
+    /// along a Hilbert curve). Amenta, Choi and Rote (2003) prove that it keeps the expected
+    /// O(n log n) cost of randomised incremental construction with a history DAG, while
+    /// consecutive points locate through nearby, recently used DAG nodes (about 4× faster
+    /// than a uniformly random order on 10^5 points, where every DAG visit is a cache miss).
+    /// [`from_points_uniform`](Self::from_points_uniform) is the textbook uniform order.
     pub fn from_points(points: &[Point2]) -> Result<(Self, Vec<VertexId>), DeloneError> {
+        Self::check_all(points)?;
+        let order = bulk::brio_order(points, 0);
+        Self::build_dag(points, order)
+    }
+    /// [`from_points`](Self::from_points) with a uniformly random insertion order (seeded
+    /// Fisher–Yates shuffle, deterministic).
+    pub fn from_points_uniform(points: &[Point2]) -> Result<(Self, Vec<VertexId>), DeloneError> {
         Self::check_all(points)?;
         let mut order: Vec<u32> = (0..points.len() as u32).collect();
         bulk::shuffle(&mut order, 0);
+        Self::build_dag(points, order)
+    }
+    fn build_dag(points: &[Point2], order: Vec<u32>) -> Result<(Self, Vec<VertexId>), DeloneError> {
         let mut t = Self::new();
         t.reserve(points.len());
-        let mut ids = vec![VertexId(0); points.len()];
-        for &i in &order {
-            ids[i as usize] = t.insert(points[i as usize])?;
-        }
-        Ok((t, ids))
+        Self::insert_in_order(t, points, order)
     }
     /// Same result kind as [`from_points`](Self::from_points), built by the fast bulk path.
     pub fn bulk_load(points: &[Point2]) -> Result<(Self, Vec<VertexId>), DeloneError> {
@@ -269,11 +337,58 @@ impl DeloneTree {
         let order = bulk::brio_order(points, 0);
         let mut t = Self::new_walking();
         t.reserve(points.len());
+        Self::insert_in_order(t, points, order)
+    }
+    /// Inserts `points` in `order` (gathered first into one sequential array: the gather's
+    /// cache misses overlap, the insertion loop's would not).
+    ///
+    /// The collinear start keeps a sorted chain (O(k) per insertion), so the order is adjusted
+    /// to keep it short: the first point off the line of the first two distinct points is moved
+    /// right after them, and input that is collinear throughout is inserted in sorted order
+    /// (each chain insertion at the end). Deterministic, and no decision depends on it.
+    fn insert_in_order(
+        mut t: Self,
+        points: &[Point2],
+        mut order: Vec<u32>,
+    ) -> Result<(Self, Vec<VertexId>), DeloneError> {
+        if t.is_collinear() {
+            Self::shorten_collinear_start(points, &mut order);
+        }
+        let sorted: Vec<Point2> = order.iter().map(|&i| points[i as usize]).collect();
+        let mut out = Vec::with_capacity(points.len());
+        t.coherent = true;
+        for &p in &sorted {
+            out.push(t.insert(p)?);
+        }
+        t.coherent = false;
+        drop(sorted);
         let mut ids = vec![VertexId(0); points.len()];
-        for &i in &order {
-            ids[i as usize] = t.insert(points[i as usize])?;
+        for (&i, &v) in order.iter().zip(&out) {
+            ids[i as usize] = v;
         }
         Ok((t, ids))
+    }
+    fn shorten_collinear_start(points: &[Point2], order: &mut [u32]) {
+        use crate::predicates::{Sign, lex_cmp2, orient2d};
+        let pt = |k: usize| {
+            let p = points[order[k] as usize];
+            Point2::new(p.x + 0.0, p.y + 0.0)
+        };
+        let Some(j) = (1..order.len()).find(|&k| pt(k) != pt(0)) else {
+            return;
+        };
+        let (a, b) = (pt(0), pt(j));
+        match (j + 1..order.len()).find(|&k| orient2d(a, b, pt(k)) != Sign::Zero) {
+            Some(k) => order[j + 1..=k].rotate_right(1),
+            None => order.sort_by(|&u, &v| {
+                let (p, q) = (points[u as usize], points[v as usize]);
+                lex_cmp2(
+                    Point2::new(p.x + 0.0, p.y + 0.0),
+                    Point2::new(q.x + 0.0, q.y + 0.0),
+                )
+                .then(u.cmp(&v))
+            }),
+        }
     }
     fn check_all(points: &[Point2]) -> Result<(), DeloneError> {
         if points.len() > MAX_VERTICES {
