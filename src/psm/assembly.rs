@@ -1,1 +1,581 @@
-//! (to be written)
+//! Assembly of the whole stack into closed, oriented 2-manifold shells (thesis §6.2, §11.2).
+//!
+//! **Union formulation.** Every level has one Delone triangulation shared by the slab below
+//! and the slab above (see `level`), so the tetrahedra of all slabs form one conforming
+//! tetrahedral complex: two slabs meet along a level in the same triangles. The solid is the
+//! union of the kept tetrahedra; the surface is its boundary, the faces of kept tetrahedra that
+//! are not shared with another kept tetrahedron, oriented outward from their tetrahedron. This
+//! is closed by construction (a boundary has no boundary), which is the watertightness the
+//! thesis reaches by "homogenisation of vertices" (§11.2.3), and it contains the kept bases of
+//! §6.4 / §11.2.1 (see `elimination`). Caps are not a separate step: the first and last levels,
+//! and every region of a level whose tetrahedra are kept on one side only (a contour that ends,
+//! a Φ mapping group), are covered by the bases of the kept side.
+//!
+//! **Non-manifold situations** (§11.2.2, fig. 11.3). A boundary of a union of tetrahedra can
+//! still be non-manifold: an edge with four or more boundary faces (two solid wedges touching
+//! along an edge, "one edge mapped to more than one edge") or a vertex whose boundary faces form
+//! more than one fan (two solids touching at a point). They are resolved locally, in the
+//! complex, never by moving or duplicating vertices:
+//! * around a non-manifold edge, the tetrahedra are ordered into a cycle (or a path on the
+//!   complex's hull) of kept and eliminated runs; every eliminated run but one is *filled* if
+//!   all its tetrahedra are fillable (Ti eliminated for a non-solid connection: internal base,
+//!   so the level cross-sections do not change), otherwise every kept run but the largest is
+//!   *removed* if all its tetrahedra are removable (T12, or a Ti whose base is covered by a kept
+//!   tetrahedron on the other side of its level);
+//! * at a non-manifold vertex, the kept tetrahedra of its star fall into several face-connected
+//!   fans; all but the largest are removed if removable, otherwise the eliminated fillable
+//!   tetrahedra of the star are filled;
+//! * the check is repeated until nothing changes (bounded rounds). What remains is reported
+//!   (statistics `repairs.unresolved`) and the mesh check then fails with its own message.
+//!
+//! **Lifting** (§6.2). An internal point whose boundary faces all lie on its level and whose
+//! star on one side of the level is entirely eliminated is moved to the mid-plane of the slab on
+//! that side, turning the flat saddle into a roof, so that cutting the result with the input
+//! planes gives back the input contours. It is moved only if every tetrahedron of its star stays
+//! positively oriented (exact `orient3d` on the moved, once-rounded coordinates), which keeps
+//! the surface embedded; otherwise it stays (counted in `lifting_refused`).
+
+use super::elimination::Fate;
+use super::local_jvd::TetKind;
+use crate::mesh::TriMesh;
+use crate::predicates::{Point3, Sign, orient3d};
+use std::collections::{HashMap, HashSet};
+
+/// The four faces of a positively oriented tetrahedron, each counter-clockwise seen from
+/// outside (`orient3d` is positive for `(a, b, c)` seen from outside with `d` inside).
+#[inline]
+pub fn tet_faces(v: [u32; 4]) -> [[u32; 3]; 4] {
+    [
+        [v[0], v[1], v[2]],
+        [v[1], v[0], v[3]],
+        [v[0], v[2], v[3]],
+        [v[1], v[3], v[2]],
+    ]
+}
+
+fn sorted(f: [u32; 3]) -> [u32; 3] {
+    let mut k = f;
+    k.sort_unstable();
+    k
+}
+
+/// One tetrahedron of the stack complex (global vertex ids).
+#[derive(Clone, Copy, Debug)]
+pub struct CTet {
+    pub v: [u32; 4],
+    pub kind: TetKind,
+    pub fate: Fate,
+    /// Index of the slab (between levels `slab` and `slab + 1`).
+    pub slab: u32,
+    pub kept: bool,
+}
+
+/// Counters of the repairs and the lifting.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct RepairCounts {
+    pub non_manifold_edges_found: usize,
+    pub non_manifold_vertices_found: usize,
+    pub tetrahedra_filled: usize,
+    pub tetrahedra_removed: usize,
+    pub rounds: usize,
+    pub unresolved: usize,
+    pub lifted_points: usize,
+    pub lifting_refused: usize,
+}
+
+/// The stack complex.
+pub struct Complex {
+    pub positions: Vec<Point3>,
+    /// Level index of each vertex.
+    pub vertex_level: Vec<u32>,
+    /// Whether each vertex is an internal point (candidate for lifting).
+    pub vertex_internal: Vec<bool>,
+    pub level_z: Vec<f64>,
+    pub tets: Vec<CTet>,
+}
+
+impl Complex {
+    fn vertex_tets(&self) -> Vec<Vec<u32>> {
+        let mut vt = vec![Vec::new(); self.positions.len()];
+        for (i, t) in self.tets.iter().enumerate() {
+            for &v in &t.v {
+                vt[v as usize].push(i as u32);
+            }
+        }
+        vt
+    }
+
+    /// For each face: the tetrahedra containing it (at most two in a conforming complex).
+    fn face_index(&self) -> HashMap<[u32; 3], [u32; 2]> {
+        let mut m: HashMap<[u32; 3], [u32; 2]> = HashMap::with_capacity(self.tets.len() * 2);
+        for (i, t) in self.tets.iter().enumerate() {
+            for f in tet_faces(t.v) {
+                let e = m.entry(sorted(f)).or_insert([u32::MAX; 2]);
+                if e[0] == u32::MAX {
+                    e[0] = i as u32;
+                } else {
+                    e[1] = i as u32;
+                }
+            }
+        }
+        m
+    }
+
+    /// The boundary faces of the union of kept tetrahedra, oriented outward.
+    pub fn boundary(&self) -> Vec<[u32; 3]> {
+        let mut m: HashMap<[u32; 3], ([u32; 3], u32)> = HashMap::new();
+        for t in self.tets.iter().filter(|t| t.kept) {
+            for f in tet_faces(t.v) {
+                let e = m.entry(sorted(f)).or_insert((f, 0));
+                e.1 += 1;
+            }
+        }
+        let mut out: Vec<[u32; 3]> = m.into_values().filter(|(_, n)| *n == 1).map(|(f, _)| f).collect();
+        out.sort_unstable();
+        out
+    }
+
+    /// Whether the base of Ti tetrahedron `i` is covered by a kept tetrahedron of the adjacent
+    /// slab (so removing `i` keeps the level's cross-section).
+    fn base_covered_elsewhere(&self, i: usize, faces: &HashMap<[u32; 3], [u32; 2]>) -> bool {
+        let t = &self.tets[i];
+        let lv = |v: u32| self.vertex_level[v as usize];
+        let base: Vec<u32> = {
+            // The base is the face whose three vertices are on one level.
+            let mut out = Vec::new();
+            for f in tet_faces(t.v) {
+                if lv(f[0]) == lv(f[1]) && lv(f[1]) == lv(f[2]) {
+                    out = f.to_vec();
+                }
+            }
+            out
+        };
+        if base.len() != 3 {
+            return false;
+        }
+        let k = sorted([base[0], base[1], base[2]]);
+        faces.get(&k).is_some_and(|p| {
+            p.iter()
+                .any(|&o| o != u32::MAX && o as usize != i && self.tets[o as usize].kept)
+        })
+    }
+
+    fn fillable(&self, i: usize) -> bool {
+        let t = &self.tets[i];
+        !t.kept && t.fate == Fate::NonSolidConnection
+    }
+
+    fn removable(&self, i: usize, faces: &HashMap<[u32; 3], [u32; 2]>) -> bool {
+        let t = &self.tets[i];
+        t.kept && (t.kind == TetKind::T12 || self.base_covered_elsewhere(i, faces))
+    }
+
+    /// Resolves non-manifold edges and vertices of the boundary (module docs).
+    pub fn repair(&mut self, counts: &mut RepairCounts) {
+        let faces = self.face_index();
+        let vt = self.vertex_tets();
+        for _round in 0..16 {
+            counts.rounds += 1;
+            let bnd = self.boundary();
+            let (bad_edges, bad_vertices) = non_manifold(&bnd, self.positions.len());
+            if bad_edges.is_empty() && bad_vertices.is_empty() {
+                return;
+            }
+            counts.non_manifold_edges_found += bad_edges.len();
+            counts.non_manifold_vertices_found += bad_vertices.len();
+            let mut changed = false;
+            for &(u, v) in &bad_edges {
+                changed |= self.repair_edge(u, v, &vt, &faces, counts);
+            }
+            if bad_edges.is_empty() {
+                for &v in &bad_vertices {
+                    changed |= self.repair_vertex(v, &vt, &faces, counts);
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        let bnd = self.boundary();
+        let (e, v) = non_manifold(&bnd, self.positions.len());
+        counts.unresolved = e.len() + v.len();
+    }
+
+    fn repair_edge(
+        &mut self,
+        u: u32,
+        v: u32,
+        vt: &[Vec<u32>],
+        faces: &HashMap<[u32; 3], [u32; 2]>,
+        counts: &mut RepairCounts,
+    ) -> bool {
+        // Tetrahedra around the edge, ordered through their faces containing it.
+        let around: Vec<u32> = vt[u as usize]
+            .iter()
+            .copied()
+            .filter(|&t| self.tets[t as usize].v.contains(&v))
+            .collect();
+        if around.is_empty() {
+            return false;
+        }
+        let others = |t: u32| -> [u32; 2] {
+            let mut o = [u32::MAX; 2];
+            let mut k = 0;
+            for &x in &self.tets[t as usize].v {
+                if x != u && x != v && k < 2 {
+                    o[k] = x;
+                    k += 1;
+                }
+            }
+            o
+        };
+        let mut by_third: HashMap<u32, Vec<u32>> = HashMap::new();
+        for &t in &around {
+            for x in others(t) {
+                by_third.entry(x).or_default().push(t);
+            }
+        }
+        // Start at a path end (a third vertex with one tetrahedron) if any.
+        let start = around
+            .iter()
+            .copied()
+            .find(|&t| others(t).iter().any(|x| by_third[x].len() == 1))
+            .unwrap_or(around[0]);
+        let mut order = vec![start];
+        let mut seen: HashSet<u32> = HashSet::from([start]);
+        let mut cur = start;
+        loop {
+            let mut next = None;
+            for x in others(cur) {
+                for &t in &by_third[&x] {
+                    if !seen.contains(&t) {
+                        next = Some(t);
+                    }
+                }
+            }
+            match next {
+                Some(t) => {
+                    seen.insert(t);
+                    order.push(t);
+                    cur = t;
+                }
+                None => break,
+            }
+        }
+        let cyclic = others(start).iter().all(|x| by_third[x].len() == 2);
+        // Runs of equal `kept`.
+        let n = order.len();
+        let mut runs: Vec<(bool, Vec<u32>)> = Vec::new();
+        for &t in &order {
+            let k = self.tets[t as usize].kept;
+            match runs.last_mut() {
+                Some((rk, r)) if *rk == k => r.push(t),
+                _ => runs.push((k, vec![t])),
+            }
+        }
+        if cyclic && runs.len() > 1 && runs[0].0 == runs[runs.len() - 1].0 {
+            let last = runs.pop().unwrap_or((false, Vec::new()));
+            runs[0].1.extend(last.1);
+        }
+        let _ = n;
+        let gaps: Vec<&Vec<u32>> = runs.iter().filter(|r| !r.0).map(|r| &r.1).collect();
+        let solids: Vec<&Vec<u32>> = runs.iter().filter(|r| r.0).map(|r| &r.1).collect();
+        // On a path the two outer sides are outside the complex: they count as one gap.
+        let need_fill = if cyclic { gaps.len().saturating_sub(1) } else { gaps.len() };
+        let mut fill_ok: Vec<&Vec<u32>> = gaps
+            .iter()
+            .copied()
+            .filter(|g| g.iter().all(|&t| self.fillable(t as usize)))
+            .collect();
+        fill_ok.sort_by_key(|g| g.len());
+        if fill_ok.len() >= need_fill && need_fill > 0 {
+            let fill: Vec<u32> = fill_ok[..need_fill].iter().flat_map(|g| g.iter().copied()).collect();
+            for t in fill {
+                self.tets[t as usize].kept = true;
+                counts.tetrahedra_filled += 1;
+            }
+            return true;
+        }
+        if solids.len() > 1 {
+            let mut s: Vec<&Vec<u32>> = solids.clone();
+            s.sort_by_key(|r| std::cmp::Reverse(r.len()));
+            let drop: Vec<u32> = s[1..].iter().flat_map(|r| r.iter().copied()).collect();
+            if drop.iter().all(|&t| self.removable(t as usize, faces)) {
+                for t in drop {
+                    self.tets[t as usize].kept = false;
+                    counts.tetrahedra_removed += 1;
+                }
+                return true;
+            }
+        }
+        false
+    }
+
+    fn repair_vertex(
+        &mut self,
+        v: u32,
+        vt: &[Vec<u32>],
+        faces: &HashMap<[u32; 3], [u32; 2]>,
+        counts: &mut RepairCounts,
+    ) -> bool {
+        let star = &vt[v as usize];
+        let kept: Vec<u32> = star.iter().copied().filter(|&t| self.tets[t as usize].kept).collect();
+        let comps = components(&kept, v, &self.tets);
+        if comps.len() > 1 {
+            let mut c = comps.clone();
+            c.sort_by_key(|r| std::cmp::Reverse(r.len()));
+            let drop: Vec<u32> = c[1..].iter().flat_map(|r| r.iter().copied()).collect();
+            if drop.iter().all(|&t| self.removable(t as usize, faces)) {
+                for t in drop {
+                    self.tets[t as usize].kept = false;
+                    counts.tetrahedra_removed += 1;
+                }
+                return true;
+            }
+        }
+        let fill: Vec<u32> = star.iter().copied().filter(|&t| self.fillable(t as usize)).collect();
+        if !fill.is_empty() {
+            for t in fill {
+                self.tets[t as usize].kept = true;
+                counts.tetrahedra_filled += 1;
+            }
+            return true;
+        }
+        false
+    }
+
+    /// Lifting of internal points (module docs).
+    pub fn lift_internal_points(&mut self, counts: &mut RepairCounts) {
+        let vt = self.vertex_tets();
+        let bnd = self.boundary();
+        let mut vfaces: Vec<Vec<u32>> = vec![Vec::new(); self.positions.len()];
+        for (i, f) in bnd.iter().enumerate() {
+            for &x in f {
+                vfaces[x as usize].push(i as u32);
+            }
+        }
+        let nlev = self.level_z.len() as u32;
+        for p in 0..self.positions.len() {
+            if !self.vertex_internal[p] || vfaces[p].is_empty() {
+                continue;
+            }
+            let lvl = self.vertex_level[p];
+            let z = self.level_z[lvl as usize];
+            let flat = vfaces[p]
+                .iter()
+                .all(|&f| bnd[f as usize].iter().all(|&x| self.positions[x as usize].z == z));
+            if !flat {
+                continue;
+            }
+            let star = &vt[p];
+            let above_kept = star
+                .iter()
+                .any(|&t| self.tets[t as usize].kept && self.tets[t as usize].slab == lvl);
+            let below_kept = star
+                .iter()
+                .any(|&t| self.tets[t as usize].kept && self.tets[t as usize].slab + 1 == lvl);
+            let target = match (above_kept, below_kept) {
+                (false, true) if lvl + 1 < nlev => {
+                    0.5 * (z + self.level_z[lvl as usize + 1])
+                }
+                (true, false) if lvl > 0 => 0.5 * (z + self.level_z[lvl as usize - 1]),
+                _ => continue,
+            };
+            let old = self.positions[p];
+            let mut done = false;
+            for frac in [1.0, 0.5, 0.25] {
+                let nz = z + frac * (target - z);
+                self.positions[p] = Point3::new(old.x, old.y, nz);
+                let ok = star.iter().all(|&t| {
+                    let v = self.tets[t as usize].v.map(|x| self.positions[x as usize]);
+                    orient3d(v[0], v[1], v[2], v[3]) == Sign::Positive
+                });
+                if ok {
+                    done = true;
+                    break;
+                }
+            }
+            if done {
+                counts.lifted_points += 1;
+            } else {
+                self.positions[p] = old;
+                counts.lifting_refused += 1;
+            }
+        }
+    }
+}
+
+/// Face-connected components (through faces containing `v`) of the tetrahedra `set`.
+fn components(set: &[u32], v: u32, tets: &[CTet]) -> Vec<Vec<u32>> {
+    let mut by_face: HashMap<[u32; 3], Vec<usize>> = HashMap::new();
+    for (k, &t) in set.iter().enumerate() {
+        for f in tet_faces(tets[t as usize].v) {
+            if f.contains(&v) {
+                by_face.entry(sorted(f)).or_default().push(k);
+            }
+        }
+    }
+    let mut parent: Vec<usize> = (0..set.len()).collect();
+    fn find(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    for l in by_face.values() {
+        if l.len() == 2 {
+            let (a, b) = (find(&mut parent, l[0]), find(&mut parent, l[1]));
+            parent[a] = b;
+        }
+    }
+    let mut groups: HashMap<usize, Vec<u32>> = HashMap::new();
+    for (k, &t) in set.iter().enumerate() {
+        let r = find(&mut parent, k);
+        groups.entry(r).or_default().push(t);
+    }
+    let mut out: Vec<Vec<u32>> = groups.into_values().collect();
+    out.sort();
+    out
+}
+
+/// Non-manifold edges (more than two faces) and vertices (more than one fan) of a closed
+/// triangle set.
+pub fn non_manifold(faces: &[[u32; 3]], nv: usize) -> (Vec<(u32, u32)>, Vec<u32>) {
+    let mut ecount: HashMap<(u32, u32), u32> = HashMap::new();
+    for f in faces {
+        for i in 0..3 {
+            let (a, b) = (f[i], f[(i + 1) % 3]);
+            *ecount.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+        }
+    }
+    let mut bad_edges: Vec<(u32, u32)> = ecount.iter().filter(|(_, n)| **n > 2).map(|(e, _)| *e).collect();
+    bad_edges.sort_unstable();
+    // Fans: around v, faces are linked through shared edges at v.
+    let mut vf: Vec<Vec<usize>> = vec![Vec::new(); nv];
+    for (i, f) in faces.iter().enumerate() {
+        for &x in f {
+            vf[x as usize].push(i);
+        }
+    }
+    let mut bad_vertices = Vec::new();
+    for (v, fl) in vf.iter().enumerate() {
+        if fl.len() < 3 {
+            continue;
+        }
+        let v = v as u32;
+        // Union faces sharing an edge (v, x).
+        let mut by_other: HashMap<u32, Vec<usize>> = HashMap::new();
+        for (k, &fi) in fl.iter().enumerate() {
+            for &x in &faces[fi] {
+                if x != v {
+                    by_other.entry(x).or_default().push(k);
+                }
+            }
+        }
+        let mut parent: Vec<usize> = (0..fl.len()).collect();
+        fn find(p: &mut [usize], mut x: usize) -> usize {
+            while p[x] != x {
+                p[x] = p[p[x]];
+                x = p[x];
+            }
+            x
+        }
+        for l in by_other.values() {
+            for w in l.windows(2) {
+                let (a, b) = (find(&mut parent, w[0]), find(&mut parent, w[1]));
+                parent[a] = b;
+            }
+        }
+        let r0 = find(&mut parent, 0);
+        if (1..fl.len()).any(|k| find(&mut parent, k) != r0) {
+            bad_vertices.push(v);
+        }
+    }
+    (bad_edges, bad_vertices)
+}
+
+/// Compacts a face set into a mesh (only the used vertices, in id order).
+pub fn to_mesh(positions: &[Point3], faces: &[[u32; 3]]) -> TriMesh {
+    let mut map = vec![u32::MAX; positions.len()];
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::with_capacity(faces.len());
+    let mut used: Vec<u32> = faces.iter().flatten().copied().collect();
+    used.sort_unstable();
+    used.dedup();
+    for v in used {
+        map[v as usize] = vertices.len() as u32;
+        vertices.push(positions[v as usize]);
+    }
+    for f in faces {
+        triangles.push(f.map(|x| map[x as usize]));
+    }
+    TriMesh { vertices, triangles }
+}
+
+/// Per-shell statistics.
+#[derive(Clone, Debug, Default, serde::Serialize, PartialEq)]
+pub struct ShellInfo {
+    pub faces: usize,
+    pub vertices: usize,
+    pub edges: usize,
+    pub genus: i64,
+}
+
+/// Splits a closed mesh into its edge-connected shells and computes each one's genus from
+/// Euler's relation (V − E + F = 2 − 2g).
+pub fn shells(mesh: &TriMesh) -> Vec<ShellInfo> {
+    let nf = mesh.triangles.len();
+    let mut parent: Vec<usize> = (0..nf).collect();
+    fn find(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    let mut by_edge: HashMap<(u32, u32), usize> = HashMap::new();
+    for (i, f) in mesh.triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (f[k], f[(k + 1) % 3]);
+            let e = (a.min(b), a.max(b));
+            if let Some(&j) = by_edge.get(&e) {
+                let (x, y) = (find(&mut parent, i), find(&mut parent, j));
+                parent[x] = y;
+            } else {
+                by_edge.insert(e, i);
+            }
+        }
+    }
+    let mut groups: HashMap<usize, Vec<usize>> = HashMap::new();
+    for i in 0..nf {
+        let r = find(&mut parent, i);
+        groups.entry(r).or_default().push(i);
+    }
+    let mut out: Vec<ShellInfo> = groups
+        .values()
+        .map(|fs| {
+            let mut vs: Vec<u32> = fs.iter().flat_map(|&i| mesh.triangles[i]).collect();
+            vs.sort_unstable();
+            vs.dedup();
+            let mut es: Vec<(u32, u32)> = fs
+                .iter()
+                .flat_map(|&i| {
+                    let f = mesh.triangles[i];
+                    (0..3).map(move |k| (f[k].min(f[(k + 1) % 3]), f[k].max(f[(k + 1) % 3])))
+                })
+                .collect();
+            es.sort_unstable();
+            es.dedup();
+            let chi = vs.len() as i64 - es.len() as i64 + fs.len() as i64;
+            ShellInfo {
+                faces: fs.len(),
+                vertices: vs.len(),
+                edges: es.len(),
+                genus: (2 - chi) / 2,
+            }
+        })
+        .collect();
+    out.sort_by(|a, b| b.faces.cmp(&a.faces));
+    out
+}

@@ -1,1 +1,166 @@
-//! (to be written)
+//! Elimination of tetrahedra (thesis §5.5 with the corrections of §6.4).
+//!
+//! Of the tetrahedra of a slab's Joint Voronoi Diagram (JVD) only those inside the object are
+//! kept. The rules, applied in this order:
+//!
+//! 1. **External** (§5.5): a T1 / T2 whose base Delone triangle is external (its Voronoi vertex
+//!    is an external Voronoi vertex) is eliminated.
+//! 2. **T12 solidity** (§6.4, replacing the T12 part of the non-solid rule of §5.5): a T12 is
+//!    kept iff it is 1-solid and 2-solid, where "i-solid" means that its Delone edge on level i
+//!    is solid — a contour edge or an internal edge, i.e. at least one of its two flanking
+//!    triangles is internal. A T12 with an edge on the external Voronoi skeleton (EVS) is thus
+//!    eliminated.
+//! 3. **Non-solid connections** (§5.5): the kept Ti tetrahedra are grouped by face adjacency
+//!    (two T1 sharing a vertical face: adjacent bases with the same apex; the JVD's Ti–Ti
+//!    edges); a group with no face shared with a kept T12 is eliminated.
+//!
+//! "Keep the bases of the Ti tetrahedra eliminated for non-solid connections" (§6.4, §11.2.1):
+//! the surface is assembled as the boundary of the union of the kept tetrahedra of all slabs
+//! (see `assembly`), so the base of such a tetrahedron is a surface face exactly when the
+//! tetrahedron on the other side of the level (in the adjacent slab) is kept — which is where the
+//! thesis needed it to close the hole. Where no tetrahedron on the other side exists (first and
+//! last level) or it was eliminated too, keeping the base would leave a dangling face or a
+//! doubled membrane; the union rule drops it instead, so the result stays closed.
+
+use super::level::RefinedLevel;
+use super::local_jvd::{Tet, TetKind};
+use std::collections::HashMap;
+
+/// Why a tetrahedron was eliminated (or not).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fate {
+    Kept,
+    /// Rule 1: external base.
+    External,
+    /// Rule 2: T12 not 1-solid or not 2-solid.
+    NotSolid,
+    /// Rule 3: Ti group without a kept T12 neighbour.
+    NonSolidConnection,
+}
+
+/// Counters of the elimination (summed over slabs in the run statistics).
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct EliminationCounts {
+    pub external_t1: usize,
+    pub external_t2: usize,
+    pub t12_not_solid: usize,
+    pub non_solid_t1: usize,
+    pub non_solid_t2: usize,
+    pub kept_t1: usize,
+    pub kept_t2: usize,
+    pub kept_t12: usize,
+}
+
+impl EliminationCounts {
+    pub fn add(&mut self, o: &EliminationCounts) {
+        self.external_t1 += o.external_t1;
+        self.external_t2 += o.external_t2;
+        self.t12_not_solid += o.t12_not_solid;
+        self.non_solid_t1 += o.non_solid_t1;
+        self.non_solid_t2 += o.non_solid_t2;
+        self.kept_t1 += o.kept_t1;
+        self.kept_t2 += o.kept_t2;
+        self.kept_t12 += o.kept_t12;
+    }
+}
+
+fn find(p: &mut [u32], mut x: u32) -> u32 {
+    while p[x as usize] != x {
+        p[x as usize] = p[p[x as usize] as usize];
+        x = p[x as usize];
+    }
+    x
+}
+
+/// Applies rules 1–3 to the tetrahedra of the slab `lo`–`hi` (vertex ids slab-local).
+pub fn eliminate(lo: &RefinedLevel, hi: &RefinedLevel, tets: &[Tet]) -> (Vec<Fate>, EliminationCounts) {
+    let n1 = lo.points.len() as u32;
+    let mut fate = Vec::with_capacity(tets.len());
+    let mut c = EliminationCounts::default();
+    for t in tets {
+        let f = match t.kind {
+            TetKind::T1 if !lo.internal[t.base as usize] => {
+                c.external_t1 += 1;
+                Fate::External
+            }
+            TetKind::T2 if !hi.internal[t.base as usize] => {
+                c.external_t2 += 1;
+                Fate::External
+            }
+            TetKind::T12 if !(lo.edge_solid(t.e1[0], t.e1[1]) && hi.edge_solid(t.e2[0], t.e2[1])) => {
+                c.t12_not_solid += 1;
+                Fate::NotSolid
+            }
+            _ => Fate::Kept,
+        };
+        fate.push(f);
+    }
+    let _ = n1;
+    // Rule 3.
+    let mut faces: HashMap<[u32; 3], (u32, u32)> = HashMap::with_capacity(tets.len() * 2);
+    let mut parent: Vec<u32> = (0..tets.len() as u32).collect();
+    let mut anchored = vec![false; tets.len()];
+    for (i, t) in tets.iter().enumerate() {
+        if fate[i] != Fate::Kept {
+            continue;
+        }
+        for f in super::assembly::tet_faces(t.v) {
+            let mut k = f;
+            k.sort_unstable();
+            match faces.get_mut(&k) {
+                None => {
+                    faces.insert(k, (i as u32, u32::MAX));
+                }
+                Some(e) => e.1 = i as u32,
+            }
+        }
+    }
+    for &(a, b) in faces.values() {
+        if b == u32::MAX {
+            continue;
+        }
+        let (ka, kb) = (tets[a as usize].kind, tets[b as usize].kind);
+        match (ka == TetKind::T12, kb == TetKind::T12) {
+            (false, false) => {
+                let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+                parent[ra as usize] = rb;
+            }
+            (false, true) => anchored[a as usize] = true,
+            (true, false) => anchored[b as usize] = true,
+            (true, true) => {}
+        }
+    }
+    let mut root_anchored = vec![false; tets.len()];
+    for i in 0..tets.len() {
+        if fate[i] == Fate::Kept && tets[i].kind != TetKind::T12 && anchored[i] {
+            let r = find(&mut parent, i as u32);
+            root_anchored[r as usize] = true;
+        }
+    }
+    for i in 0..tets.len() {
+        if fate[i] != Fate::Kept {
+            continue;
+        }
+        match tets[i].kind {
+            TetKind::T12 => c.kept_t12 += 1,
+            k => {
+                let r = find(&mut parent, i as u32);
+                if root_anchored[r as usize] {
+                    if k == TetKind::T1 {
+                        c.kept_t1 += 1;
+                    } else {
+                        c.kept_t2 += 1;
+                    }
+                } else {
+                    fate[i] = Fate::NonSolidConnection;
+                    if k == TetKind::T1 {
+                        c.non_solid_t1 += 1;
+                    } else {
+                        c.non_solid_t2 += 1;
+                    }
+                }
+            }
+        }
+    }
+    (fate, c)
+}

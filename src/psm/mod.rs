@@ -3,7 +3,8 @@
 //!
 //! Abbreviations (the thesis's): 2DSS — 2D shape similarity (§3); IVS / EVS — internal /
 //! external Voronoi skeleton (§5.3.1); JVD — Joint Voronoi Diagram (§5.4); T1 / T2 / T12 —
-//! tetrahedra with a base triangle on level 1 / on level 2 / with one Delone edge on each level.
+//! tetrahedra with a base triangle on level 1 / on level 2 / with one Delone edge on each level;
+//! IR / ER — internal / external region of a level.
 //!
 //! Submodules and who writes them:
 //! * `similarity` — 2DSS: mapping groups between adjacent levels (§3).
@@ -12,10 +13,291 @@
 //! * `jvd` — the Joint Voronoi Diagram of a slab, special cases included (§5.4, §6.3).
 //! * `elimination` — elimination of tetrahedra (§5.5, §6.4).
 //! * `assembly` — the whole stack into closed manifold shells (§6.2, §11.2).
+//! * `level` — the common refinement of a level shared by its two slabs (§11.2.3).
+//! * `pipeline` (this file's [`reconstruct`]) and `stats` — the run and its statistics.
+//! * `local_dt`, `local_jvd` — LOCAL minimal stand-ins (helper `psm`) for the Delone tree and
+//!   the JVD, used until those branches land; see their module docs.
+//!
+//! The pipeline: every level is refined once, for both of its slabs (`level`); every slab's
+//! JVD is built and eliminated independently, in parallel (`rayon`); the kept tetrahedra of all
+//! slabs form one complex whose boundary is the surface (`assembly`), repaired where
+//! non-manifold, with internal points lifted to the slabs' mid-planes; the mesh is checked
+//! before it is returned.
 
 pub mod assembly;
 pub mod conditions;
 pub mod elimination;
 pub mod jvd;
+pub mod level;
+pub mod local_dt;
+pub mod local_jvd;
 pub mod similarity;
 pub mod skeleton;
+pub mod stats;
+
+use crate::contour::ContourStack;
+use crate::mesh::TriMesh;
+use crate::predicates::Point3;
+use assembly::{CTet, Complex, RepairCounts};
+use elimination::Fate;
+use level::{LevelBuilder, LevelError, RefinedLevel, VertexKind};
+use local_jvd::JvdError;
+use rayon::prelude::*;
+use stats::Stats;
+use std::time::Instant;
+
+/// Why a reconstruction failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PsmError {
+    #[error("the PSM needs at least two levels with contours (got {0})")]
+    TooFewLevels(usize),
+    #[error("levels are not sorted by strictly increasing z (level {index}: z = {z})")]
+    UnsortedLevels { index: usize, z: f64 },
+    #[error(transparent)]
+    Level(#[from] LevelError),
+    #[error(transparent)]
+    Jvd(#[from] JvdError),
+    #[error("the reconstructed mesh fails the check: {0}")]
+    Check(String),
+}
+
+/// Stages reported to a progress callback.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    Refine,
+    Slabs,
+    Assembly,
+}
+
+/// A progress callback: `(stage, done, total)`.
+pub type Progress<'a> = &'a (dyn Fn(Stage, usize, usize) + Sync);
+
+/// The result of a reconstruction.
+#[derive(Clone, Debug)]
+pub struct Reconstruction {
+    pub mesh: TriMesh,
+    pub stats: Stats,
+    /// The refined levels (the input contours with the points added by the conditions).
+    pub levels: Vec<RefinedLevel>,
+}
+
+/// Reconstructs the closed surface of a stack of parallel contours (levels sorted by z).
+pub fn reconstruct(stack: &ContourStack, progress: Option<Progress>) -> Result<Reconstruction, PsmError> {
+    let t0 = Instant::now();
+    let report = |s: Stage, d: usize, n: usize| {
+        if let Some(p) = progress {
+            p(s, d, n)
+        }
+    };
+    for (i, w) in stack.levels.windows(2).enumerate() {
+        if !(w[1].z > w[0].z) {
+            return Err(PsmError::UnsortedLevels {
+                index: i + 1,
+                z: w[1].z,
+            });
+        }
+    }
+    let nonempty = stack.levels.iter().filter(|l| !l.contours.is_empty()).count();
+    if nonempty < 2 {
+        return Err(PsmError::TooFewLevels(nonempty));
+    }
+    let mut stats = Stats {
+        levels: stack.levels.len(),
+        contours: stack.levels.iter().map(|l| l.contours.len()).sum(),
+        contour_vertices: stack
+            .levels
+            .iter()
+            .flat_map(|l| &l.contours)
+            .map(|c| c.points.len())
+            .sum(),
+        ..Stats::default()
+    };
+    // 1. Conditions on every level.
+    let nl = stack.levels.len();
+    report(Stage::Refine, 0, 3 * nl);
+    let mut builders: Vec<LevelBuilder> = stack
+        .levels
+        .par_iter()
+        .map(|l| {
+            let mut b = LevelBuilder::new(l)?;
+            if !l.contours.is_empty() {
+                b.satisfy_conditions()?;
+            }
+            Ok(b)
+        })
+        .collect::<Result<_, PsmError>>()?;
+    report(Stage::Refine, nl, 3 * nl);
+    // 2. EVS vertices; 3. internal points from both neighbours, conditions again.
+    let evs: Vec<Vec<crate::predicates::Point2>> =
+        builders.par_iter().map(|b| if b.contours.is_empty() { Vec::new() } else { b.evs_vertices() }).collect();
+    report(Stage::Refine, 2 * nl, 3 * nl);
+    builders
+        .par_iter_mut()
+        .enumerate()
+        .try_for_each(|(i, b)| -> Result<(), PsmError> {
+            if b.contours.is_empty() {
+                return Ok(());
+            }
+            if i > 0 {
+                b.add_internal_points(&evs[i - 1]);
+            }
+            if i + 1 < evs.len() {
+                b.add_internal_points(&evs[i + 1]);
+            }
+            b.satisfy_conditions()?;
+            Ok(())
+        })?;
+    for b in &builders {
+        stats.points_condition01 += b.counts.condition01;
+        stats.points_condition2 += b.counts.condition2;
+        stats.internal_points += b.counts.internal;
+    }
+    let levels: Vec<RefinedLevel> = builders.par_iter().map(|b| b.snapshot()).collect();
+    drop(builders);
+    report(Stage::Refine, 3 * nl, 3 * nl);
+    let t1 = Instant::now();
+    stats.seconds.refine = (t1 - t0).as_secs_f64();
+
+    // 4. Slabs: JVD and elimination, in parallel.
+    let slab_ids: Vec<usize> = (0..nl - 1)
+        .filter(|&i| !levels[i].triangles.is_empty() && !levels[i + 1].triangles.is_empty())
+        .collect();
+    stats.slabs = slab_ids.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let slabs: Vec<_> = slab_ids
+        .par_iter()
+        .map(|&i| {
+            let (tets, jc) = local_jvd::build(&levels[i], &levels[i + 1])?;
+            let (fates, ec) = elimination::eliminate(&levels[i], &levels[i + 1], &tets);
+            let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            report(Stage::Slabs, d, slab_ids.len());
+            Ok((i, tets, fates, jc, ec))
+        })
+        .collect::<Result<_, PsmError>>()?;
+    let t2 = Instant::now();
+    stats.seconds.jvd_and_elimination = (t2 - t1).as_secs_f64();
+
+    // 5. The complex.
+    report(Stage::Assembly, 0, 1);
+    let mut offset = Vec::with_capacity(nl + 1);
+    offset.push(0u32);
+    for l in &levels {
+        offset.push(offset[offset.len() - 1] + l.points.len() as u32);
+    }
+    let mut positions = Vec::with_capacity(offset[nl] as usize);
+    let mut vertex_level = Vec::with_capacity(offset[nl] as usize);
+    let mut vertex_internal = Vec::with_capacity(offset[nl] as usize);
+    for (li, l) in levels.iter().enumerate() {
+        for (p, k) in l.points.iter().zip(&l.kinds) {
+            positions.push(p.lift(l.z));
+            vertex_level.push(li as u32);
+            vertex_internal.push(*k == VertexKind::Internal);
+        }
+    }
+    let mut ctets = Vec::new();
+    for (i, tets, fates, jc, ec) in slabs {
+        stats.tetrahedra.t1 += jc.t1;
+        stats.tetrahedra.t2 += jc.t2;
+        stats.tetrahedra.t12 += jc.t12;
+        stats.special_cases.vertex_ties += jc.vertex_ties;
+        stats.special_cases.chain_ties += jc.chain_ties;
+        stats.special_cases.flat_tetrahedra += jc.flat;
+        stats.elimination.add(&ec);
+        let n1 = levels[i].points.len() as u32;
+        let (o1, o2) = (offset[i], offset[i + 1]);
+        for (t, f) in tets.iter().zip(fates) {
+            let v = t.v.map(|x| if x < n1 { o1 + x } else { o2 + (x - n1) });
+            ctets.push(CTet {
+                v,
+                kind: t.kind,
+                fate: f,
+                slab: i as u32,
+                kept: f == Fate::Kept,
+            });
+        }
+    }
+    let mut cx = Complex {
+        positions,
+        vertex_level,
+        vertex_internal,
+        level_z: levels.iter().map(|l| l.z).collect(),
+        tets: ctets,
+    };
+    let mut rc = RepairCounts::default();
+    cx.repair(&mut rc);
+    cx.lift_internal_points(&mut rc);
+    let faces = cx.boundary();
+    let mesh = assembly::to_mesh(&cx.positions, &faces);
+    stats.repairs = rc;
+    stats.output_vertices = mesh.vertices.len();
+    stats.output_faces = mesh.triangles.len();
+    let t3 = Instant::now();
+    stats.seconds.assembly = (t3 - t2).as_secs_f64();
+    report(Stage::Assembly, 1, 1);
+
+    check_mesh(&mesh).map_err(PsmError::Check)?;
+    stats.shells = assembly::shells(&mesh);
+    let t4 = Instant::now();
+    stats.seconds.check = (t4 - t3).as_secs_f64();
+    stats.seconds.total = (t4 - t0).as_secs_f64();
+    Ok(Reconstruction {
+        mesh,
+        stats,
+        levels,
+    })
+}
+
+/// The mesh check applied before a result leaves the PSM.
+///
+/// LOCAL STAND-IN (helper `psm`) until `mesh::check` lands: closed (every edge in exactly two
+/// faces), consistently oriented (every directed edge once), manifold vertices (one fan), no
+/// repeated vertex in a face, no two vertices at the same position, positive total volume of
+/// each shell. Self-intersection is left to `mesh::check`.
+pub fn check_mesh(mesh: &TriMesh) -> Result<(), String> {
+    use std::collections::HashMap;
+    if mesh.triangles.is_empty() {
+        return Err("empty mesh".into());
+    }
+    let mut directed: HashMap<(u32, u32), u32> = HashMap::new();
+    for (i, f) in mesh.triangles.iter().enumerate() {
+        if f[0] == f[1] || f[1] == f[2] || f[0] == f[2] {
+            return Err(format!("face {i} repeats a vertex"));
+        }
+        for k in 0..3 {
+            let e = (f[k], f[(k + 1) % 3]);
+            if directed.insert(e, i as u32).is_some() {
+                return Err(format!("directed edge {e:?} in two faces (orientation or non-manifold)"));
+            }
+        }
+    }
+    for &(a, b) in directed.keys() {
+        if !directed.contains_key(&(b, a)) {
+            return Err(format!("edge ({a}, {b}) has one face (not closed)"));
+        }
+    }
+    let (_, bad_v) = assembly::non_manifold(&mesh.triangles, mesh.vertices.len());
+    if let Some(v) = bad_v.first() {
+        return Err(format!("vertex {v} is non-manifold ({} such vertices)", bad_v.len()));
+    }
+    let mut seen: HashMap<(u64, u64, u64), usize> = HashMap::new();
+    for (i, p) in mesh.vertices.iter().enumerate() {
+        if let Some(j) = seen.insert((p.x.to_bits(), p.y.to_bits(), p.z.to_bits()), i) {
+            return Err(format!("vertices {j} and {i} coincide"));
+        }
+    }
+    let vol = signed_volume(mesh);
+    if !(vol > 0.0) {
+        return Err(format!("total signed volume {vol} is not positive"));
+    }
+    Ok(())
+}
+
+/// Signed volume (f64, for output only).
+pub fn signed_volume(mesh: &TriMesh) -> f64 {
+    let mut v = 0.0;
+    for f in &mesh.triangles {
+        let [a, b, c]: [Point3; 3] = f.map(|i| mesh.vertices[i as usize]);
+        v += a.x * (b.y * c.z - b.z * c.y) - a.y * (b.x * c.z - b.z * c.x) + a.z * (b.x * c.y - b.y * c.x);
+    }
+    v / 6.0
+}

@@ -1,0 +1,54 @@
+//! PSM end to end on analytic shapes sliced exactly (issue 6, "Tests"): each result passes the
+//! mesh check, has the shape's shells and genus, keeps every input contour vertex, and its
+//! edges on each input plane are the refined contours plus edges inside the material.
+
+mod support;
+#[path = "support/slicer.rs"]
+mod slicer;
+
+use delone::contour::ContourStack;
+use delone::psm::{Reconstruction, reconstruct};
+use support::common::*;
+
+fn run(stack: &ContourStack) -> Reconstruction {
+    let r = reconstruct(stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
+    check_cross_sections(stack, &r);
+    r
+}
+
+#[test]
+fn sphere() {
+    let r = run(&slicer::sphere(1.0, 8, 24));
+    assert_genus(&r, &[0]);
+}
+
+#[test]
+fn torus_lying_flat() {
+    let r = run(&slicer::torus_flat(2.0, 1.0, 8, 32));
+    assert_genus(&r, &[1]);
+}
+
+#[test]
+fn torus_standing_branches_one_two_one() {
+    let zl: Vec<f64> = (0..12).map(|k| -2.75 + 0.5 * k as f64).collect();
+    let r = run(&slicer::torus_standing(2.0, 1.0, &zl, 20));
+    assert_genus(&r, &[1]);
+}
+
+#[test]
+fn two_spheres_merging() {
+    let r = run(&slicer::two_spheres(0.7, 12, 24));
+    assert_genus(&r, &[0]);
+}
+
+#[test]
+fn cup() {
+    let r = run(&slicer::cup(0.6, 0.5, 10, 24));
+    assert_genus(&r, &[0]);
+}
+
+#[test]
+fn hollow_sphere_holding_a_ball() {
+    let r = run(&slicer::hollow_with_ball(2.0, 1.5, 0.9, 14, 32));
+    assert_genus(&r, &[0, 0, 0]);
+}
