@@ -1,8 +1,98 @@
-//! `delone reconstruct --method psm` (not written yet).
+//! `delone reconstruct --method psm`: contours on parallel planes → a closed, checked mesh.
+//!
+//! * INPUT by extension (`.slc`, `.cnt`, `.contour`, `.dcm` with `--roi`), read, validated and
+//!   oriented by `io::read`. Without INPUT the bundled sample (`examples/data/pelvis1_2_3.slc`,
+//!   embedded in the binary) is reconstructed.
+//! * OUT by extension (`.ply`, `.obj`, `.stl`, `.off`, `.brep`; `io::mesh_formats`). Default
+//!   when `-o` is absent: `<INPUT file stem>.ply` in the current directory (`pelvis1_2_3.ply`
+//!   for the bundled sample). The path written is printed on stdout (unless `--quiet`).
+//! * The mesh is checked (`mesh::check`) inside the PSM before anything is written; a failed
+//!   check is an error (one line, exit status 2).
+//! * A progress bar on stderr (indicatif), hidden when stderr is not a terminal or with
+//!   `--quiet`. `--stats FILE` writes the run statistics ([`crate::psm::stats::Stats`]) as JSON.
 
 use super::{CliResult, ReconstructArgs};
+use crate::io::read::{Format, ReadOptions, read_contours, read_contours_from_bytes};
+use crate::psm::{Stage, reconstruct};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// The bundled sample (see `examples/data/README.md` for its provenance).
+pub const SAMPLE: &[u8] = include_bytes!("../../examples/data/pelvis1_2_3.slc");
+/// The bundled sample's name, used for the default output path.
+pub const SAMPLE_NAME: &str = "pelvis1_2_3";
 
 pub fn run(args: ReconstructArgs) -> CliResult {
-    let _ = args;
-    Err("'delone reconstruct --method psm' is not implemented yet".into())
+    let options = ReadOptions {
+        roi: args.roi.clone(),
+        fix_repeated: args.fix_repeated,
+        ..ReadOptions::default()
+    };
+    let (input, stem) = match &args.input {
+        Some(p) => (
+            read_contours(p, &options)?,
+            p.file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("out")
+                .to_string(),
+        ),
+        None => (
+            read_contours_from_bytes(SAMPLE, Format::Slc, &options)?,
+            SAMPLE_NAME.to_string(),
+        ),
+    };
+    for r in &input.repairs {
+        if !args.quiet {
+            eprintln!("delone: note: {r:?}");
+        }
+    }
+    let stack = input.stack_or_err()?;
+    let out = args
+        .output
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("{stem}.ply")));
+
+    let bar = ProgressBar::new(1);
+    if args.quiet || !std::io::stderr().is_terminal() {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        ProgressStyle::with_template("{msg:>10} [{bar:40}] {pos}/{len}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let cb = |s: Stage, done: usize, total: usize| {
+        bar.set_message(match s {
+            Stage::Refine => "levels",
+            Stage::Slabs => "slabs",
+            Stage::Assembly => "assembly",
+        });
+        bar.set_length(total.max(1) as u64);
+        bar.set_position(done as u64);
+    };
+    let cbr: crate::psm::Progress = &cb;
+    let result = reconstruct(stack, Some(cbr));
+    bar.finish_and_clear();
+    let r = result?;
+    crate::io::mesh_formats::write_mesh(&out, &r.mesh)?;
+    if let Some(sp) = &args.stats {
+        let json = serde_json::to_string_pretty(&r.stats)?;
+        std::fs::write(sp, json + "\n")
+            .map_err(|e| format!("cannot write statistics to {}: {e}", sp.display()))?;
+    }
+    if !args.quiet {
+        let what = match &args.input {
+            Some(p) => p.display().to_string(),
+            None => format!("the bundled sample {SAMPLE_NAME}.slc"),
+        };
+        println!(
+            "reconstructed {what}: {} vertices, {} faces, {} shell(s) -> {}",
+            r.stats.output_vertices,
+            r.stats.output_faces,
+            r.stats.shells.len(),
+            out.display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }

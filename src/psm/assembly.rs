@@ -36,7 +36,7 @@
 //! the surface embedded; otherwise it stays (counted in `lifting_refused`).
 
 use super::elimination::Fate;
-use super::local_jvd::TetKind;
+use super::slab::TetKind;
 use crate::mesh::TriMesh;
 use crate::predicates::{Point3, Sign, orient3d};
 use std::collections::{HashMap, HashSet};

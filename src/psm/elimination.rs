@@ -23,7 +23,7 @@
 //! doubled membrane; the union rule drops it instead, so the result stays closed.
 
 use super::level::RefinedLevel;
-use super::local_jvd::{Tet, TetKind};
+use super::slab::{Tet, TetKind};
 use std::collections::HashMap;
 
 /// Why a tetrahedron was eliminated (or not).

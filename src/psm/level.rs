@@ -16,13 +16,13 @@
 //! §11.2.3 is not needed afterwards. Step 3 is done once (as in the thesis); the EVS of step 2
 //! is not recomputed after step 3.
 //!
-//! LOCAL STAND-INS (helper `psm`): the conditions, the EVS and the internal/external labels
-//! below duplicate in minimal form what `psm::conditions` / `psm::skeleton` are to provide; they
-//! were written because those files were still empty. Exact: every decision is an
-//! `orient2d`/`incircle` sign or an exact dot-product sign ([`dot_sign`]).
+//! The conditions, the classification, the EVS and Algorithm 6 are those of `psm::conditions`
+//! and `psm::skeleton`; this file only runs them in the stack-wide order above.
 
-use super::local_dt::LocalDelone;
+use super::conditions::{ConditionError, DEFAULT_MAX_ROUNDS, satisfy_conditions};
+use super::skeleton::{self, Side, SkeletonError};
 use crate::contour::Level;
+use crate::delone_tree::{DeloneTree, VertexId};
 use crate::predicates::{Point2, Sign, orient2d};
 use std::collections::{HashMap, HashSet};
 
@@ -31,10 +31,8 @@ use std::collections::{HashMap, HashSet};
 pub enum VertexKind {
     /// An input contour vertex.
     Contour,
-    /// A midpoint added for condition 0/1 (§5.1).
-    Condition01,
-    /// An orthogonal projection added for condition 2 (§5.2).
-    Condition2,
+    /// A point added on a contour edge by condition 0/1 or 2 (§5.1, §5.2).
+    Added,
     /// An internal point (an EVS vertex of a neighbouring level, §5.3).
     Internal,
 }
@@ -48,8 +46,6 @@ pub struct RefinedLevel {
     /// The refined contours as vertex loops, oriented with the material on the left (outer walls
     /// counter-clockwise, inner walls clockwise, by nesting depth; SPEC.md §1).
     pub contours: Vec<Vec<u32>>,
-    /// Nesting depth of each contour in the level's forest (even: outer wall).
-    pub depth: Vec<usize>,
     /// Delone triangles, counter-clockwise.
     pub triangles: Vec<[u32; 3]>,
     /// Per triangle: inside the material (internal region IR) or not (external region ER).
@@ -63,17 +59,10 @@ pub struct RefinedLevel {
 /// Why a level could not be refined.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LevelError {
-    #[error("level z = {z}: the conditions did not converge after {rounds} rounds")]
-    NoConvergence { z: f64, rounds: usize },
-    #[error("level z = {z}: contour {contour} has fewer than 3 distinct vertices")]
-    Degenerate { z: f64, contour: usize },
-    #[error("level z = {z}: contour {contour} shares vertex ({x}, {y}) with another contour")]
-    SharedVertex {
-        z: f64,
-        contour: usize,
-        x: f64,
-        y: f64,
-    },
+    #[error("level z = {z}: {what}")]
+    Conditions { z: f64, what: String },
+    #[error("level z = {z}: two contours share a vertex")]
+    SharedVertex { z: f64 },
 }
 
 /// Counters of one level's refinement.
@@ -82,69 +71,6 @@ pub struct LevelCounts {
     pub condition01: usize,
     pub condition2: usize,
     pub internal: usize,
-}
-
-// ---------------------------------------------------------------------------------------------
-// Exact sign of a dot product (condition 2 needs "is the angle at c obtuse").
-
-#[inline]
-fn two_sum(a: f64, b: f64) -> (f64, f64) {
-    let s = a + b;
-    let bb = s - a;
-    let e = (a - (s - bb)) + (b - bb);
-    (s, e)
-}
-
-#[inline]
-fn two_prod(a: f64, b: f64) -> (f64, f64) {
-    let p = a * b;
-    (p, a.mul_add(b, -p))
-}
-
-/// Exact sign of a sum of f64 terms (Shewchuk's grow-expansion, then the largest term).
-fn exact_sum_sign(terms: &[f64]) -> Sign {
-    let mut e: Vec<f64> = Vec::with_capacity(terms.len());
-    for &t in terms {
-        let mut q = t;
-        let mut out = Vec::with_capacity(e.len() + 1);
-        for &x in &e {
-            let (s, err) = two_sum(q, x);
-            if err != 0.0 {
-                out.push(err);
-            }
-            q = s;
-        }
-        if q != 0.0 {
-            out.push(q);
-        }
-        e = out;
-    }
-    match e.last() {
-        Some(&v) if v > 0.0 => Sign::Positive,
-        Some(&v) if v < 0.0 => Sign::Negative,
-        _ => Sign::Zero,
-    }
-}
-
-/// Exact sign of `(a − c) · (b − c)`: `Negative` iff the angle at `c` in triangle `abc` is
-/// obtuse.
-pub fn dot_sign(a: Point2, b: Point2, c: Point2) -> Sign {
-    let (ax, ax_e) = two_sum(a.x, -c.x);
-    let (bx, bx_e) = two_sum(b.x, -c.x);
-    let (ay, ay_e) = two_sum(a.y, -c.y);
-    let (by, by_e) = two_sum(b.y, -c.y);
-    let mut terms = Vec::with_capacity(16);
-    for (u, v) in [(ax, bx), (ax, bx_e), (ax_e, bx), (ax_e, bx_e)] {
-        let (p, e) = two_prod(u, v);
-        terms.push(p);
-        terms.push(e);
-    }
-    for (u, v) in [(ay, by), (ay, by_e), (ay_e, by), (ay_e, by_e)] {
-        let (p, e) = two_prod(u, v);
-        terms.push(p);
-        terms.push(e);
-    }
-    exact_sum_sign(&terms)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -228,301 +154,140 @@ fn contains_box(outer: &[f64; 4], inner: &[f64; 4]) -> bool {
 /// A level being refined.
 pub struct LevelBuilder {
     pub z: f64,
-    pub dt: LocalDelone,
-    pub kinds: Vec<VertexKind>,
-    pub contours: Vec<Vec<u32>>,
-    pub depth: Vec<usize>,
+    pub tree: DeloneTree,
+    pub contours: Vec<Vec<VertexId>>,
+    /// Number of input contour vertices (ids `0..n_input` after the bulk load).
+    n_input: usize,
+    internal_ids: HashSet<u32>,
     pub counts: LevelCounts,
 }
 
-const MAX_ROUNDS: usize = 64;
+fn cond_err(z: f64) -> impl Fn(ConditionError) -> LevelError {
+    move |e| LevelError::Conditions {
+        z,
+        what: e.to_string(),
+    }
+}
+
+fn skel_err(z: f64) -> impl Fn(SkeletonError) -> LevelError {
+    move |e| LevelError::Conditions {
+        z,
+        what: e.to_string(),
+    }
+}
 
 impl LevelBuilder {
-    /// Inserts the contours of `level`, oriented by nesting depth.
+    /// Loads the contours of `level` (validated and oriented: material on the left).
     pub fn new(level: &Level) -> Result<Self, LevelError> {
         let z = level.z;
-        let mut polys: Vec<Vec<Point2>> = Vec::with_capacity(level.contours.len());
-        for (ci, c) in level.contours.iter().enumerate() {
-            let mut p: Vec<Point2> = Vec::with_capacity(c.points.len());
-            for &q in &c.points {
-                if p.last() != Some(&q) {
-                    p.push(q);
-                }
-            }
-            while p.len() > 1 && p.first() == p.last() {
-                p.pop();
-            }
-            if p.len() < 3 || polygon_orientation(&p) == Sign::Zero {
-                return Err(LevelError::Degenerate { z, contour: ci });
-            }
-            polys.push(p);
+        let pts: Vec<Point2> = level.contours.iter().flat_map(|c| c.points.iter().copied()).collect();
+        let (tree, ids) = DeloneTree::bulk_load(&pts).map_err(|e| LevelError::Conditions {
+            z,
+            what: e.to_string(),
+        })?;
+        let mut contours = Vec::with_capacity(level.contours.len());
+        let mut k = 0;
+        for c in &level.contours {
+            contours.push(ids[k..k + c.points.len()].to_vec());
+            k += c.points.len();
         }
-        let depth = nesting_depths(&polys);
-        let mut dt = LocalDelone::new();
-        let mut kinds = Vec::new();
-        let mut contours = Vec::with_capacity(polys.len());
-        for (ci, p) in polys.iter().enumerate() {
-            let want = if depth[ci] % 2 == 0 {
-                Sign::Positive
-            } else {
-                Sign::Negative
-            };
-            let mut ids = Vec::with_capacity(p.len());
-            for &q in p {
-                let before = dt.num_vertices();
-                let id = dt.insert(q);
-                if dt.num_vertices() == before {
-                    return Err(LevelError::SharedVertex {
-                        z,
-                        contour: ci,
-                        x: q.x,
-                        y: q.y,
-                    });
-                }
-                kinds.push(VertexKind::Contour);
-                ids.push(id);
-            }
-            if polygon_orientation(p) != want {
-                ids.reverse();
-            }
-            contours.push(ids);
+        if tree.num_vertices() != pts.len() {
+            return Err(LevelError::SharedVertex { z });
         }
         Ok(LevelBuilder {
             z,
-            dt,
-            kinds,
+            tree,
             contours,
-            depth,
+            n_input: pts.len(),
+            internal_ids: HashSet::new(),
             counts: LevelCounts::default(),
         })
     }
 
-    fn add(&mut self, p: Point2, kind: VertexKind) -> u32 {
-        let before = self.dt.num_vertices();
-        let id = self.dt.insert(p);
-        if self.dt.num_vertices() > before {
-            self.kinds.push(kind);
-            match kind {
-                VertexKind::Condition01 => self.counts.condition01 += 1,
-                VertexKind::Condition2 => self.counts.condition2 += 1,
-                VertexKind::Internal => self.counts.internal += 1,
-                VertexKind::Contour => {}
-            }
-        }
-        id
-    }
-
-    /// Conditions 0/1 and 2 until neither adds a point (Algorithm 5 around Algorithm 4).
+    /// Conditions 0/1 and 2 until neither adds a point (`conditions::satisfy_conditions`,
+    /// Algorithm 5 around Algorithm 4).
     pub fn satisfy_conditions(&mut self) -> Result<(), LevelError> {
-        for _ in 0..MAX_ROUNDS {
-            self.satisfy_01()?;
-            if !self.condition2_round() {
-                return Ok(());
-            }
-        }
-        Err(LevelError::NoConvergence {
-            z: self.z,
-            rounds: MAX_ROUNDS,
-        })
+        let st = satisfy_conditions(&mut self.tree, &mut self.contours, DEFAULT_MAX_ROUNDS)
+            .map_err(cond_err(self.z))?;
+        self.counts.condition01 += st.condition01_points;
+        self.counts.condition2 += st.condition2_points;
+        Ok(())
     }
 
-    /// Algorithm 4: split every contour edge that is not a Delone edge at its midpoint.
-    fn satisfy_01(&mut self) -> Result<(), LevelError> {
-        for _ in 0..MAX_ROUNDS * 4 {
-            let mut splits: Vec<(usize, usize, Point2)> = Vec::new();
-            for (ci, c) in self.contours.iter().enumerate() {
-                for k in 0..c.len() {
-                    let a = c[k];
-                    let b = c[(k + 1) % c.len()];
-                    if !self.dt.has_edge(a, b) {
-                        let pa = self.dt.points()[a as usize];
-                        let pb = self.dt.points()[b as usize];
-                        let m = Point2::new(0.5 * (pa.x + pb.x), 0.5 * (pa.y + pb.y));
-                        splits.push((ci, k, m));
-                    }
-                }
-            }
-            if splits.is_empty() {
-                return Ok(());
-            }
-            self.apply_splits(splits, VertexKind::Condition01);
-        }
-        Err(LevelError::NoConvergence {
-            z: self.z,
-            rounds: MAX_ROUNDS * 4,
-        })
+    /// Algorithm 6 (`skeleton::add_internal_points`): the candidates strictly inside this
+    /// level's material are inserted, then the conditions again.
+    pub fn add_internal_points(&mut self, candidates: &[Point2]) -> Result<(), LevelError> {
+        let st = skeleton::add_internal_points(&mut self.tree, &mut self.contours, candidates, DEFAULT_MAX_ROUNDS)
+            .map_err(skel_err(self.z))?;
+        self.counts.internal += st.inserted.len();
+        self.counts.condition01 += st.conditions.condition01_points;
+        self.counts.condition2 += st.conditions.condition2_points;
+        self.internal_ids.extend(st.inserted.iter().map(|v| v.0));
+        Ok(())
     }
 
-    /// Inserts split points into contour edges (edge `k` of contour `ci`), latest edge first so
-    /// that indices stay valid.
-    fn apply_splits(&mut self, mut splits: Vec<(usize, usize, Point2)>, kind: VertexKind) {
-        splits.sort_by(|x, y| (x.0, x.1).cmp(&(y.0, y.1)).reverse());
-        for (ci, k, m) in splits {
-            let id = self.add(m, kind);
-            let c = &self.contours[ci];
-            let a = c[k];
-            let b = c[(k + 1) % c.len()];
-            if id == a || id == b {
-                continue;
-            }
-            self.contours[ci].insert(k + 1, id);
-        }
-    }
-
-    /// One round of condition 2 (Algorithm 5, lines 3–24). Returns whether points were added.
-    fn condition2_round(&mut self) -> bool {
-        let pts = self.dt.points();
-        let mut splits = Vec::new();
-        for (ci, c) in self.contours.iter().enumerate() {
-            for k in 0..c.len() {
-                let a = c[k];
-                let b = c[(k + 1) % c.len()];
-                let pa = pts[a as usize];
-                let pb = pts[b as usize];
-                for apex in [self.dt.left_apex(a, b), self.dt.left_apex(b, a)]
-                    .into_iter()
-                    .flatten()
-                {
-                    let pc = pts[apex as usize];
-                    if dot_sign(pa, pb, pc) == Sign::Negative {
-                        splits.push((ci, k, project(pa, pb, pc)));
-                        break;
-                    }
-                }
-            }
-        }
-        if splits.is_empty() {
-            return false;
-        }
-        self.apply_splits(splits, VertexKind::Condition2);
-        true
-    }
-
-    /// Inserts internal points (Algorithm 6, lines 1–9): those of `candidates` strictly inside
-    /// the material of this level.
-    pub fn add_internal_points(&mut self, candidates: &[Point2]) {
-        let polys: Vec<Vec<Point2>> = self
-            .contours
-            .iter()
-            .map(|c| c.iter().map(|&v| self.dt.points()[v as usize]).collect())
-            .collect();
-        let boxes: Vec<[f64; 4]> = polys.iter().map(|p| bbox(p)).collect();
-        for &q in candidates {
-            let mut depth = 0usize;
-            let mut on_boundary = false;
-            for (poly, b) in polys.iter().zip(&boxes) {
-                if q.x < b[0] || q.x > b[2] || q.y < b[1] || q.y > b[3] {
-                    continue;
-                }
-                match point_in_polygon(q, poly) {
-                    Some(true) => depth += 1,
-                    Some(false) => {}
-                    None => on_boundary = true,
-                }
-            }
-            if !on_boundary && depth % 2 == 1 {
-                self.add(q, VertexKind::Internal);
-            }
-        }
-    }
-
-    /// The EVS vertices (§5.3.1): circumcenters (rounded once) of the external triangles
-    /// incident to a Voronoi edge whose dual Delone edge is shared by two external triangles.
-    pub fn evs_vertices(&self) -> Vec<Point2> {
-        let lv = self.snapshot();
-        let mut out = Vec::new();
-        for (t, tri) in lv.triangles.iter().enumerate() {
-            if lv.internal[t] {
-                continue;
-            }
-            let on_evs = (0..3).any(|i| {
-                let a = tri[i];
-                let b = tri[(i + 1) % 3];
-                match lv.edge_tri.get(&(b, a)) {
-                    Some(&n) => !lv.internal[n as usize],
-                    None => false,
-                }
-            });
-            if on_evs {
-                let p = tri.map(|v| lv.points[v as usize]);
-                if let Some(c) = circumcenter(p[0], p[1], p[2]) {
-                    out.push(c);
-                }
-            }
-        }
-        out
+    /// The EVS vertices (`skeleton::evs_points`).
+    pub fn evs_vertices(&self) -> Result<Vec<Point2>, LevelError> {
+        let cls = skeleton::classify(&self.tree, &self.contours).map_err(skel_err(self.z))?;
+        Ok(skeleton::evs_points(&self.tree, &cls))
     }
 
     /// The refined level as it stands.
-    pub fn snapshot(&self) -> RefinedLevel {
-        let triangles = self.dt.triangles();
+    pub fn snapshot(&self) -> Result<RefinedLevel, LevelError> {
+        if self.contours.is_empty() {
+            return Ok(RefinedLevel {
+                z: self.z,
+                points: Vec::new(),
+                kinds: Vec::new(),
+                contours: Vec::new(),
+                triangles: Vec::new(),
+                internal: Vec::new(),
+                edge_tri: HashMap::new(),
+                contour_edges: HashSet::new(),
+            });
+        }
+        let cls = skeleton::classify(&self.tree, &self.contours).map_err(skel_err(self.z))?;
+        let mut triangles = Vec::with_capacity(self.tree.num_triangles());
+        let mut internal = Vec::with_capacity(self.tree.num_triangles());
+        for t in self.tree.triangles() {
+            triangles.push(self.tree.triangle(t).map(|v| v.0));
+            internal.push(cls.side(t) == Some(Side::Internal));
+        }
         let mut edge_tri = HashMap::with_capacity(triangles.len() * 3);
         for (t, tri) in triangles.iter().enumerate() {
             for i in 0..3 {
                 edge_tri.insert((tri[i], tri[(i + 1) % 3]), t as u32);
             }
         }
+        let contours: Vec<Vec<u32>> = self.contours.iter().map(|c| c.iter().map(|v| v.0).collect()).collect();
         let mut contour_edges = HashSet::new();
-        for c in &self.contours {
+        for c in &contours {
             for k in 0..c.len() {
                 contour_edges.insert((c[k], c[(k + 1) % c.len()]));
             }
         }
-        // Flood fill across non-contour edges from the triangles flanking contour edges.
-        let mut label: Vec<Option<bool>> = vec![None; triangles.len()];
-        let mut stack = Vec::new();
-        for &(a, b) in &contour_edges {
-            if let Some(&t) = edge_tri.get(&(a, b)) {
-                stack.push((t, true));
-            }
-            if let Some(&t) = edge_tri.get(&(b, a)) {
-                stack.push((t, false));
-            }
-        }
-        while let Some((t, inside)) = stack.pop() {
-            if label[t as usize].is_some() {
-                continue;
-            }
-            label[t as usize] = Some(inside);
-            let tri = triangles[t as usize];
-            for i in 0..3 {
-                let a = tri[i];
-                let b = tri[(i + 1) % 3];
-                if contour_edges.contains(&(a, b)) || contour_edges.contains(&(b, a)) {
-                    continue;
+        let points = self.tree.points().to_vec();
+        let kinds = (0..points.len() as u32)
+            .map(|v| {
+                if (v as usize) < self.n_input {
+                    VertexKind::Contour
+                } else if self.internal_ids.contains(&v) {
+                    VertexKind::Internal
+                } else {
+                    VertexKind::Added
                 }
-                if let Some(&n) = edge_tri.get(&(b, a)) {
-                    if label[n as usize].is_none() {
-                        stack.push((n, inside));
-                    }
-                }
-            }
-        }
-        RefinedLevel {
+            })
+            .collect();
+        Ok(RefinedLevel {
             z: self.z,
-            points: self.dt.points().to_vec(),
-            kinds: self.kinds.clone(),
-            contours: self.contours.clone(),
-            depth: self.depth.clone(),
-            internal: label.iter().map(|l| l.unwrap_or(false)).collect(),
+            points,
+            kinds,
+            contours,
             triangles,
+            internal,
             edge_tri,
             contour_edges,
-        }
-    }
-}
-
-/// Orthogonal projection of `c` on the line `ab`, rounded once; the midpoint if rounding puts it
-/// on an endpoint.
-fn project(a: Point2, b: Point2, c: Point2) -> Point2 {
-    let dx = b.x - a.x;
-    let dy = b.y - a.y;
-    let t = ((c.x - a.x) * dx + (c.y - a.y) * dy) / (dx * dx + dy * dy);
-    let p = Point2::new(a.x + t * dx, a.y + t * dy);
-    if !(t > 0.0 && t < 1.0) || p == a || p == b {
-        Point2::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y))
-    } else {
-        p
+        })
     }
 }
 
@@ -569,21 +334,3 @@ impl RefinedLevel {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn dot_sign_detects_right_and_obtuse_angles_exactly() {
-        let a = Point2::new(0.0, 0.0);
-        let b = Point2::new(2.0, 0.0);
-        assert_eq!(dot_sign(a, b, Point2::new(1.0, 1.0)), Sign::Zero);
-        assert_eq!(dot_sign(a, b, Point2::new(1.0, 0.5)), Sign::Negative);
-        assert_eq!(dot_sign(a, b, Point2::new(1.0, 1.5)), Sign::Positive);
-        let tiny = f64::EPSILON;
-        assert_eq!(
-            dot_sign(a, b, Point2::new(1.0, 1.0 - tiny)),
-            Sign::Negative
-        );
-    }
-}

@@ -15,8 +15,7 @@
 //! * `assembly` — the whole stack into closed manifold shells (§6.2, §11.2).
 //! * `level` — the common refinement of a level shared by its two slabs (§11.2.3).
 //! * `pipeline` (this file's [`reconstruct`]) and `stats` — the run and its statistics.
-//! * `local_dt`, `local_jvd` — LOCAL minimal stand-ins (helper `psm`) for the Delone tree and
-//!   the JVD, used until those branches land; see their module docs.
+//! * `slab` — one slab's JVD tetrahedra in the numbering of `elimination` and `assembly`.
 //!
 //! The pipeline: every level is refined once, for both of its slabs (`level`); every slab's
 //! JVD is built and eliminated independently, in parallel (`rayon`); the kept tetrahedra of all
@@ -29,10 +28,9 @@ pub mod conditions;
 pub mod elimination;
 pub mod jvd;
 pub mod level;
-pub mod local_dt;
-pub mod local_jvd;
 pub mod similarity;
 pub mod skeleton;
+pub mod slab;
 pub mod stats;
 
 use crate::contour::ContourStack;
@@ -41,7 +39,7 @@ use crate::predicates::Point3;
 use assembly::{CTet, Complex, RepairCounts};
 use elimination::Fate;
 use level::{LevelBuilder, LevelError, RefinedLevel, VertexKind};
-use local_jvd::JvdError;
+use jvd::JvdError;
 use rayon::prelude::*;
 use stats::Stats;
 use std::time::Instant;
@@ -57,6 +55,8 @@ pub enum PsmError {
     Level(#[from] LevelError),
     #[error(transparent)]
     Jvd(#[from] JvdError),
+    #[error("invalid contours: {0}")]
+    Contours(#[from] crate::contour::ContourError),
     #[error("the reconstructed mesh fails the check: {0}")]
     Check(String),
 }
@@ -82,8 +82,15 @@ pub struct Reconstruction {
 }
 
 /// Reconstructs the closed surface of a stack of parallel contours (levels sorted by z).
+///
+/// The stack is validated and oriented first (`ContourStack::prepare`: outer walls
+/// counter-clockwise, holes clockwise, by nesting depth); a readers' stack is already, and this
+/// is then a no-op check.
 pub fn reconstruct(stack: &ContourStack, progress: Option<Progress>) -> Result<Reconstruction, PsmError> {
     let t0 = Instant::now();
+    let mut prepared = stack.clone();
+    prepared.prepare(&crate::contour::ValidationOptions::default())?;
+    let stack = &prepared;
     let report = |s: Stage, d: usize, n: usize| {
         if let Some(p) = progress {
             p(s, d, n)
@@ -118,7 +125,7 @@ pub fn reconstruct(stack: &ContourStack, progress: Option<Progress>) -> Result<R
     let mut builders: Vec<LevelBuilder> = stack
         .levels
         .par_iter()
-        .map(|l| {
+        .map(|l| -> Result<LevelBuilder, PsmError> {
             let mut b = LevelBuilder::new(l)?;
             if !l.contours.is_empty() {
                 b.satisfy_conditions()?;
@@ -128,8 +135,16 @@ pub fn reconstruct(stack: &ContourStack, progress: Option<Progress>) -> Result<R
         .collect::<Result<_, PsmError>>()?;
     report(Stage::Refine, nl, 3 * nl);
     // 2. EVS vertices; 3. internal points from both neighbours, conditions again.
-    let evs: Vec<Vec<crate::predicates::Point2>> =
-        builders.par_iter().map(|b| if b.contours.is_empty() { Vec::new() } else { b.evs_vertices() }).collect();
+    let evs: Vec<Vec<crate::predicates::Point2>> = builders
+        .par_iter()
+        .map(|b| {
+            if b.contours.is_empty() {
+                Ok(Vec::new())
+            } else {
+                b.evs_vertices()
+            }
+        })
+        .collect::<Result<_, LevelError>>()?;
     report(Stage::Refine, 2 * nl, 3 * nl);
     builders
         .par_iter_mut()
@@ -138,13 +153,14 @@ pub fn reconstruct(stack: &ContourStack, progress: Option<Progress>) -> Result<R
             if b.contours.is_empty() {
                 return Ok(());
             }
+            let mut cand = Vec::new();
             if i > 0 {
-                b.add_internal_points(&evs[i - 1]);
+                cand.extend_from_slice(&evs[i - 1]);
             }
             if i + 1 < evs.len() {
-                b.add_internal_points(&evs[i + 1]);
+                cand.extend_from_slice(&evs[i + 1]);
             }
-            b.satisfy_conditions()?;
+            b.add_internal_points(&cand)?;
             Ok(())
         })?;
     for b in &builders {
@@ -152,7 +168,10 @@ pub fn reconstruct(stack: &ContourStack, progress: Option<Progress>) -> Result<R
         stats.points_condition2 += b.counts.condition2;
         stats.internal_points += b.counts.internal;
     }
-    let levels: Vec<RefinedLevel> = builders.par_iter().map(|b| b.snapshot()).collect();
+    let levels: Vec<RefinedLevel> = builders
+        .par_iter()
+        .map(|b| b.snapshot())
+        .collect::<Result<_, LevelError>>()?;
     drop(builders);
     report(Stage::Refine, 3 * nl, 3 * nl);
     let t1 = Instant::now();
@@ -166,8 +185,8 @@ pub fn reconstruct(stack: &ContourStack, progress: Option<Progress>) -> Result<R
     let done = std::sync::atomic::AtomicUsize::new(0);
     let slabs: Vec<_> = slab_ids
         .par_iter()
-        .map(|&i| {
-            let (tets, jc) = local_jvd::build(&levels[i], &levels[i + 1])?;
+        .map(|&i| -> Result<_, PsmError> {
+            let (tets, jc) = slab::build(&levels[i], &levels[i + 1])?;
             let (fates, ec) = elimination::eliminate(&levels[i], &levels[i + 1], &tets);
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             report(Stage::Slabs, d, slab_ids.len());
@@ -199,9 +218,7 @@ pub fn reconstruct(stack: &ContourStack, progress: Option<Progress>) -> Result<R
         stats.tetrahedra.t1 += jc.t1;
         stats.tetrahedra.t2 += jc.t2;
         stats.tetrahedra.t12 += jc.t12;
-        stats.special_cases.vertex_ties += jc.vertex_ties;
-        stats.special_cases.chain_ties += jc.chain_ties;
-        stats.special_cases.flat_tetrahedra += jc.flat;
+        stats.special_cases.add(&jc);
         stats.elimination.add(&ec);
         let n1 = levels[i].points.len() as u32;
         let (o1, o2) = (offset[i], offset[i + 1]);
@@ -235,7 +252,7 @@ pub fn reconstruct(stack: &ContourStack, progress: Option<Progress>) -> Result<R
     stats.seconds.assembly = (t3 - t2).as_secs_f64();
     report(Stage::Assembly, 1, 1);
 
-    check_mesh(&mesh).map_err(PsmError::Check)?;
+    crate::mesh::require_ok(&mesh).map_err(|e| PsmError::Check(e.to_string()))?;
     stats.shells = assembly::shells(&mesh);
     let t4 = Instant::now();
     stats.seconds.check = (t4 - t3).as_secs_f64();
@@ -245,51 +262,6 @@ pub fn reconstruct(stack: &ContourStack, progress: Option<Progress>) -> Result<R
         stats,
         levels,
     })
-}
-
-/// The mesh check applied before a result leaves the PSM.
-///
-/// LOCAL STAND-IN (helper `psm`) until `mesh::check` lands: closed (every edge in exactly two
-/// faces), consistently oriented (every directed edge once), manifold vertices (one fan), no
-/// repeated vertex in a face, no two vertices at the same position, positive total volume of
-/// each shell. Self-intersection is left to `mesh::check`.
-pub fn check_mesh(mesh: &TriMesh) -> Result<(), String> {
-    use std::collections::HashMap;
-    if mesh.triangles.is_empty() {
-        return Err("empty mesh".into());
-    }
-    let mut directed: HashMap<(u32, u32), u32> = HashMap::new();
-    for (i, f) in mesh.triangles.iter().enumerate() {
-        if f[0] == f[1] || f[1] == f[2] || f[0] == f[2] {
-            return Err(format!("face {i} repeats a vertex"));
-        }
-        for k in 0..3 {
-            let e = (f[k], f[(k + 1) % 3]);
-            if directed.insert(e, i as u32).is_some() {
-                return Err(format!("directed edge {e:?} in two faces (orientation or non-manifold)"));
-            }
-        }
-    }
-    for &(a, b) in directed.keys() {
-        if !directed.contains_key(&(b, a)) {
-            return Err(format!("edge ({a}, {b}) has one face (not closed)"));
-        }
-    }
-    let (_, bad_v) = assembly::non_manifold(&mesh.triangles, mesh.vertices.len());
-    if let Some(v) = bad_v.first() {
-        return Err(format!("vertex {v} is non-manifold ({} such vertices)", bad_v.len()));
-    }
-    let mut seen: HashMap<(u64, u64, u64), usize> = HashMap::new();
-    for (i, p) in mesh.vertices.iter().enumerate() {
-        if let Some(j) = seen.insert((p.x.to_bits(), p.y.to_bits(), p.z.to_bits()), i) {
-            return Err(format!("vertices {j} and {i} coincide"));
-        }
-    }
-    let vol = signed_volume(mesh);
-    if !(vol > 0.0) {
-        return Err(format!("total signed volume {vol} is not positive"));
-    }
-    Ok(())
 }
 
 /// Signed volume (f64, for output only).

@@ -13,16 +13,33 @@ pub struct TetCounts {
     pub t12: usize,
 }
 
-/// Special cases met while building the JVDs (§6.3), by kind.
+/// Special cases met while building the JVDs (§6.3), by kind, summed over the slabs (see
+/// [`crate::psm::jvd::JvdStats`] for each kind's meaning).
 #[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct SpecialCases {
-    /// A Voronoi vertex of one level equidistant from two or more vertices of the other level
-    /// (the Voronoi vertex vs Voronoi edge / vertex cases, Algorithms 7–12).
-    pub vertex_ties: usize,
-    /// Five or more co-spherical points met around a T12 chain.
-    pub chain_ties: usize,
-    /// Tetrahedra of zero volume (four coplanar points, e.g. repeated vertices across levels).
-    pub flat_tetrahedra: usize,
+    /// Voronoi vertex of level 1 / level 2 on a Voronoi edge of the other (Algorithm 7).
+    pub vertex_on_edge: [usize; 2],
+    pub vertex_on_vertex_1a2b3c: usize,
+    pub vertex_on_vertex_1ab23c: usize,
+    pub vertex_on_vertex_aligned: usize,
+    pub vertex_on_vertex_more: usize,
+    pub nearest_ties: u64,
+    pub crossing_ties: u64,
+    pub parallel_pairs: u64,
+}
+
+impl SpecialCases {
+    pub fn add(&mut self, s: &crate::psm::jvd::JvdStats) {
+        self.vertex_on_edge[0] += s.vertex_on_edge[0];
+        self.vertex_on_edge[1] += s.vertex_on_edge[1];
+        self.vertex_on_vertex_1a2b3c += s.vertex_on_vertex_1a2b3c;
+        self.vertex_on_vertex_1ab23c += s.vertex_on_vertex_1ab23c;
+        self.vertex_on_vertex_aligned += s.vertex_on_vertex_aligned;
+        self.vertex_on_vertex_more += s.vertex_on_vertex_more;
+        self.nearest_ties += s.nearest_ties;
+        self.crossing_ties += s.crossing_ties;
+        self.parallel_pairs += s.parallel_pairs;
+    }
 }
 
 /// Seconds spent per stage.
@@ -42,7 +59,7 @@ pub struct Stats {
     pub slabs: usize,
     pub contours: usize,
     pub contour_vertices: usize,
-    /// Points added by condition 0/1 (midpoints, §5.1).
+    /// Points added by condition 0/1 (midpoints, §5.1), all rounds and levels.
     pub points_condition01: usize,
     /// Points added by condition 2 (orthogonal projections, §5.2).
     pub points_condition2: usize,
