@@ -1,0 +1,336 @@
+//! The common refinement of one level (thesis §5.1–§5.3, §6.1, §11.2.3).
+//!
+//! Design (the issue leaves the form open): every level has ONE Delone triangulation, shared by
+//! the slab below and the slab above. It holds the contour vertices, the points added by
+//! condition 0/1 (midpoints, §5.1) and condition 2 (orthogonal projections, §5.2) and the
+//! internal points of BOTH neighbouring levels (the external Voronoi skeleton (EVS) vertices of
+//! level i−1 and of level i+1 that fall inside a contour of level i, Algorithm 6). The order is
+//! the thesis's, run over the whole stack:
+//! 1. conditions 0/1 and 2 on every level (Algorithm 5, which calls Algorithm 4 each round);
+//! 2. the EVS vertices of every level, from the triangulations of step 1;
+//! 3. every level receives the EVS vertices of its two neighbours that lie strictly inside its
+//!    material, then conditions 0/1 and 2 again (Algorithm 6, line 10).
+//!
+//! Because both slabs read the same triangulation, the shells of adjacent slabs share every
+//! vertex and every horizontal triangle of the level: the "homogenisation of vertices" of
+//! §11.2.3 is not needed afterwards. Step 3 is done once (as in the thesis); the EVS of step 2
+//! is not recomputed after step 3.
+//!
+//! The conditions, the classification, the EVS and Algorithm 6 are those of `psm::conditions`
+//! and `psm::skeleton`; this file only runs them in the stack-wide order above.
+
+use super::conditions::{ConditionError, DEFAULT_MAX_ROUNDS, satisfy_conditions};
+use super::skeleton::{self, Side, SkeletonError};
+use crate::contour::Level;
+use crate::delone_tree::{DeloneTree, VertexId};
+use crate::predicates::{Point2, Sign, orient2d};
+use std::collections::{HashMap, HashSet};
+
+/// Where a vertex of a refined level comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum VertexKind {
+    /// An input contour vertex.
+    Contour,
+    /// A point added on a contour edge by condition 0/1 or 2 (§5.1, §5.2).
+    Added,
+    /// An internal point (an EVS vertex of a neighbouring level, §5.3).
+    Internal,
+}
+
+/// One level after the common refinement.
+#[derive(Clone, Debug)]
+pub struct RefinedLevel {
+    pub z: f64,
+    pub points: Vec<Point2>,
+    pub kinds: Vec<VertexKind>,
+    /// The refined contours as vertex loops, oriented with the material on the left (outer walls
+    /// counter-clockwise, inner walls clockwise, by nesting depth; SPEC.md §1).
+    pub contours: Vec<Vec<u32>>,
+    /// Delone triangles, counter-clockwise.
+    pub triangles: Vec<[u32; 3]>,
+    /// Per triangle: inside the material (internal region IR) or not (external region ER).
+    pub internal: Vec<bool>,
+    /// Directed edge → the triangle having it counter-clockwise.
+    pub edge_tri: HashMap<(u32, u32), u32>,
+    /// Directed contour edges (material on the left).
+    pub contour_edges: HashSet<(u32, u32)>,
+}
+
+/// Why a level could not be refined.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LevelError {
+    #[error("level z = {z}: {what}")]
+    Conditions { z: f64, what: String },
+    #[error("level z = {z}: two contours share a vertex")]
+    SharedVertex { z: f64 },
+}
+
+/// Counters of one level's refinement.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct LevelCounts {
+    pub condition01: usize,
+    pub condition2: usize,
+    pub internal: usize,
+}
+
+// ---------------------------------------------------------------------------------------------
+// Orientation and nesting (local stand-in for the contour module's forest).
+
+/// Exact orientation of a simple polygon: the sign of the turn at its lexicographically lowest
+/// vertex.
+pub fn polygon_orientation(pts: &[Point2]) -> Sign {
+    let n = pts.len();
+    let mut k = 0;
+    for i in 1..n {
+        if crate::predicates::lex_cmp2(pts[i], pts[k]).is_lt() {
+            k = i;
+        }
+    }
+    orient2d(pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n])
+}
+
+/// Exact even–odd test: is `p` strictly inside the polygon (`None` if on its boundary)?
+pub fn point_in_polygon(p: Point2, poly: &[Point2]) -> Option<bool> {
+    let n = poly.len();
+    let mut inside = false;
+    for i in 0..n {
+        let a = poly[i];
+        let b = poly[(i + 1) % n];
+        if crate::predicates::on_segment(a, b, p) {
+            return None;
+        }
+        // Half-open rule on y: the edge counts if it straddles the horizontal line through p.
+        let a_above = a.y > p.y;
+        let b_above = b.y > p.y;
+        if a_above != b_above {
+            // Crossing to the right of p iff p is left of the upward-directed edge.
+            let s = if b_above {
+                orient2d(a, b, p)
+            } else {
+                orient2d(b, a, p)
+            };
+            if s == Sign::Positive {
+                inside = !inside;
+            }
+        }
+    }
+    Some(inside)
+}
+
+/// Nesting depth of every contour of a level (number of contours strictly containing it).
+pub fn nesting_depths(polys: &[Vec<Point2>]) -> Vec<usize> {
+    let boxes: Vec<[f64; 4]> = polys.iter().map(|p| bbox(p)).collect();
+    (0..polys.len())
+        .map(|i| {
+            let p = polys[i][0];
+            (0..polys.len())
+                .filter(|&j| {
+                    j != i
+                        && contains_box(&boxes[j], &boxes[i])
+                        && point_in_polygon(p, &polys[j]) == Some(true)
+                })
+                .count()
+        })
+        .collect()
+}
+
+fn bbox(p: &[Point2]) -> [f64; 4] {
+    let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    for q in p {
+        b[0] = b[0].min(q.x);
+        b[1] = b[1].min(q.y);
+        b[2] = b[2].max(q.x);
+        b[3] = b[3].max(q.y);
+    }
+    b
+}
+
+fn contains_box(outer: &[f64; 4], inner: &[f64; 4]) -> bool {
+    outer[0] <= inner[0] && outer[1] <= inner[1] && outer[2] >= inner[2] && outer[3] >= inner[3]
+}
+
+// ---------------------------------------------------------------------------------------------
+
+/// A level being refined.
+pub struct LevelBuilder {
+    pub z: f64,
+    pub tree: DeloneTree,
+    pub contours: Vec<Vec<VertexId>>,
+    /// Number of input contour vertices (ids `0..n_input` after the bulk load).
+    n_input: usize,
+    internal_ids: HashSet<u32>,
+    pub counts: LevelCounts,
+}
+
+fn cond_err(z: f64) -> impl Fn(ConditionError) -> LevelError {
+    move |e| LevelError::Conditions {
+        z,
+        what: e.to_string(),
+    }
+}
+
+fn skel_err(z: f64) -> impl Fn(SkeletonError) -> LevelError {
+    move |e| LevelError::Conditions {
+        z,
+        what: e.to_string(),
+    }
+}
+
+impl LevelBuilder {
+    /// Loads the contours of `level` (validated and oriented: material on the left).
+    pub fn new(level: &Level) -> Result<Self, LevelError> {
+        let z = level.z;
+        let pts: Vec<Point2> = level.contours.iter().flat_map(|c| c.points.iter().copied()).collect();
+        let (tree, ids) = DeloneTree::bulk_load(&pts).map_err(|e| LevelError::Conditions {
+            z,
+            what: e.to_string(),
+        })?;
+        let mut contours = Vec::with_capacity(level.contours.len());
+        let mut k = 0;
+        for c in &level.contours {
+            contours.push(ids[k..k + c.points.len()].to_vec());
+            k += c.points.len();
+        }
+        if tree.num_vertices() != pts.len() {
+            return Err(LevelError::SharedVertex { z });
+        }
+        Ok(LevelBuilder {
+            z,
+            tree,
+            contours,
+            n_input: pts.len(),
+            internal_ids: HashSet::new(),
+            counts: LevelCounts::default(),
+        })
+    }
+
+    /// Conditions 0/1 and 2 until neither adds a point (`conditions::satisfy_conditions`,
+    /// Algorithm 5 around Algorithm 4).
+    pub fn satisfy_conditions(&mut self) -> Result<(), LevelError> {
+        let st = satisfy_conditions(&mut self.tree, &mut self.contours, DEFAULT_MAX_ROUNDS)
+            .map_err(cond_err(self.z))?;
+        self.counts.condition01 += st.condition01_points;
+        self.counts.condition2 += st.condition2_points;
+        Ok(())
+    }
+
+    /// Algorithm 6 (`skeleton::add_internal_points`): the candidates strictly inside this
+    /// level's material are inserted, then the conditions again.
+    pub fn add_internal_points(&mut self, candidates: &[Point2]) -> Result<(), LevelError> {
+        let st = skeleton::add_internal_points(&mut self.tree, &mut self.contours, candidates, DEFAULT_MAX_ROUNDS)
+            .map_err(skel_err(self.z))?;
+        self.counts.internal += st.inserted.len();
+        self.counts.condition01 += st.conditions.condition01_points;
+        self.counts.condition2 += st.conditions.condition2_points;
+        self.internal_ids.extend(st.inserted.iter().map(|v| v.0));
+        Ok(())
+    }
+
+    /// The EVS vertices (`skeleton::evs_points`).
+    pub fn evs_vertices(&self) -> Result<Vec<Point2>, LevelError> {
+        let cls = skeleton::classify(&self.tree, &self.contours).map_err(skel_err(self.z))?;
+        Ok(skeleton::evs_points(&self.tree, &cls))
+    }
+
+    /// The refined level as it stands.
+    pub fn snapshot(&self) -> Result<RefinedLevel, LevelError> {
+        if self.contours.is_empty() {
+            return Ok(RefinedLevel {
+                z: self.z,
+                points: Vec::new(),
+                kinds: Vec::new(),
+                contours: Vec::new(),
+                triangles: Vec::new(),
+                internal: Vec::new(),
+                edge_tri: HashMap::new(),
+                contour_edges: HashSet::new(),
+            });
+        }
+        let cls = skeleton::classify(&self.tree, &self.contours).map_err(skel_err(self.z))?;
+        let mut triangles = Vec::with_capacity(self.tree.num_triangles());
+        let mut internal = Vec::with_capacity(self.tree.num_triangles());
+        for t in self.tree.triangles() {
+            triangles.push(self.tree.triangle(t).map(|v| v.0));
+            internal.push(cls.side(t) == Some(Side::Internal));
+        }
+        let mut edge_tri = HashMap::with_capacity(triangles.len() * 3);
+        for (t, tri) in triangles.iter().enumerate() {
+            for i in 0..3 {
+                edge_tri.insert((tri[i], tri[(i + 1) % 3]), t as u32);
+            }
+        }
+        let contours: Vec<Vec<u32>> = self.contours.iter().map(|c| c.iter().map(|v| v.0).collect()).collect();
+        let mut contour_edges = HashSet::new();
+        for c in &contours {
+            for k in 0..c.len() {
+                contour_edges.insert((c[k], c[(k + 1) % c.len()]));
+            }
+        }
+        let points = self.tree.points().to_vec();
+        let kinds = (0..points.len() as u32)
+            .map(|v| {
+                if (v as usize) < self.n_input {
+                    VertexKind::Contour
+                } else if self.internal_ids.contains(&v) {
+                    VertexKind::Internal
+                } else {
+                    VertexKind::Added
+                }
+            })
+            .collect();
+        Ok(RefinedLevel {
+            z: self.z,
+            points,
+            kinds,
+            contours,
+            triangles,
+            internal,
+            edge_tri,
+            contour_edges,
+        })
+    }
+}
+
+/// Circumcenter in f64 (a construction; `None` for a degenerate triangle).
+pub fn circumcenter(a: Point2, b: Point2, c: Point2) -> Option<Point2> {
+    let bx = b.x - a.x;
+    let by = b.y - a.y;
+    let cx = c.x - a.x;
+    let cy = c.y - a.y;
+    let d = 2.0 * (bx * cy - by * cx);
+    if d == 0.0 || !d.is_finite() {
+        return None;
+    }
+    let b2 = bx * bx + by * by;
+    let c2 = cx * cx + cy * cy;
+    let x = a.x + (cy * b2 - by * c2) / d;
+    let y = a.y + (bx * c2 - cx * b2) / d;
+    (x.is_finite() && y.is_finite()).then(|| Point2::new(x, y))
+}
+
+impl RefinedLevel {
+    /// Whether the Delone edge `(a, b)` is solid: at least one flanking triangle is internal
+    /// (contour edges and internal edges; "i-solid" of §6.4).
+    pub fn edge_solid(&self, a: u32, b: u32) -> bool {
+        [(a, b), (b, a)]
+            .iter()
+            .any(|e| self.edge_tri.get(e).is_some_and(|&t| self.internal[t as usize]))
+    }
+
+    /// The neighbours of every vertex (Delone edges).
+    pub fn adjacency(&self) -> Vec<Vec<u32>> {
+        let mut adj = vec![Vec::new(); self.points.len()];
+        for &(a, b) in self.edge_tri.keys() {
+            adj[a as usize].push(b);
+            if !self.edge_tri.contains_key(&(b, a)) {
+                adj[b as usize].push(a);
+            }
+        }
+        for l in &mut adj {
+            l.sort_unstable();
+            l.dedup();
+        }
+        adj
+    }
+}
+

@@ -1,0 +1,76 @@
+//! Run statistics of a PSM reconstruction (`delone reconstruct --stats FILE` writes them as
+//! JSON).
+
+use super::assembly::{RepairCounts, ShellInfo};
+use super::elimination::EliminationCounts;
+use serde::Serialize;
+
+/// Tetrahedra of the Joint Voronoi Diagrams (JVD), by type (§5.4).
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct TetCounts {
+    pub t1: usize,
+    pub t2: usize,
+    pub t12: usize,
+}
+
+/// Special cases met while building the JVDs (§6.3), by kind, summed over the slabs (see
+/// [`crate::psm::jvd::JvdStats`] for each kind's meaning).
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct SpecialCases {
+    /// Voronoi vertex of level 1 / level 2 on a Voronoi edge of the other (Algorithm 7).
+    pub vertex_on_edge: [usize; 2],
+    pub vertex_on_vertex_1a2b3c: usize,
+    pub vertex_on_vertex_1ab23c: usize,
+    pub vertex_on_vertex_aligned: usize,
+    pub vertex_on_vertex_more: usize,
+    pub nearest_ties: u64,
+    pub crossing_ties: u64,
+    pub parallel_pairs: u64,
+}
+
+impl SpecialCases {
+    pub fn add(&mut self, s: &crate::psm::jvd::JvdStats) {
+        self.vertex_on_edge[0] += s.vertex_on_edge[0];
+        self.vertex_on_edge[1] += s.vertex_on_edge[1];
+        self.vertex_on_vertex_1a2b3c += s.vertex_on_vertex_1a2b3c;
+        self.vertex_on_vertex_1ab23c += s.vertex_on_vertex_1ab23c;
+        self.vertex_on_vertex_aligned += s.vertex_on_vertex_aligned;
+        self.vertex_on_vertex_more += s.vertex_on_vertex_more;
+        self.nearest_ties += s.nearest_ties;
+        self.crossing_ties += s.crossing_ties;
+        self.parallel_pairs += s.parallel_pairs;
+    }
+}
+
+/// Seconds spent per stage.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct Seconds {
+    pub refine: f64,
+    pub jvd_and_elimination: f64,
+    pub assembly: f64,
+    pub check: f64,
+    pub total: f64,
+}
+
+/// Everything `--stats` reports.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Stats {
+    pub levels: usize,
+    pub slabs: usize,
+    pub contours: usize,
+    pub contour_vertices: usize,
+    /// Points added by condition 0/1 (midpoints, §5.1), all rounds and levels.
+    pub points_condition01: usize,
+    /// Points added by condition 2 (orthogonal projections, §5.2).
+    pub points_condition2: usize,
+    /// Internal points (EVS vertices of a neighbour level, §5.3).
+    pub internal_points: usize,
+    pub tetrahedra: TetCounts,
+    pub special_cases: SpecialCases,
+    pub elimination: EliminationCounts,
+    pub repairs: RepairCounts,
+    pub output_vertices: usize,
+    pub output_faces: usize,
+    pub shells: Vec<ShellInfo>,
+    pub seconds: Seconds,
+}
