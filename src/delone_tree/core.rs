@@ -17,6 +17,32 @@ pub(super) enum Walk {
     Outside(u32),
 }
 
+/// Conflict with the infinite simplex of visible edge `a → b`: strictly left of it, or on its
+/// line strictly inside the segment.
+#[inline]
+pub(super) fn conflicts_half_plane(pa: Point2, pb: Point2, p: Point2) -> bool {
+    match orient2d(pa, pb, p) {
+        Sign::Positive => true,
+        Sign::Negative => false,
+        Sign::Zero => {
+            // Collinear: lexicographic order is the order along the line.
+            let ca = lex_cmp2(pa, p);
+            let cb = lex_cmp2(p, pb);
+            ca != Ordering::Equal && ca == cb
+        }
+    }
+}
+
+/// Conflict test of a DAG node.
+#[inline]
+pub(super) fn node_conflicts(n: &super::DagNode, p: Point2) -> bool {
+    if n.infinite {
+        conflicts_half_plane(n.p[0], n.p[1], p)
+    } else {
+        incircle(n.p[0], n.p[1], n.p[2], p) == Sign::Positive
+    }
+}
+
 impl DeloneTree {
     #[inline]
     pub(super) fn pt(&self, v: u32) -> Point2 {
@@ -28,7 +54,7 @@ impl DeloneTree {
         self.vtri.reserve(n);
         self.start_at.reserve(n + 1);
         let m = if self.dag.is_some() {
-            7 * n
+            n * 13 / 2 + 16
         } else {
             2 * n + 16
         };
@@ -36,12 +62,9 @@ impl DeloneTree {
         self.tn.reserve(m);
         self.mark.reserve(m);
         if let Some(d) = self.dag.as_mut() {
-            d.sons.reserve(m);
-            d.first_stepson.reserve(m);
-            d.next_stepsibling.reserve(m);
+            d.nodes.reserve(m);
             d.father.reserve(m);
             d.stepfather.reserve(m);
-            d.visit.reserve(m);
         }
     }
 
@@ -53,7 +76,13 @@ impl DeloneTree {
         if self.dag.is_some() {
             return self.insert_dag(p);
         }
-        match self.walk(self.walk_start(), p) {
+        // Spatially sorted input walks from the last triangle; a lone insertion jumps first.
+        let start = if self.coherent {
+            self.walk_start()
+        } else {
+            self.walk_start_near(p)
+        };
+        match self.walk(start, p) {
             Walk::OnVertex(v) => v,
             Walk::Inside(t) | Walk::Outside(t) => self.insert_from_seed(p, t),
         }
@@ -156,13 +185,13 @@ impl DeloneTree {
         self.tv.push(v);
         self.tn.push(n);
         self.mark.push(ALIVE);
-        if let Some(d) = self.dag.as_mut() {
-            d.sons.push([NONE; 3]);
-            d.first_stepson.push(NONE);
-            d.next_stepsibling.push(NONE);
-            d.father.push(NONE);
-            d.stepfather.push(NONE);
-            d.visit.push(0);
+        if self.dag.is_some() {
+            let node = self.dag_node(v);
+            if let Some(d) = self.dag.as_mut() {
+                d.nodes.push(node);
+                d.father.push(NONE);
+                d.stepfather.push(NONE);
+            }
         }
         t
     }
@@ -185,16 +214,24 @@ impl DeloneTree {
 
     #[inline]
     fn conflicts_inf(&self, a: u32, b: u32, p: Point2) -> bool {
-        let (pa, pb) = (self.pt(a), self.pt(b));
-        match orient2d(pa, pb, p) {
-            Sign::Positive => true,
-            Sign::Negative => false,
-            Sign::Zero => {
-                // Collinear: lexicographic order is the order along the line.
-                let ca = lex_cmp2(pa, p);
-                let cb = lex_cmp2(p, pb);
-                ca != Ordering::Equal && ca == cb
-            }
+        conflicts_half_plane(self.pt(a), self.pt(b), p)
+    }
+
+    /// The DAG node of a new simplex (copies of its points; visible edge first if infinite).
+    fn dag_node(&self, v: [u32; 3]) -> super::DagNode {
+        let k = v.iter().position(|&x| x == INF);
+        let w = match k {
+            Some(k) => [v[next3(k)], v[prev3(k)], v[next3(k)]],
+            None => v,
+        };
+        super::DagNode {
+            p: w.map(|x| self.pt(x)),
+            sons: [NONE; 3],
+            first_stepson: NONE,
+            next_stepsibling: NONE,
+            visit: 0,
+            killer: ALIVE,
+            infinite: k.is_some(),
         }
     }
 
@@ -209,12 +246,45 @@ impl DeloneTree {
             .unwrap_or(NONE)
     }
 
+    /// A finite start for a walk towards `p` of a query without locality: the nearest, in f64
+    /// distance (a heuristic only: the walk that follows is exact), of about n^(1/3) sampled
+    /// vertices and the last created triangle ("jump and walk", Mücke, Saias, Zhu 1996), for
+    /// an expected O(n^(1/3)) location.
+    pub(super) fn walk_start_near(&self, p: Point2) -> u32 {
+        let last = self.walk_start();
+        let n = self.points.len();
+        if n < 512 || last == NONE {
+            return last;
+        }
+        let d2 = |q: Point2| (q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y);
+        let [a, _, _] = self.tv[last as usize];
+        let (mut best, mut best_d) = (a, d2(self.pt(a)));
+        let m = (n as f64).cbrt() as usize;
+        let stride = n / m.max(1);
+        let mut v = stride / 2;
+        while v < n {
+            let d = d2(self.points[v]);
+            if d < best_d {
+                best = v as u32;
+                best_d = d;
+            }
+            v += stride;
+        }
+        let t = self.vtri[best as usize];
+        if self.is_finite(t) {
+            return t;
+        }
+        // (a, b, ∞): the finite simplex across its visible edge.
+        self.tn[t as usize][self.index_in(t, INF)]
+    }
+
     /// Visibility walk from the finite simplex `start` towards `p` (orient2d per edge). It
     /// terminates on a Delaunay triangulation (Edelsbrunner; Devillers–Pion–Teillaud 2002).
     pub(super) fn walk(&self, start: u32, p: Point2) -> Walk {
         let mut t = start;
         let mut prev = NONE;
         let mut off = 0usize;
+        let mut rng: u32 = 0x9E37_79B9 ^ start;
         loop {
             let v = self.tv[t as usize];
             let mut moved = false;
@@ -243,7 +313,13 @@ impl DeloneTree {
             if !self.is_finite(t) {
                 return Walk::Outside(t);
             }
-            off = if off == 2 { 0 } else { off + 1 };
+            // Stochastic choice of the first edge tested (Devillers–Pion–Teillaud): the walk
+            // terminates with probability 1 even where the visibility order could cycle
+            // (co-circular cells, where the lifted triangles are coplanar).
+            rng ^= rng << 13;
+            rng ^= rng >> 17;
+            rng ^= rng << 5;
+            off = (rng % 3) as usize;
         }
     }
 
@@ -255,18 +331,28 @@ impl DeloneTree {
         cavity.clear();
         cavity.push(seed);
         self.mark[seed as usize] = q;
+        // Simplices found not in conflict: the cavity boundary is short, and a repeated
+        // exact-zero incircle (co-circular input) is the expensive case of the predicate.
+        let mut rejected = std::mem::take(&mut self.new_tris);
+        rejected.clear();
         let mut i = 0;
         while i < cavity.len() {
             let t = cavity[i];
             for j in 0..3 {
                 let nb = self.tn[t as usize][j];
-                if self.mark[nb as usize] != q && self.conflicts(nb, p) {
+                if self.mark[nb as usize] == q || rejected.contains(&nb) {
+                    continue;
+                }
+                if self.conflicts(nb, p) {
                     self.mark[nb as usize] = q;
                     cavity.push(nb);
+                } else {
+                    rejected.push(nb);
                 }
             }
             i += 1;
         }
+        self.new_tris = rejected;
         self.cavity = cavity;
         self.retriangulate(q);
         q
@@ -283,6 +369,11 @@ impl DeloneTree {
             self.start_at.resize(self.points.len() + 1, NONE);
         }
         let slot = |v: u32| if v == INF { 0 } else { v as usize + 1 };
+        if let Some(d) = self.dag.as_mut() {
+            for &to in &cavity {
+                d.nodes[to as usize].killer = q;
+            }
+        }
         for &to in &cavity {
             if self.is_finite(to) {
                 self.num_finite -= 1;
@@ -304,11 +395,11 @@ impl DeloneTree {
                 }
                 self.start_at[slot(a)] = t;
                 if let Some(d) = self.dag.as_mut() {
-                    d.sons[to as usize][i] = t;
+                    d.nodes[to as usize].sons[i] = t;
                     d.father[t as usize] = to;
                     d.stepfather[t as usize] = nb;
-                    d.next_stepsibling[t as usize] = d.first_stepson[nb as usize];
-                    d.first_stepson[nb as usize] = t;
+                    d.nodes[t as usize].next_stepsibling = d.nodes[nb as usize].first_stepson;
+                    d.nodes[nb as usize].first_stepson = t;
                 }
                 new_tris.push(t);
             }
@@ -370,7 +461,7 @@ impl DeloneTree {
             }
             return Location::OutsideHull;
         }
-        match self.walk(self.walk_start(), p) {
+        match self.walk(self.walk_start_near(p), p) {
             Walk::OnVertex(v) => Location::OnVertex(VertexId(v)),
             Walk::Outside(_) => Location::OutsideHull,
             Walk::Inside(t) => {
