@@ -23,6 +23,7 @@ pub mod delone_tree;
 pub mod io;
 pub mod ism;
 pub mod mesh;
+pub mod plot;
 pub mod predicates;
 pub mod psm;
 #[cfg(feature = "cgal")]

@@ -9,6 +9,7 @@ use std::process::ExitCode;
 pub mod check;
 pub mod info;
 pub mod plot;
+pub mod preview;
 pub mod reconstruct;
 pub mod reconstruct_ism;
 pub mod reconstruct_psm;
