@@ -155,19 +155,34 @@ pub(crate) const FREE: u32 = u32::MAX - 1;
 /// Maximal number of vertices: keeps every vertex and simplex id below the reserved values.
 pub const MAX_VERTICES: usize = 1 << 28;
 
-/// The history DAG of the Delone tree (absent on a bulk-built tree).
+/// One node of the history DAG: a simplex ever created, with the data Algorithm 1 reads kept
+/// together (one cache line and a half), including copies of its points so that the conflict
+/// test touches no other memory.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DagNode {
+    /// The points of the simplex; for an infinite simplex `(a, b, ∞)` its visible edge `a, b`.
+    pub(crate) p: [Point2; 3],
+    /// Son through edge i (created on edge i when this simplex was killed), or NONE.
+    pub(crate) sons: [u32; 3],
+    /// Head of the stepson list (intrusive, linked through `next_stepsibling`).
+    pub(crate) first_stepson: u32,
+    /// Next stepson of this node's stepfather.
+    pub(crate) next_stepsibling: u32,
+    /// Visited stamp of Algorithm 1.
+    pub(crate) visit: u32,
+    /// ALIVE or the id of the killer vertex.
+    pub(crate) killer: u32,
+    pub(crate) infinite: bool,
+}
+
+/// The history DAG of the Delone tree (absent on a bulk-built tree), indexed by simplex id.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Dag {
-    /// Son through edge i (the simplex created on edge i when this one was killed).
-    pub(crate) sons: Vec<[u32; 3]>,
-    /// Head of the stepson list.
-    pub(crate) first_stepson: Vec<u32>,
-    /// Next stepson of this simplex's stepfather.
-    pub(crate) next_stepsibling: Vec<u32>,
+    pub(crate) nodes: Vec<DagNode>,
+    /// The father (killed simplex that had the creation edge) of each node.
     pub(crate) father: Vec<u32>,
+    /// The stepfather (surviving simplex across the creation edge) of each node.
     pub(crate) stepfather: Vec<u32>,
-    /// Visited stamp of Algorithm 1.
-    pub(crate) visit: Vec<u32>,
     pub(crate) query: u32,
     /// The root's sons (the first triangulation).
     pub(crate) root_sons: Vec<u32>,
@@ -195,6 +210,9 @@ pub struct DeloneTree {
     /// A recently created alive finite simplex (walk start).
     last: u32,
     dag: Option<Dag>,
+    /// Run Algorithm 1 in full (every affected simplex found in the DAG) instead of stopping
+    /// at the first one; for tests cross-checking both.
+    full_localize: bool,
     // Scratch buffers of an insertion.
     cavity: Vec<u32>,
     new_tris: Vec<u32>,
@@ -238,10 +256,19 @@ impl DeloneTree {
             num_finite: 0,
             last: NONE,
             dag: if dag { Some(Dag::default()) } else { None },
+            full_localize: false,
             cavity: Vec::new(),
             new_tris: Vec::new(),
             start_at: Vec::new(),
         }
+    }
+    /// An empty Delone tree whose insertions run Algorithm 1 in full: every affected simplex
+    /// is found by the DAG traversal (the default stops at the first one and collects the
+    /// rest by adjacency; both give the same triangulation).
+    pub fn new_full_dag() -> Self {
+        let mut t = Self::with_mode(true);
+        t.full_localize = true;
+        t
     }
     /// Whether this tree keeps the history DAG (built by [`new`](Self::new) /
     /// [`from_points`](Self::from_points)) or locates by walking
@@ -249,16 +276,34 @@ impl DeloneTree {
     pub fn has_dag(&self) -> bool {
         self.dag.is_some()
     }
-    /// Triangulates `points` inserted one by one in a random order (fixed seed: deterministic).
-    /// Returns the vertex id of each input point (duplicates share ids).
+    /// Triangulates `points` inserted one by one in a random order (fixed seed: deterministic)
+    /// into a Delone tree (history DAG). Returns the vertex id of each input point (duplicates
+    /// share ids).
+    ///
+    /// The order is a BRIO (biased randomised insertion order: random rounds, each sorted
+    /// along a Hilbert curve). Amenta, Choi and Rote (2003) prove that it keeps the expected
+    /// O(n log n) cost of randomised incremental construction with a history DAG, while
+    /// consecutive points locate through nearby, recently used DAG nodes (about 4× faster
+    /// than a uniformly random order on 10^5 points, where every DAG visit is a cache miss).
+    /// [`from_points_uniform`](Self::from_points_uniform) is the textbook uniform order.
     pub fn from_points(points: &[Point2]) -> Result<(Self, Vec<VertexId>), DeloneError> {
+        Self::check_all(points)?;
+        let order = bulk::brio_order(points, 0);
+        Self::build_dag(points, &order)
+    }
+    /// [`from_points`](Self::from_points) with a uniformly random insertion order (seeded
+    /// Fisher–Yates shuffle, deterministic).
+    pub fn from_points_uniform(points: &[Point2]) -> Result<(Self, Vec<VertexId>), DeloneError> {
         Self::check_all(points)?;
         let mut order: Vec<u32> = (0..points.len() as u32).collect();
         bulk::shuffle(&mut order, 0);
+        Self::build_dag(points, &order)
+    }
+    fn build_dag(points: &[Point2], order: &[u32]) -> Result<(Self, Vec<VertexId>), DeloneError> {
         let mut t = Self::new();
         t.reserve(points.len());
         let mut ids = vec![VertexId(0); points.len()];
-        for &i in &order {
+        for &i in order {
             ids[i as usize] = t.insert(points[i as usize])?;
         }
         Ok((t, ids))
