@@ -54,7 +54,7 @@ impl DeloneTree {
         self.vtri.reserve(n);
         self.start_at.reserve(n + 1);
         let m = if self.dag.is_some() {
-            7 * n
+            n * 13 / 2 + 16
         } else {
             2 * n + 16
         };
@@ -76,7 +76,13 @@ impl DeloneTree {
         if self.dag.is_some() {
             return self.insert_dag(p);
         }
-        match self.walk(self.walk_start(), p) {
+        // Spatially sorted input walks from the last triangle; a lone insertion jumps first.
+        let start = if self.coherent {
+            self.walk_start()
+        } else {
+            self.walk_start_near(p)
+        };
+        match self.walk(start, p) {
             Walk::OnVertex(v) => v,
             Walk::Inside(t) | Walk::Outside(t) => self.insert_from_seed(p, t),
         }
@@ -240,12 +246,45 @@ impl DeloneTree {
             .unwrap_or(NONE)
     }
 
+    /// A finite start for a walk towards `p` of a query without locality: the nearest, in f64
+    /// distance (a heuristic only: the walk that follows is exact), of about n^(1/3) sampled
+    /// vertices and the last created triangle ("jump and walk", Mücke, Saias, Zhu 1996), for
+    /// an expected O(n^(1/3)) location.
+    pub(super) fn walk_start_near(&self, p: Point2) -> u32 {
+        let last = self.walk_start();
+        let n = self.points.len();
+        if n < 512 || last == NONE {
+            return last;
+        }
+        let d2 = |q: Point2| (q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y);
+        let [a, _, _] = self.tv[last as usize];
+        let (mut best, mut best_d) = (a, d2(self.pt(a)));
+        let m = (n as f64).cbrt() as usize;
+        let stride = n / m.max(1);
+        let mut v = stride / 2;
+        while v < n {
+            let d = d2(self.points[v]);
+            if d < best_d {
+                best = v as u32;
+                best_d = d;
+            }
+            v += stride;
+        }
+        let t = self.vtri[best as usize];
+        if self.is_finite(t) {
+            return t;
+        }
+        // (a, b, ∞): the finite simplex across its visible edge.
+        self.tn[t as usize][self.index_in(t, INF)]
+    }
+
     /// Visibility walk from the finite simplex `start` towards `p` (orient2d per edge). It
     /// terminates on a Delaunay triangulation (Edelsbrunner; Devillers–Pion–Teillaud 2002).
     pub(super) fn walk(&self, start: u32, p: Point2) -> Walk {
         let mut t = start;
         let mut prev = NONE;
         let mut off = 0usize;
+        let mut rng: u32 = 0x9E37_79B9 ^ start;
         loop {
             let v = self.tv[t as usize];
             let mut moved = false;
@@ -274,7 +313,13 @@ impl DeloneTree {
             if !self.is_finite(t) {
                 return Walk::Outside(t);
             }
-            off = if off == 2 { 0 } else { off + 1 };
+            // Stochastic choice of the first edge tested (Devillers–Pion–Teillaud): the walk
+            // terminates with probability 1 even where the visibility order could cycle
+            // (co-circular cells, where the lifted triangles are coplanar).
+            rng ^= rng << 13;
+            rng ^= rng >> 17;
+            rng ^= rng << 5;
+            off = (rng % 3) as usize;
         }
     }
 
@@ -286,18 +331,28 @@ impl DeloneTree {
         cavity.clear();
         cavity.push(seed);
         self.mark[seed as usize] = q;
+        // Simplices found not in conflict: the cavity boundary is short, and a repeated
+        // exact-zero incircle (co-circular input) is the expensive case of the predicate.
+        let mut rejected = std::mem::take(&mut self.new_tris);
+        rejected.clear();
         let mut i = 0;
         while i < cavity.len() {
             let t = cavity[i];
             for j in 0..3 {
                 let nb = self.tn[t as usize][j];
-                if self.mark[nb as usize] != q && self.conflicts(nb, p) {
+                if self.mark[nb as usize] == q || rejected.contains(&nb) {
+                    continue;
+                }
+                if self.conflicts(nb, p) {
                     self.mark[nb as usize] = q;
                     cavity.push(nb);
+                } else {
+                    rejected.push(nb);
                 }
             }
             i += 1;
         }
+        self.new_tris = rejected;
         self.cavity = cavity;
         self.retriangulate(q);
         q
@@ -406,7 +461,7 @@ impl DeloneTree {
             }
             return Location::OutsideHull;
         }
-        match self.walk(self.walk_start(), p) {
+        match self.walk(self.walk_start_near(p), p) {
             Walk::OnVertex(v) => Location::OnVertex(VertexId(v)),
             Walk::Outside(_) => Location::OutsideHull,
             Walk::Inside(t) => {
