@@ -1,0 +1,372 @@
+//! Hostile-input catalogue (issue 8), DICOM RT Structure Sets: files built in memory with
+//! `dicom-object` (`hostile_common`) or cut from `tests/data/rtstruct/pydicom_rtstruct.dcm`.
+//! Each case asserts the error kind and the contour it points at (the 0-based item index in
+//! the ROI's ContourSequence).
+
+mod hostile_common;
+
+use delone::contour::ContourDefect;
+use delone::io::read::{ContourInput, Format, ReadOptions, read_contours_from_bytes};
+use delone::io::rtstruct::list_rois;
+use delone::io::{ReadError, ReadErrorKind};
+use dicom_core::VR;
+use hostile_common::{Item, Roi, body, roi, rtstruct, square};
+
+fn read_roi(bytes: &[u8], name: &str) -> Result<ContourInput, ReadError> {
+    read_contours_from_bytes(
+        bytes,
+        Format::RtStruct,
+        &ReadOptions {
+            roi: Some(name.into()),
+            ..Default::default()
+        },
+    )
+}
+
+fn err(bytes: &[u8], name: &str) -> ReadError {
+    match read_roi(bytes, name) {
+        Ok(i) => panic!("accepted: {:?}", i.stack),
+        Err(e) => {
+            assert!(!e.to_string().contains('\n'), "not one line: {e}");
+            e
+        }
+    }
+}
+
+fn pydicom() -> Vec<u8> {
+    std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/rtstruct/pydicom_rtstruct.dcm"
+    ))
+    .unwrap()
+}
+
+#[test]
+fn baseline_reads() {
+    let i = read_roi(&rtstruct(&[body()]), "Body").unwrap();
+    let st = i.stack.unwrap();
+    assert_eq!(st.levels.len(), 2);
+    assert_eq!(st.point_count(), 8);
+}
+
+#[test]
+fn rt_empty_file() {
+    let e = err(b"", "Body");
+    assert!(matches!(e.kind, ReadErrorKind::Dicom(_)), "{e}");
+}
+
+#[test]
+fn rt_not_dicom() {
+    let e = err(b"SLC 0\nS 1\nv 3 z 0\n{ 0 0 1 0 0 1 }\n", "Body");
+    assert!(matches!(e.kind, ReadErrorKind::Dicom(_)), "{e}");
+}
+
+#[test]
+fn rt_truncated_file() {
+    let b = pydicom();
+    for cut in [10, 200, b.len() / 2, b.len() - 7] {
+        let e = err(&b[..cut], "1");
+        assert!(matches!(e.kind, ReadErrorKind::Dicom(_)), "cut at {cut}: {e}");
+    }
+}
+
+#[test]
+fn rt_preamble_then_garbage() {
+    let mut b = vec![0u8; 128];
+    b.extend_from_slice(b"DICM");
+    b.extend_from_slice(&[0xff; 64]);
+    let e = err(&b, "1");
+    assert!(matches!(e.kind, ReadErrorKind::Dicom(_)), "{e}");
+}
+
+#[test]
+fn rt_missing_roi() {
+    let e = err(&rtstruct(&[body()]), "Liver");
+    match &e.kind {
+        ReadErrorKind::NoSuchRoi {
+            requested,
+            available,
+        } => {
+            assert_eq!(requested, "Liver");
+            assert_eq!(available.len(), 1);
+            assert!(available[0].contains("Body"), "{available:?}");
+        }
+        k => panic!("{k:?}"),
+    }
+}
+
+#[test]
+fn rt_no_roi_given() {
+    let e = read_contours_from_bytes(
+        &rtstruct(&[body()]),
+        Format::RtStruct,
+        &ReadOptions::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(&e.kind, ReadErrorKind::NoSuchRoi { available, .. } if available.len() == 1),
+        "{e}"
+    );
+}
+
+#[test]
+fn rt_open_planar() {
+    let r = roi(
+        2,
+        "Line",
+        vec![
+            Item::closed(&square(0.0)),
+            Item::closed(&square(1.0)).with_type("OPEN_PLANAR"),
+        ],
+    );
+    let e = err(&rtstruct(&[body(), r]), "Line");
+    assert!(
+        matches!(&e.kind, ReadErrorKind::NotClosedPlanar { roi, geometric_type }
+            if roi == "Line" && geometric_type == "OPEN_PLANAR"),
+        "{e}"
+    );
+}
+
+#[test]
+fn rt_point() {
+    let r = roi(
+        2,
+        "Marker",
+        vec![Item::closed(&[[1.0, 2.0, 3.0]]).with_type("POINT")],
+    );
+    let e = err(&rtstruct(&[body(), r]), "2");
+    assert!(
+        matches!(&e.kind, ReadErrorKind::NotClosedPlanar { geometric_type, .. }
+            if geometric_type == "POINT"),
+        "{e}"
+    );
+}
+
+#[test]
+fn rt_roi_without_contours() {
+    let r = Roi {
+        number: "3".into(),
+        name: "Empty".into(),
+        items: None,
+    };
+    let e = err(&rtstruct(&[body(), r]), "Empty");
+    assert!(
+        matches!(&e.kind, ReadErrorKind::EmptyRoi { roi } if roi == "Empty"),
+        "{e}"
+    );
+}
+
+#[test]
+fn rt_declared_points_disagree() {
+    let r = roi(
+        1,
+        "Body",
+        vec![
+            Item::closed(&square(0.0)),
+            Item::closed(&square(2.0)).with_declared("5"),
+        ],
+    );
+    let e = err(&rtstruct(&[r]), "Body");
+    assert!(
+        matches!(
+            e.kind,
+            ReadErrorKind::CountMismatch {
+                declared: 5,
+                found: 4,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert_eq!(e.contour, Some(1));
+}
+
+#[test]
+fn rt_declared_points_1e12() {
+    let r = roi(
+        1,
+        "Body",
+        vec![Item::closed(&square(0.0)).with_declared("1000000000000")],
+    );
+    let bytes = rtstruct(&[r]);
+    let e = err(&bytes, "Body");
+    assert!(matches!(e.kind, ReadErrorKind::CountMismatch { .. }), "{e}");
+    assert_eq!(e.contour, Some(0));
+}
+
+#[test]
+fn rt_contour_data_not_triples() {
+    let r = roi(
+        1,
+        "Body",
+        vec![
+            Item::closed(&square(0.0)),
+            Item::closed(&square(2.0)).with_data(VR::DS, "0\\0\\2\\4\\0\\2\\4\\4"),
+        ],
+    );
+    let e = err(&rtstruct(&[r]), "Body");
+    assert!(matches!(e.kind, ReadErrorKind::Dicom(_)), "{e}");
+    assert_eq!(e.contour, Some(1));
+}
+
+#[test]
+fn rt_contour_data_wrong_value_representation() {
+    // ContourData written (explicit VR) as LO text that is not numbers.
+    let r = roi(
+        1,
+        "Body",
+        vec![
+            Item::closed(&square(0.0)),
+            Item::closed(&square(2.0)).with_data(VR::LO, "a\\b\\c"),
+        ],
+    );
+    let bytes = hostile_common::explicit_bytes(&hostile_common::dataset(&[r]));
+    let e = err(&bytes, "Body");
+    assert!(matches!(e.kind, ReadErrorKind::Dicom(_)), "{e}");
+    assert_eq!(e.contour, Some(1));
+}
+
+#[test]
+fn rt_roi_number_not_a_number() {
+    let mut r = body();
+    r.number = "abc".into();
+    let e = err(&rtstruct(&[r]), "Body");
+    assert!(matches!(e.kind, ReadErrorKind::Dicom(_)), "{e}");
+}
+
+#[test]
+fn rt_contour_with_varying_z() {
+    let mut pts = square(2.0);
+    pts[2][2] = 2.5;
+    let r = roi(
+        1,
+        "Body",
+        vec![Item::closed(&square(0.0)), Item::closed(&pts)],
+    );
+    let e = err(&rtstruct(&[r]), "Body");
+    assert!(
+        matches!(
+            e.kind,
+            ReadErrorKind::Contour {
+                defect: ContourDefect::OffPlane { vertex: 2 },
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert_eq!(e.contour, Some(1));
+}
+
+#[test]
+fn rt_nan_x() {
+    let r = roi(
+        1,
+        "Body",
+        vec![
+            Item::closed(&square(0.0)),
+            Item::closed(&square(2.0)).with_data(VR::DS, "0\\0\\2\\nan\\0\\2\\4\\4\\2"),
+        ],
+    );
+    let e = err(&rtstruct(&[r]), "Body");
+    match &e.kind {
+        ReadErrorKind::Contour {
+            level: 1,
+            defect: ContourDefect::NonFinite { vertex: 1, .. },
+        } => {}
+        // A DS parser may refuse "nan" itself: then the DICOM layer says so, for contour 1.
+        ReadErrorKind::Dicom(_) => {}
+        k => panic!("{k:?}"),
+    }
+    assert_eq!(e.contour, Some(1));
+}
+
+#[test]
+fn rt_1e308_coordinate() {
+    let mut pts = square(2.0);
+    pts[1][0] = 1e308;
+    let r = roi(
+        1,
+        "Body",
+        vec![Item::closed(&square(0.0)), Item::closed(&pts)],
+    );
+    let e = err(&rtstruct(&[r]), "Body");
+    assert!(
+        matches!(
+            e.kind,
+            ReadErrorKind::Contour {
+                level: 1,
+                defect: ContourDefect::OutOfRange { vertex: 1, .. }
+            }
+        ),
+        "{e}"
+    );
+    assert_eq!(e.contour, Some(1));
+}
+
+#[test]
+fn rt_two_contours_crossing() {
+    // Items 0 and 2 on z = 0 cross; item 1 is on z = 2.
+    let moved: Vec<[f64; 3]> = square(0.0)
+        .iter()
+        .map(|p| [p[0] + 2.0, p[1] + 2.0, p[2]])
+        .collect();
+    let r = roi(
+        1,
+        "Body",
+        vec![
+            Item::closed(&square(0.0)),
+            Item::closed(&square(2.0)),
+            Item::closed(&moved),
+        ],
+    );
+    let e = err(&rtstruct(&[r]), "Body");
+    match &e.kind {
+        ReadErrorKind::Contour {
+            level: 0,
+            defect:
+                ContourDefect::ContoursMeet {
+                    other_contour,
+                    proper: true,
+                    ..
+                },
+        } => {
+            let mut pair = [e.contour.unwrap(), *other_contour];
+            pair.sort();
+            assert_eq!(pair, [0, 2]);
+        }
+        k => panic!("{k:?}"),
+    }
+}
+
+#[test]
+fn rt_two_points() {
+    let r = roi(
+        1,
+        "Body",
+        vec![
+            Item::closed(&square(0.0)),
+            Item::closed(&[[0.0, 0.0, 2.0], [1.0, 0.0, 2.0]]),
+        ],
+    );
+    let e = err(&rtstruct(&[r]), "Body");
+    assert!(
+        matches!(
+            e.kind,
+            ReadErrorKind::Contour {
+                defect: ContourDefect::TooFewVertices { distinct: 2 },
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert_eq!(e.contour, Some(1));
+}
+
+#[test]
+fn rt_list_rois_of_a_structure_set_without_rois() {
+    let e = list_rois(&hostile_common::implicit_bytes(
+        &dicom_object::InMemDicomObject::new_empty(),
+    ))
+    .unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::Dicom(_)), "{e}");
+}
