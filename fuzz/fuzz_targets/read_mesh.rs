@@ -10,9 +10,16 @@
 mod common;
 
 use delone::io::mesh_formats::{MeshFormat, parse_obj, parse_off, parse_ply, parse_stl, write_to};
+use delone::io::ReadError;
 use delone::mesh::TriMesh;
 use delone::predicates::EXACT_RANGE;
 use libfuzzer_sys::fuzz_target;
+
+type Parse = fn(&[u8]) -> Result<TriMesh, ReadError>;
+
+fn off_bytes(b: &[u8]) -> Result<TriMesh, ReadError> {
+    parse_off(std::str::from_utf8(b).expect("the OFF writer writes UTF-8"))
+}
 
 fn check_mesh(m: &TriMesh) {
     let n = m.vertices.len() as u64;
@@ -23,10 +30,8 @@ fn check_mesh(m: &TriMesh) {
             .all(|p| [p.x, p.y, p.z].iter().all(|&c| c.is_finite() && EXACT_RANGE.contains(c))),
         "coordinate outside the exact range"
     );
-    for (format, parse) in [
-        (MeshFormat::Off, (|b: &[u8]| parse_off(std::str::from_utf8(b).unwrap())) as fn(&[u8]) -> _),
-        (MeshFormat::Ply, parse_ply as fn(&[u8]) -> _),
-    ] {
+    let formats: [(MeshFormat, Parse); 2] = [(MeshFormat::Off, off_bytes), (MeshFormat::Ply, parse_ply)];
+    for (format, parse) in formats {
         let mut buf = Vec::new();
         write_to(&mut buf, m, format).unwrap();
         match parse(&buf) {

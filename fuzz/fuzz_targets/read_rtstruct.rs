@@ -2,9 +2,9 @@
 //! (one line), never a panic, and no allocation sized by an unchecked length or count. When the
 //! ROIs can be listed, each listed ROI read for a surface (`read_contours_from_bytes` with the
 //! ROI's name, then with its number) is `Ok` or a typed error; on `Ok` both views re-validate
-//! (`common::check_input`), the stack holds exactly the listed number of contours and points
-//! (no consented repair was asked for, so nothing may be dropped), and only `CLOSED_PLANAR`
-//! was listed for it. Reading without an ROI is refused.
+//! (`common::check_input`), the stack holds exactly the listed number of contours and at least
+//! the listed number of points (the listing sums the declared counts; nothing may be dropped),
+//! and only `CLOSED_PLANAR` was listed for it. Reading without an ROI is refused.
 #![no_main]
 
 #[path = "common/mod.rs"]
@@ -50,7 +50,9 @@ fuzz_target!(|data: &[u8]| {
                     if read.number == info.number {
                         let stack = input.stack.as_ref().expect("RT contours are parallel");
                         assert_eq!(stack.contour_count(), read.contours, "contours dropped");
-                        assert_eq!(stack.point_count(), read.points, "points dropped");
+                        // `points` sums the declared NumberOfContourPoints (absent: 0), which
+                        // the reader checks against the data when present.
+                        assert!(stack.point_count() >= read.points, "points dropped");
                         assert!(
                             read.geometric_types.iter().all(|(t, _)| t == "CLOSED_PLANAR"),
                             "a surface from {:?}",

@@ -581,7 +581,13 @@ fn parse_shell(t: &mut Tokens<'_>) -> Result<Shell, ReadError> {
         }
         let mut c = Vec::with_capacity(len as usize);
         for _ in 0..len {
-            let (_, e) = t.integer("a contour's half-edge", false)?;
+            let (el, e) = t.integer("a contour's half-edge", false)?;
+            if e >= ne {
+                return Err(ReadError::new(ReadErrorKind::Syntax(format!(
+                    "contour entry {e}: half-edge index out of range (EDGES {ne})"
+                )))
+                .at_line(el));
+            }
             c.push(e as u32);
         }
         s.contours.push(c);

@@ -145,7 +145,8 @@ fn rois(obj: &InMemDicomObject) -> Result<Vec<Roi<'_>>, ReadError> {
         let mut points = 0usize;
         let mut types: Vec<(String, usize)> = Vec::new();
         for c in contours {
-            points += opt_int(c, NUMBER_OF_CONTOUR_POINTS).unwrap_or(0).max(0) as usize;
+            points = points
+                .saturating_add(opt_int(c, NUMBER_OF_CONTOUR_POINTS).unwrap_or(0).max(0) as usize);
             let t = opt_str(c, CONTOUR_GEOMETRIC_TYPE).unwrap_or_else(|| "(none)".into());
             match types.iter_mut().find(|(n, _)| *n == t) {
                 Some(e) => e.1 += 1,
@@ -260,6 +261,9 @@ fn read_roi_in(obj: &InMemDicomObject, roi: &str) -> Result<(ContourStack, Strin
             line: None,
             contour_index: ci,
         };
+        if !z.is_finite() {
+            return Err(ReadError::new(ReadErrorKind::NonFinite { value: z }).in_contour(ci));
+        }
         // Group by exact z; a contour must lie on one z.
         if let Some(k) = data.chunks_exact(3).position(|c| c[2] != z) {
             let level = levels.iter().filter(|l| l.z < z).count();
@@ -268,9 +272,6 @@ fn read_roi_in(obj: &InMemDicomObject, roi: &str) -> Result<(ContourStack, Strin
                 defect: crate::contour::ContourDefect::OffPlane { vertex: k },
             })
             .in_contour(ci));
-        }
-        if !z.is_finite() {
-            return Err(ReadError::new(ReadErrorKind::NonFinite { value: z }).in_contour(ci));
         }
         match levels.iter_mut().find(|l| l.z == z) {
             Some(l) => l.contours.push(Contour { points, source }),
