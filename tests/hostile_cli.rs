@@ -35,7 +35,10 @@ fn fails(args: &[&std::ffi::OsStr]) -> String {
 fn info(name: &str, bytes: &[u8]) -> String {
     let p = tmp(name, bytes);
     let line = fails(&["info".as_ref(), p.as_os_str()]);
-    assert!(line.contains(name), "the message does not name the file: {line}");
+    assert!(
+        line.contains(name),
+        "the message does not name the file: {line}"
+    );
     line
 }
 
@@ -48,7 +51,10 @@ fn cli_empty_slc() {
 #[test]
 fn cli_count_1e12() {
     let l = info("huge.slc", b"S 1000000000000\nv 3 z 0\n{ 0 0 1 0 0 1 }\n");
-    assert!(l.contains("huge.slc:1") && l.contains("1000000000000"), "{l}");
+    assert!(
+        l.contains("huge.slc:1") && l.contains("1000000000000"),
+        "{l}"
+    );
 }
 
 #[test]

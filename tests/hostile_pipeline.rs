@@ -135,8 +135,8 @@ fn sections_at(zs: &[f64]) -> CrossSections {
 
 #[test]
 fn ism_no_contours() {
-    let e = delone::ism::reconstruct(&CrossSections::default(), &IsmOptions::default())
-        .unwrap_err();
+    let e =
+        delone::ism::reconstruct(&CrossSections::default(), &IsmOptions::default()).unwrap_err();
     assert_eq!(e, IsmError::NoContours);
 }
 
@@ -157,7 +157,10 @@ fn ism_zero_normal_section() {
             plane,
             contours: vec![PlanarContour {
                 plane,
-                points: SQUARE.iter().map(|&(x, y)| Point3::new(x, y, 0.0)).collect(),
+                points: SQUARE
+                    .iter()
+                    .map(|&(x, y)| Point3::new(x, y, 0.0))
+                    .collect(),
                 source: SourceRef::default(),
             }],
         }],

@@ -97,7 +97,13 @@ fn slc_slice_count_1e12() {
 fn slc_vertex_count_1e12() {
     let e = slc_err("S 1\nv 1000000000000 z 0\n{ 0 0 1 0 0 1 }\n");
     assert!(
-        matches!(e.kind, ReadErrorKind::CountTooLarge { count: 1_000_000_000_000, .. }),
+        matches!(
+            e.kind,
+            ReadErrorKind::CountTooLarge {
+                count: 1_000_000_000_000,
+                ..
+            }
+        ),
         "{e}"
     );
     assert_eq!(e.line, Some(2));
@@ -121,7 +127,14 @@ fn slc_negative_count() {
 fn slc_more_points_than_declared() {
     let e = slc_err("S 1\nv 3 z 0\n{\n0 0\n1 0\n0 1\n1 1\n}\n");
     assert!(
-        matches!(e.kind, ReadErrorKind::CountMismatch { declared: 3, found: 4, .. }),
+        matches!(
+            e.kind,
+            ReadErrorKind::CountMismatch {
+                declared: 3,
+                found: 4,
+                ..
+            }
+        ),
         "{e}"
     );
     assert_eq!((e.line, e.contour), (Some(7), Some(0)));
@@ -159,7 +172,10 @@ fn slc_not_utf8() {
 #[test]
 fn slc_bad_number() {
     let e = slc_err(&second("1", &["0 0", "4 zero", "0 4"]));
-    assert!(matches!(&e.kind, ReadErrorKind::BadNumber { token } if token == "zero"), "{e}");
+    assert!(
+        matches!(&e.kind, ReadErrorKind::BadNumber { token } if token == "zero"),
+        "{e}"
+    );
     assert_eq!(e.line, Some(12));
 }
 
@@ -497,7 +513,8 @@ fn contour_err(text: &str) -> ReadError {
 
 /// One plane z = 0 (`0 0 1 0`) with a unit square of material 1 (outside 0): vertices on lines
 /// 4–7, edges on lines 8–11.
-const SQUARE: &str = "1\n0 0 1 0\n4 4\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 1 1 0\n1 2 1 0\n2 3 1 0\n3 0 1 0\n";
+const SQUARE: &str =
+    "1\n0 0 1 0\n4 4\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 1 1 0\n1 2 1 0\n2 3 1 0\n3 0 1 0\n";
 
 #[test]
 fn contour_valid_square_reads() {
@@ -516,7 +533,13 @@ fn contour_empty_file() {
 fn contour_plane_count_1e12() {
     let e = contour_err(&SQUARE.replacen('1', "1000000000000", 1));
     assert!(
-        matches!(e.kind, ReadErrorKind::CountTooLarge { count: 1_000_000_000_000, .. }),
+        matches!(
+            e.kind,
+            ReadErrorKind::CountTooLarge {
+                count: 1_000_000_000_000,
+                ..
+            }
+        ),
         "{e}"
     );
     assert_eq!(e.line, Some(1));
@@ -526,7 +549,13 @@ fn contour_plane_count_1e12() {
 fn contour_edge_count_1e12() {
     let e = contour_err(&SQUARE.replace("4 4\n", "4 1000000000000\n"));
     assert!(
-        matches!(e.kind, ReadErrorKind::CountTooLarge { count: 1_000_000_000_000, .. }),
+        matches!(
+            e.kind,
+            ReadErrorKind::CountTooLarge {
+                count: 1_000_000_000_000,
+                ..
+            }
+        ),
         "{e}"
     );
     assert_eq!(e.line, Some(3));
@@ -662,7 +691,13 @@ fn brep_truncated() {
 fn brep_shell_set_count_1e12() {
     let e = brep_err(&BREP.replacen("NUM_SHELL_SETS 1", "NUM_SHELL_SETS 1000000000000", 1));
     assert!(
-        matches!(e.kind, ReadErrorKind::CountTooLarge { count: 1_000_000_000_000, .. }),
+        matches!(
+            e.kind,
+            ReadErrorKind::CountTooLarge {
+                count: 1_000_000_000_000,
+                ..
+            }
+        ),
         "{e}"
     );
     assert_eq!(e.line, Some(1));
@@ -672,7 +707,14 @@ fn brep_shell_set_count_1e12() {
 fn brep_edges_not_three_per_face() {
     let e = brep_err(&BREP.replacen("FACES 12", "FACES 11", 1));
     assert!(
-        matches!(e.kind, ReadErrorKind::CountMismatch { declared: 36, found: 33, .. }),
+        matches!(
+            e.kind,
+            ReadErrorKind::CountMismatch {
+                declared: 36,
+                found: 33,
+                ..
+            }
+        ),
         "{e}"
     );
 }
@@ -709,7 +751,13 @@ fn brep_partner_out_of_range() {
 fn off_vertex_count_1e12() {
     let e = parse_off("OFF\n1000000000000 1 0\n0 0 0\n").unwrap_err();
     assert!(
-        matches!(e.kind, ReadErrorKind::CountTooLarge { count: 1_000_000_000_000, .. }),
+        matches!(
+            e.kind,
+            ReadErrorKind::CountTooLarge {
+                count: 1_000_000_000_000,
+                ..
+            }
+        ),
         "{e}"
     );
     assert_eq!(e.line, Some(2));
@@ -766,7 +814,13 @@ fn ply_vertex_count_1e12() {
     let text = "ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n";
     let e = parse_ply(text.as_bytes()).unwrap_err();
     assert!(
-        matches!(e.kind, ReadErrorKind::CountTooLarge { count: 1_000_000_000_000, .. }),
+        matches!(
+            e.kind,
+            ReadErrorKind::CountTooLarge {
+                count: 1_000_000_000_000,
+                ..
+            }
+        ),
         "{e}"
     );
     assert_eq!(e.line, Some(3));

@@ -66,7 +66,10 @@ fn rt_truncated_file() {
     let b = pydicom();
     for cut in [10, 200, b.len() / 2, b.len() - 7] {
         let e = err(&b[..cut], "1");
-        assert!(matches!(e.kind, ReadErrorKind::Dicom(_)), "cut at {cut}: {e}");
+        assert!(
+            matches!(e.kind, ReadErrorKind::Dicom(_)),
+            "cut at {cut}: {e}"
+        );
     }
 }
 

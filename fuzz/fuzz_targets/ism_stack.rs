@@ -40,7 +40,11 @@ fuzz_target!(|input: Input| {
             plane,
             contours: vec![PlanarContour {
                 plane,
-                points: shape.points().iter().map(|p| Point3::new(k, p.x, p.y)).collect(),
+                points: shape
+                    .points()
+                    .iter()
+                    .map(|p| Point3::new(k, p.x, p.y))
+                    .collect(),
                 source: SourceRef {
                     file: None,
                     line: None,
@@ -54,7 +58,12 @@ fuzz_target!(|input: Input| {
     }
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
-    for p in cs.sections.iter().flat_map(|s| &s.contours).flat_map(|c| &c.points) {
+    for p in cs
+        .sections
+        .iter()
+        .flat_map(|s| &s.contours)
+        .flat_map(|c| &c.points)
+    {
         for (i, v) in [p.x, p.y, p.z].into_iter().enumerate() {
             lo[i] = lo[i].min(v);
             hi[i] = hi[i].max(v);
@@ -72,7 +81,10 @@ fuzz_target!(|input: Input| {
         Err(e) => {
             let lenient = std::env::var_os("DELONE_FUZZ_LENIENT").is_some();
             let parallel_stack = input.crossing.is_none() && stack.levels.len() >= 2;
-            assert!(lenient || !parallel_stack, "validated parallel stack refused: {e}");
+            assert!(
+                lenient || !parallel_stack,
+                "validated parallel stack refused: {e}"
+            );
         }
         Ok(r) => {
             let report = check(&r.mesh);

@@ -58,7 +58,9 @@ fuzz_target!(|input: Input| {
         return;
     }
     let pts = |l: &[(Coord, Coord)]| -> Vec<Point2> {
-        l.iter().map(|(x, y)| Point2::new(x.value(), y.value())).collect()
+        l.iter()
+            .map(|(x, y)| Point2::new(x.value(), y.value()))
+            .collect()
     };
     let p0 = pts(&input.level0);
     let p1 = match input.copy {

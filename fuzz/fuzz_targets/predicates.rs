@@ -57,13 +57,21 @@ fuzz_target!(|data: (u8, [f64; 15])| {
             if !admissible(&v[..6], &ORIENT2D_RANGE) {
                 return;
             }
-            let (a, b, c) = (Point2::new(v[0], v[1]), Point2::new(v[2], v[3]), Point2::new(v[4], v[5]));
+            let (a, b, c) = (
+                Point2::new(v[0], v[1]),
+                Point2::new(v[2], v[3]),
+                Point2::new(v[4], v[5]),
+            );
             let m = [
                 [q(a.x) - q(c.x), q(a.y) - q(c.y), Rational::from(1)],
                 [q(b.x) - q(c.x), q(b.y) - q(c.y), Rational::from(1)],
                 [Rational::new(), Rational::new(), Rational::from(1)],
             ];
-            assert_eq!(orient2d(a, b, c), sign(&det3(m)), "orient2d {a:?} {b:?} {c:?}");
+            assert_eq!(
+                orient2d(a, b, c),
+                sign(&det3(m)),
+                "orient2d {a:?} {b:?} {c:?}"
+            );
         }
         1 => {
             if !admissible(&v[..8], &INCIRCLE_RANGE) {
@@ -76,7 +84,11 @@ fuzz_target!(|data: (u8, [f64; 15])| {
                 let l = Rational::from(&dx * &dx) + Rational::from(&dy * &dy);
                 [dx, dy, l]
             });
-            assert_eq!(incircle(p[0], p[1], p[2], p[3]), sign(&det3(m)), "incircle {p:?}");
+            assert_eq!(
+                incircle(p[0], p[1], p[2], p[3]),
+                sign(&det3(m)),
+                "incircle {p:?}"
+            );
         }
         2 => {
             if !admissible(&v[..12], &ORIENT3D_RANGE) {
@@ -85,9 +97,17 @@ fuzz_target!(|data: (u8, [f64; 15])| {
             let p: [Point3; 4] =
                 std::array::from_fn(|i| Point3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2]));
             let m: [[Rational; 3]; 3] = std::array::from_fn(|i| {
-                [q(p[i].x) - q(p[3].x), q(p[i].y) - q(p[3].y), q(p[i].z) - q(p[3].z)]
+                [
+                    q(p[i].x) - q(p[3].x),
+                    q(p[i].y) - q(p[3].y),
+                    q(p[i].z) - q(p[3].z),
+                ]
             });
-            assert_eq!(orient3d(p[0], p[1], p[2], p[3]), sign(&det3(m)), "orient3d {p:?}");
+            assert_eq!(
+                orient3d(p[0], p[1], p[2], p[3]),
+                sign(&det3(m)),
+                "orient3d {p:?}"
+            );
         }
         _ => {
             if !admissible(&v, &INSPHERE_RANGE) {
@@ -99,12 +119,18 @@ fuzz_target!(|data: (u8, [f64; 15])| {
                 let dx = q(p[i].x) - q(p[4].x);
                 let dy = q(p[i].y) - q(p[4].y);
                 let dz = q(p[i].z) - q(p[4].z);
-                let l = Rational::from(&dx * &dx) + Rational::from(&dy * &dy) + Rational::from(&dz * &dz);
+                let l = Rational::from(&dx * &dx)
+                    + Rational::from(&dy * &dy)
+                    + Rational::from(&dz * &dz);
                 [dx, dy, dz, l]
             });
             // Shewchuk's insphere is det[p_i - e, |p_i - e|^2] with rows a, b, c, d.
             let exact = sign(&det4(m));
-            assert_eq!(insphere(p[0], p[1], p[2], p[3], p[4]), exact, "insphere {p:?}");
+            assert_eq!(
+                insphere(p[0], p[1], p[2], p[3], p[4]),
+                exact,
+                "insphere {p:?}"
+            );
         }
     }
 });

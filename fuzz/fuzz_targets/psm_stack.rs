@@ -40,13 +40,27 @@ fuzz_target!(|spec: shapes::StackSpec| {
                 .mesh
                 .vertices
                 .iter()
-                .map(|p| ((p.x + 0.0).to_bits(), (p.y + 0.0).to_bits(), (p.z + 0.0).to_bits()))
+                .map(|p| {
+                    (
+                        (p.x + 0.0).to_bits(),
+                        (p.y + 0.0).to_bits(),
+                        (p.z + 0.0).to_bits(),
+                    )
+                })
                 .collect();
             for l in &stack.levels {
                 for c in &l.contours {
                     for p in &c.points {
-                        let key = ((p.x + 0.0).to_bits(), (p.y + 0.0).to_bits(), (l.z + 0.0).to_bits());
-                        assert!(have.contains(&key), "contour vertex {p:?} at z {} lost", l.z);
+                        let key = (
+                            (p.x + 0.0).to_bits(),
+                            (p.y + 0.0).to_bits(),
+                            (l.z + 0.0).to_bits(),
+                        );
+                        assert!(
+                            have.contains(&key),
+                            "contour vertex {p:?} at z {} lost",
+                            l.z
+                        );
                     }
                 }
             }

@@ -28,7 +28,11 @@ fuzz_target!(|data: &[u8]| {
                 assert!(s.half_edges.iter().flatten().all(|&i| (i as u64) < v));
                 assert!(s.partners.iter().all(|&p| (p as u64) < h));
                 assert!(s.contours.iter().flatten().all(|&e| (e as u64) < h));
-                assert!(s.vertices.iter().all(|p| p.x.is_finite() && p.y.is_finite() && p.z.is_finite()));
+                assert!(
+                    s.vertices
+                        .iter()
+                        .all(|p| p.x.is_finite() && p.y.is_finite() && p.z.is_finite())
+                );
                 nv += s.vertices.len();
                 nf += s.half_edges.len() / 3;
             }

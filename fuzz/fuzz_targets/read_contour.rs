@@ -20,7 +20,11 @@ fuzz_target!(|data: &[u8]| {
         Ok(input) => {
             common::check_input(&input, &options);
             let m = input.material.expect("a .contour input names its material");
-            assert!(input.materials.contains(&m), "material {m} not among {:?}", input.materials);
+            assert!(
+                input.materials.contains(&m),
+                "material {m} not among {:?}",
+                input.materials
+            );
             for &other in input.materials.iter().take(4) {
                 let o = ReadOptions {
                     material: Some(other),
@@ -28,7 +32,10 @@ fuzz_target!(|data: &[u8]| {
                 };
                 match read_contours_from_bytes(data, Format::Contour, &o) {
                     Err(e) => {
-                        assert_ne!(other, m, "the default material {m} is refused explicitly: {e}");
+                        assert_ne!(
+                            other, m,
+                            "the default material {m} is refused explicitly: {e}"
+                        );
                         common::check_error(&e, text)
                     }
                     Ok(again) => {

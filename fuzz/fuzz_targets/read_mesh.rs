@@ -9,8 +9,8 @@
 #[path = "common/mod.rs"]
 mod common;
 
-use delone::io::mesh_formats::{MeshFormat, parse_obj, parse_off, parse_ply, parse_stl, write_to};
 use delone::io::ReadError;
+use delone::io::mesh_formats::{MeshFormat, parse_obj, parse_off, parse_ply, parse_stl, write_to};
 use delone::mesh::TriMesh;
 use delone::predicates::EXACT_RANGE;
 use libfuzzer_sys::fuzz_target;
@@ -23,21 +23,28 @@ fn off_bytes(b: &[u8]) -> Result<TriMesh, ReadError> {
 
 fn check_mesh(m: &TriMesh) {
     let n = m.vertices.len() as u64;
-    assert!(m.triangles.iter().flatten().all(|&i| (i as u64) < n), "index out of range");
     assert!(
-        m.vertices
+        m.triangles.iter().flatten().all(|&i| (i as u64) < n),
+        "index out of range"
+    );
+    assert!(
+        m.vertices.iter().all(|p| [p.x, p.y, p.z]
             .iter()
-            .all(|p| [p.x, p.y, p.z].iter().all(|&c| c.is_finite() && EXACT_RANGE.contains(c))),
+            .all(|&c| c.is_finite() && EXACT_RANGE.contains(c))),
         "coordinate outside the exact range"
     );
-    let formats: [(MeshFormat, Parse); 2] = [(MeshFormat::Off, off_bytes), (MeshFormat::Ply, parse_ply)];
+    let formats: [(MeshFormat, Parse); 2] =
+        [(MeshFormat::Off, off_bytes), (MeshFormat::Ply, parse_ply)];
     for (format, parse) in formats {
         let mut buf = Vec::new();
         write_to(&mut buf, m, format).unwrap();
         match parse(&buf) {
             Ok(back) => {
                 assert_eq!(back.vertices, m.vertices, "{format:?} round trip: vertices");
-                assert_eq!(back.triangles, m.triangles, "{format:?} round trip: triangles");
+                assert_eq!(
+                    back.triangles, m.triangles,
+                    "{format:?} round trip: triangles"
+                );
             }
             Err(e) => panic!("written {format:?} is refused: {e}"),
         }

@@ -54,7 +54,9 @@ fuzz_target!(|data: &[u8]| {
                         // the reader checks against the data when present.
                         assert!(stack.point_count() >= read.points, "points dropped");
                         assert!(
-                            read.geometric_types.iter().all(|(t, _)| t == "CLOSED_PLANAR"),
+                            read.geometric_types
+                                .iter()
+                                .all(|(t, _)| t == "CLOSED_PLANAR"),
                             "a surface from {:?}",
                             read.geometric_types
                         );

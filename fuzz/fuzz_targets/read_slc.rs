@@ -19,7 +19,10 @@ fn same_stack(a: &ContourStack, b: &ContourStack) -> bool {
         && a.levels.iter().zip(&b.levels).all(|(x, y)| {
             x.z.to_bits() == y.z.to_bits()
                 && x.contours.len() == y.contours.len()
-                && x.contours.iter().zip(&y.contours).all(|(c, d)| c.points == d.points)
+                && x.contours
+                    .iter()
+                    .zip(&y.contours)
+                    .all(|(c, d)| c.points == d.points)
         })
 }
 
@@ -28,7 +31,10 @@ fn same_sections(a: &CrossSections, b: &CrossSections) -> bool {
         && a.sections.iter().zip(&b.sections).all(|(x, y)| {
             x.plane == y.plane
                 && x.contours.len() == y.contours.len()
-                && x.contours.iter().zip(&y.contours).all(|(c, d)| c.points == d.points)
+                && x.contours
+                    .iter()
+                    .zip(&y.contours)
+                    .all(|(c, d)| c.points == d.points)
         })
 }
 

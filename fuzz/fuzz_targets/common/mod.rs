@@ -2,25 +2,37 @@
 //! and of every `ReadError` it returns.
 #![allow(dead_code)]
 
-use delone::contour::{ContourStack, CrossSections, Repair, ValidationOptions, contour_orientation};
-use delone::predicates::Sign;
+use delone::contour::{
+    ContourStack, CrossSections, Repair, ValidationOptions, contour_orientation,
+};
 use delone::io::ReadError;
 use delone::io::read::{ContourInput, ReadOptions};
+use delone::predicates::Sign;
 
 /// An error is one line, and its location lies inside the input: the line (1-based) is at most
 /// the number of lines, the contour index at most the number of contours the text could hold.
 pub fn check_error(e: &ReadError, text: Option<&str>) {
     let msg = e.to_string();
-    assert!(!msg.contains('\n'), "error message is not one line: {msg:?}");
+    assert!(
+        !msg.contains('\n'),
+        "error message is not one line: {msg:?}"
+    );
     assert!(!msg.is_empty());
     if let (Some(line), Some(text)) = (e.line, text) {
         let lines = text.split('\n').count();
-        assert!(line >= 1 && line <= lines, "error line {line} outside 1..={lines}: {msg}");
+        assert!(
+            line >= 1 && line <= lines,
+            "error line {line} outside 1..={lines}: {msg}"
+        );
     }
 }
 
 fn orientation_consistent(points: &[delone::predicates::Point2], depth: u32) -> bool {
-    let want = if depth % 2 == 0 { Sign::Positive } else { Sign::Negative };
+    let want = if depth % 2 == 0 {
+        Sign::Positive
+    } else {
+        Sign::Negative
+    };
     contour_orientation(points) == want
 }
 
@@ -48,7 +60,11 @@ pub fn check_input(input: &ContourInput, options: &ReadOptions) {
     }
     assert_eq!(input.section_forests.len(), input.sections.sections.len());
     for (f, s) in input.section_forests.iter().zip(&input.sections.sections) {
-        assert_eq!(f.len(), s.contours.len(), "forest size differs from the section's contours");
+        assert_eq!(
+            f.len(),
+            s.contours.len(),
+            "forest size differs from the section's contours"
+        );
     }
     if !options.fix_repeated {
         assert!(

@@ -13,7 +13,12 @@ pub enum Shape {
     Raw(Vec<(i8, i8)>),
     /// A star-shaped polygon around (cx, cy): vertex k at angle 2π(k + phase/256)/n and radius
     /// 1 + r_k % 16, rounded to quarter units.
-    Star { cx: i8, cy: i8, radii: Vec<u8>, phase: u8 },
+    Star {
+        cx: i8,
+        cy: i8,
+        radii: Vec<u8>,
+        phase: u8,
+    },
     /// An axis-parallel rectangle.
     Rect { x: i8, y: i8, w: u8, h: u8 },
 }
@@ -27,13 +32,19 @@ impl Shape {
                 .take(16)
                 .map(|&(x, y)| Point2::new(x as f64 / 4.0, y as f64 / 4.0))
                 .collect(),
-            Shape::Star { cx, cy, radii, phase } => {
+            Shape::Star {
+                cx,
+                cy,
+                radii,
+                phase,
+            } => {
                 let n = radii.len().clamp(3, 16);
                 let (cx, cy) = ((cx % 24) as f64, (cy % 24) as f64);
                 (0..n)
                     .map(|k| {
                         let r = 1.0 + (radii.get(k).copied().unwrap_or(0) % 16) as f64;
-                        let a = std::f64::consts::TAU * (k as f64 + *phase as f64 / 256.0) / n as f64;
+                        let a =
+                            std::f64::consts::TAU * (k as f64 + *phase as f64 / 256.0) / n as f64;
                         Point2::new(q(cx + r * a.cos()), q(cy + r * a.sin()))
                     })
                     .collect()
