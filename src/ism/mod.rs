@@ -60,6 +60,8 @@ pub enum IsmError {
     BadCell(String),
     #[error("the implicit function is not finite at ({}, {}, {})", .0.x, .0.y, .0.z)]
     NonFiniteValue(Point3),
+    #[error("the scalable solver is not built in (cargo feature `scalable`)")]
+    ScalableUnavailable,
 }
 
 /// All ISM options.

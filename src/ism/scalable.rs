@@ -14,10 +14,15 @@
 //! wrapper only passes finite 3-column data and builds the evaluator over the polygoniser's
 //! box (grown slightly) before evaluating, and refuses targets outside with a −1 ("outside")
 //! value never reached in practice (the polygoniser only evaluates inside its box).
+//!
+//! Behind the default cargo feature `scalable`; without it [`solve_scalable`] returns
+//! [`IsmError::ScalableUnavailable`].
 
-use super::IsmError;
-use super::constraints::Constraint;
-use super::solve::{Fit, Implicit, check_solvable, residual_of};
+#[cfg(feature = "scalable")]
+mod imp {
+use super::super::IsmError;
+use super::super::constraints::Constraint;
+use super::super::solve::{Fit, Implicit, check_solvable, residual_of};
 use crate::predicates::Point3;
 use faer023::Mat;
 use ferreus_rbf::RBFInterpolator;
@@ -130,3 +135,40 @@ pub fn solve_scalable(cs: &[Constraint]) -> Result<Fit, IsmError> {
         iterations: 0,
     })
 }
+}
+#[cfg(feature = "scalable")]
+pub use imp::{FmmRbf, SCALABLE_TOLERANCE, solve_scalable};
+
+#[cfg(not(feature = "scalable"))]
+mod imp {
+    use super::super::IsmError;
+    use super::super::constraints::Constraint;
+    use super::super::solve::Fit;
+    use crate::predicates::Point3;
+
+    /// Absolute residual the iterative solver is asked for (h values are ±1, 0).
+    pub const SCALABLE_TOLERANCE: f64 = 1e-7;
+
+    /// Placeholder: the crate was built without the `scalable` feature; never constructed.
+    pub struct FmmRbf(());
+
+    impl FmmRbf {
+        pub fn len(&self) -> usize {
+            0
+        }
+        pub fn is_empty(&self) -> bool {
+            true
+        }
+        pub fn prepare(&mut self, _lo: Point3, _hi: Point3) {}
+        pub fn eval_many(&mut self, pts: &[Point3]) -> Vec<f64> {
+            vec![f64::NAN; pts.len()]
+        }
+    }
+
+    /// Without the `scalable` feature there is no scalable path.
+    pub fn solve_scalable(_cs: &[Constraint]) -> Result<Fit, IsmError> {
+        Err(IsmError::ScalableUnavailable)
+    }
+}
+#[cfg(not(feature = "scalable"))]
+pub use imp::{FmmRbf, SCALABLE_TOLERANCE, solve_scalable};

@@ -225,8 +225,8 @@ pub fn solve_dense(cs: &[Constraint]) -> Result<Fit, IsmError> {
     let m = n + 4;
     let mut a = Mat::<f64>::zeros(m, m);
     // Column-major fill, columns in parallel.
-    a.par_col_chunks_mut(1).enumerate().for_each(|(j, mut col)| {
-        let mut col = col.rb_mut().col_mut(0);
+    a.par_col_chunks_mut(1).enumerate().for_each(|(j, col)| {
+        let mut col = col.col_mut(0);
         if j < n {
             let cj = local[j];
             for i in 0..n {

@@ -1,8 +1,9 @@
-//! Helpers shared by the ISM tests: fixture readers (small, test-only, until the crate's
-//! readers land), mesh checks through `mesh::check`, distances.
+//! Helpers shared by the ISM tests: fixtures through the crate's readers, mesh checks through
+//! `mesh::check`, distances.
 #![allow(dead_code)]
 
 use delone::contour::{CrossSections, PlanarContour, Plane, Section, SourceRef};
+use delone::io::read::{ReadOptions, read_contours};
 use delone::ism::slice::slice_mesh;
 use delone::mesh::TriMesh;
 use delone::predicates::Point3;
@@ -13,108 +14,16 @@ pub fn data(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ism").join(rel)
 }
 
-/// Minimal SLC 1 reader for the fixtures of tests/data/ism (the crate's reader belongs to `io`).
+/// Reads a contour fixture with the crate's reader (validated, oriented).
 pub fn read_slc1(path: &Path) -> CrossSections {
-    let text = std::fs::read_to_string(path).expect("fixture");
-    let mut sections = Vec::new();
-    let mut origin = Point3::default();
-    let mut normal = Point3::default();
-    let mut cur: Option<Vec<Point3>> = None;
-    let mut contours: Vec<PlanarContour> = Vec::new();
-    let mut index = 0;
-    let flush = |contours: &mut Vec<PlanarContour>, sections: &mut Vec<Section>, o, n| {
-        if !contours.is_empty() {
-            sections.push(Section {
-                plane: Plane {
-                    origin: o,
-                    normal: n,
-                },
-                contours: std::mem::take(contours),
-            });
-        }
-    };
-    for line in text.lines() {
-        let t: Vec<&str> = line.split_whitespace().collect();
-        let num = |i: usize| t[i].parse::<f64>().unwrap();
-        match t.first().copied() {
-            None => {}
-            Some("SLC") | Some("S") => {}
-            Some("v") => flush(&mut contours, &mut sections, origin, normal),
-            Some("o") => origin = Point3::new(num(1), num(2), num(3)),
-            Some("n") => normal = Point3::new(num(1), num(2), num(3)),
-            Some("{") => cur = Some(Vec::new()),
-            Some("}") => {
-                contours.push(PlanarContour {
-                    plane: Plane { origin, normal },
-                    points: cur.take().unwrap(),
-                    source: SourceRef {
-                        file: Some(path.to_path_buf()),
-                        line: None,
-                        contour_index: index,
-                    },
-                });
-                index += 1;
-            }
-            Some(_) => cur
-                .as_mut()
-                .unwrap()
-                .push(Point3::new(num(0), num(1), num(2))),
-        }
-    }
-    flush(&mut contours, &mut sections, origin, normal);
-    CrossSections { sections }
+    read_contours(path, &ReadOptions::default())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .sections
 }
 
-/// Minimal OFF / OBJ readers (triangles only) for the shared meshes.
+/// Reads a mesh with the crate's reader.
 pub fn read_mesh(path: &Path) -> TriMesh {
-    let text = std::fs::read_to_string(path).expect("mesh");
-    let mut m = TriMesh::default();
-    if path.extension().and_then(|e| e.to_str()) == Some("obj") {
-        for line in text.lines() {
-            let t: Vec<&str> = line.split_whitespace().collect();
-            match t.first().copied() {
-                Some("v") => m.vertices.push(Point3::new(
-                    t[1].parse().unwrap(),
-                    t[2].parse().unwrap(),
-                    t[3].parse().unwrap(),
-                )),
-                Some("f") => {
-                    let idx: Vec<u32> = t[1..]
-                        .iter()
-                        .map(|s| s.split('/').next().unwrap().parse::<u32>().unwrap() - 1)
-                        .collect();
-                    for k in 1..idx.len() - 1 {
-                        m.triangles.push([idx[0], idx[k], idx[k + 1]]);
-                    }
-                }
-                _ => {}
-            }
-        }
-        return m;
-    }
-    let mut toks = text
-        .lines()
-        .map(|l| l.split('#').next().unwrap())
-        .flat_map(|l| l.split_whitespace())
-        .skip(1);
-    let mut next = || toks.next().unwrap();
-    let nv: usize = next().parse().unwrap();
-    let nf: usize = next().parse().unwrap();
-    let _ne: usize = next().parse().unwrap();
-    for _ in 0..nv {
-        let x = next().parse().unwrap();
-        let y = next().parse().unwrap();
-        let z = next().parse().unwrap();
-        m.vertices.push(Point3::new(x, y, z));
-    }
-    for _ in 0..nf {
-        let k: usize = next().parse().unwrap();
-        let idx: Vec<u32> = (0..k).map(|_| next().parse().unwrap()).collect();
-        for j in 1..k - 1 {
-            m.triangles.push([idx[0], idx[j], idx[j + 1]]);
-        }
-    }
-    m
+    delone::io::mesh_formats::read_mesh(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// What every ISM output must satisfy, by the crate's checker (`mesh::check`): closed,
