@@ -17,7 +17,7 @@
 //! # Offset rule (documented design choice; the thesis only says "a TINY distance")
 //! The offset of vertex `i` is `d_i = min(α·ℓ_i, β·D)` where `ℓ_i` is the shorter of its two
 //! contour edges (a local feature size), `D` the diagonal of the contour's bounding box,
-//! `α = 0.5` ([`ConstraintOptions::margin_edge_fraction`]) and `β = 0.02`
+//! `α = 0.5` ([`ConstraintOptions::margin_edge_fraction`]) and `β = 0.1`
 //! ([`ConstraintOptions::margin_size_fraction`]). The direction is the bisector of the two edge
 //! normals in the plane. A margin point is accepted only if it falls, by an exact
 //! point-in-polygon count over all contours of its plane, on the side its value claims
@@ -88,7 +88,7 @@ impl Default for ConstraintOptions {
     fn default() -> Self {
         ConstraintOptions {
             margin_edge_fraction: 0.5,
-            margin_size_fraction: 0.02,
+            margin_size_fraction: 0.1,
             crowding_fraction: 0.05,
         }
     }
