@@ -103,7 +103,10 @@ fn read_obj(path: &str) -> TriMesh {
 }
 
 fn bench_bunny() {
-    let m = read_obj(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/ism/bunny.obj"));
+    let m = read_obj(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/ism/bunny.obj"
+    ));
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     for p in &m.vertices {
         for (k, v) in [p.x, p.y, p.z].into_iter().enumerate() {

@@ -115,7 +115,12 @@ fn branching_pipe_fixture() {
     assert_eq!(r.constraints.constraints.len(), 276);
     assert!(r.fit.residual <= 1e-8, "residual {}", r.fit.residual);
     let t = assert_checked(&r.mesh, "branching pipe");
-    assert_eq!(t.components.len(), 1, "one branching surface, got {:?}", volumes(&t));
+    assert_eq!(
+        t.components.len(),
+        1,
+        "one branching surface, got {:?}",
+        volumes(&t)
+    );
     // The middle branch of z = 10 starts above the gap between the two z = 5 branches: whether
     // it joins one or both is the interpolant's choice, so the genus is reported, not asserted.
     println!("branching pipe: genus {:?}", t.components[0].genus);
@@ -137,7 +142,10 @@ fn tamarind_fixture() {
     let ext = extent(&cs);
     let r = reconstruct(&cs, &opts(40.0, ext)).unwrap();
     report("tamarind", &r, ext);
-    assert!(r.constraints.merged_groups > 0, "orthogonal planes cross: filter must act");
+    assert!(
+        r.constraints.merged_groups > 0,
+        "orthogonal planes cross: filter must act"
+    );
     assert!(r.fit.residual <= 1e-8, "residual {}", r.fit.residual);
     let t = assert_checked(&r.mesh, "tamarind");
     assert_eq!(t.components.len(), 1, "{:?}", volumes(&t));
@@ -150,15 +158,11 @@ fn tamarind_fixture() {
 
 #[test]
 fn two_balls_give_two_shells() {
-    let balls = [(Point3::new(-2.0, 0.0, 0.0), 1.0), (Point3::new(2.0, 0.0, 0.0), 1.0)];
-    let cuts = [
-        (2, -0.6),
-        (2, 0.0),
-        (2, 0.6),
-        (0, -2.0),
-        (0, 2.0),
-        (1, 0.0),
+    let balls = [
+        (Point3::new(-2.0, 0.0, 0.0), 1.0),
+        (Point3::new(2.0, 0.0, 0.0), 1.0),
     ];
+    let cuts = [(2, -0.6), (2, 0.0), (2, 0.6), (0, -2.0), (0, 2.0), (1, 0.0)];
     let cs = sphere_sections(&balls, &cuts, 16);
     let r = reconstruct(&cs, &opts(48.0, 4.0)).unwrap();
     report("two balls", &r, 4.0);
@@ -172,7 +176,10 @@ fn two_balls_give_two_shells() {
 
 #[test]
 fn hollow_sphere_has_inner_shell() {
-    let balls = [(Point3::new(0.0, 0.0, 0.0), 1.0), (Point3::new(0.0, 0.0, 0.0), 0.55)];
+    let balls = [
+        (Point3::new(0.0, 0.0, 0.0), 1.0),
+        (Point3::new(0.0, 0.0, 0.0), 0.55),
+    ];
     let cuts = [
         (2, -0.75),
         (2, -0.4),
@@ -201,7 +208,10 @@ fn hollow_sphere_has_inner_shell() {
 
 #[test]
 fn margins_follow_nesting_not_input_winding() {
-    let balls = [(Point3::new(0.0, 0.0, 0.0), 1.0), (Point3::new(0.0, 0.0, 0.0), 0.5)];
+    let balls = [
+        (Point3::new(0.0, 0.0, 0.0), 1.0),
+        (Point3::new(0.0, 0.0, 0.0), 0.5),
+    ];
     let cs = sphere_sections(&balls, &[(2, 0.0), (2, 0.3)], 12);
     let set = build_constraints(&cs, &ConstraintOptions::default()).unwrap();
     assert_eq!(set.depths, vec![vec![0, 1], vec![0, 1]]);
@@ -231,7 +241,10 @@ fn single_plane_is_refused() {
     let cs = CrossSections {
         sections: vec![Section {
             plane: pl,
-            contours: vec![contour(pl, ring(Point3::new(0.0, 0.0, 0.0), 1.0, 8, 2, true))],
+            contours: vec![contour(
+                pl,
+                ring(Point3::new(0.0, 0.0, 0.0), 1.0, 8, 2, true),
+            )],
         }],
     };
     assert_eq!(
@@ -304,10 +317,15 @@ fn dense_and_scalable_residuals() {
             Point3::new(0.5 * t.cos(), 0.5 * t.sin(), -0.7 + 0.028 * i as f64)
         })
         .collect();
-    scal.implicit.prepare(Point3::new(-1.2, -1.2, -1.2), Point3::new(1.2, 1.2, 1.2));
+    scal.implicit
+        .prepare(Point3::new(-1.2, -1.2, -1.2), Point3::new(1.2, 1.2, 1.2));
     let a = dense.implicit.eval_many(&probes);
     let b = scal.implicit.eval_many(&probes);
-    let diff = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    let diff = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
     let scale = a.iter().map(|x| x.abs()).fold(0.0, f64::max);
     println!("dense vs scalable at probes: max diff {diff:.3e} (max |f| {scale:.3e})");
     assert!(diff <= 1e-3 * scale.max(1.0), "diff {diff}");

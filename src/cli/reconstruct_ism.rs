@@ -42,7 +42,10 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     let Some(input) = args.input.clone() else {
         return Err("'delone reconstruct --method ism' needs an INPUT file".into());
     };
-    let output = args.output.clone().unwrap_or_else(|| default_output(&input));
+    let output = args
+        .output
+        .clone()
+        .unwrap_or_else(|| default_output(&input));
     let t_start = Instant::now();
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::with_draw_target(Some(4), ProgressDrawTarget::hidden())

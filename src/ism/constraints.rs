@@ -15,14 +15,17 @@
 //! The input's own winding is not trusted (SPEC.md §1).
 //!
 //! # Offset rule (documented design choice; the thesis only says "a TINY distance")
-//! The offset of vertex `i` is `d_i = min(α·ℓ_i, β·D)` where `ℓ_i` is the shorter of its two
-//! contour edges (a local feature size), `D` the diagonal of the contour's bounding box,
+//! The offset of vertex `i` is `d_i = min(α·ℓ_i, β·D)` where `ℓ_i` is the longer of its two
+//! contour edges (a local sampling size; the longer one, so that a tiny edge left by a cut
+//! through a mesh vertex does not put margins next to the vertex), `D` the diagonal of the contour's bounding box,
 //! `α = 0.5` ([`ConstraintOptions::margin_edge_fraction`]) and `β = 0.1`
 //! ([`ConstraintOptions::margin_size_fraction`]). The direction is the bisector of the two edge
 //! normals in the plane. A margin point is accepted only if it falls, by an exact
 //! point-in-polygon count over all contours of its plane, on the side its value claims
-//! (material for +1, void for −1); otherwise the offset is halved, at most 8 times, and a point
-//! that still fails is left out and *counted* ([`ConstraintSet::dropped_margins`]).
+//! (material for +1, void for −1); otherwise the offset is halved, at most 3 times, and a point
+//! that still fails, or whose offset would be below `10⁻³·D` (near-coincident constraints with
+//! different values make (8.4) ill-conditioned), is left out and *counted*
+//! ([`ConstraintSet::dropped_margins`]).
 //!
 //! # Crowding filter (§9.1)
 //! Where planes cross, hand-drawn contours put nearly coincident points of different planes.
@@ -244,7 +247,14 @@ pub fn build_constraints(
     let mut out = ConstraintSet::default();
     let mut raw: Vec<Constraint> = Vec::new();
     for (si, section) in sections.sections.iter().enumerate() {
-        let depths = section_constraints(si, section.plane, &section.contours, opts, &mut raw, &mut out)?;
+        let depths = section_constraints(
+            si,
+            section.plane,
+            &section.contours,
+            opts,
+            &mut raw,
+            &mut out,
+        )?;
         out.depths.push(depths);
     }
     if out.input_vertices == 0 {
@@ -338,7 +348,7 @@ fn section_constraints(
                     defect: format!("repeated vertex {i}"),
                 });
             };
-            let ell = norm(e0).min(norm(e1));
+            let ell = norm(e0).max(norm(e1));
             let d0 = (opts.margin_edge_fraction * ell).min(opts.margin_size_fraction * diag);
             // Left normal of each edge in the plane: n̂ × t points into the material.
             let l0 = cross(nhat, t0);
@@ -347,7 +357,10 @@ fn section_constraints(
             for (kind, sgn) in [(ConstraintKind::Inner, 1.0), (ConstraintKind::Outer, -1.0)] {
                 let mut d = d0;
                 let mut placed = false;
-                for _ in 0..9 {
+                // A margin much closer to its vertex than the contour's size makes (8.4)
+                // ill-conditioned: below 1e-3·D it is not placed (and counted).
+                let tries = if d0 >= 1e-3 * diag { 4 } else { 0 };
+                for _ in 0..tries {
                     let q = Point3::new(
                         p.x + sgn * d * dir[0],
                         p.y + sgn * d * dir[1],

@@ -49,7 +49,10 @@ pub enum IsmError {
         defect: String,
     },
     #[error("two constraints at ({}, {}, {}) with different values {} and {}", location.x, location.y, location.z, values.0, values.1)]
-    ConflictingConstraints { location: Point3, values: (f64, f64) },
+    ConflictingConstraints {
+        location: Point3,
+        values: (f64, f64),
+    },
     #[error("all constraints lie on one plane: the ISM needs contours on at least two planes")]
     Coplanar,
     #[error("all constraints have the same value (no margin could be placed)")]
@@ -117,10 +120,7 @@ pub fn fit(
 }
 
 /// Fits constraints with the chosen solver.
-pub fn fit_constraints(
-    cs: &[constraints::Constraint],
-    solver: Solver,
-) -> Result<Fit, IsmError> {
+pub fn fit_constraints(cs: &[constraints::Constraint], solver: Solver) -> Result<Fit, IsmError> {
     let dense = match solver {
         Solver::Dense => true,
         Solver::Scalable => false,

@@ -89,7 +89,9 @@ impl Lattice {
         }
         let cell = opts.cell.unwrap_or(side / DEFAULT_CELLS);
         if !(cell > 0.0 && cell.is_finite()) {
-            return Err(IsmError::BadCell(format!("cell size {cell} must be positive")));
+            return Err(IsmError::BadCell(format!(
+                "cell size {cell} must be positive"
+            )));
         }
         let margin = (opts.box_margin.max(0.0) * side).max(2.0 * cell);
         let origin = Point3::new(lo.x - margin, lo.y - margin, lo.z - margin);
@@ -119,7 +121,11 @@ impl Lattice {
     fn coords(&self, idx: u64) -> (usize, usize, usize) {
         let nx = self.dims[0] as u64 + 1;
         let ny = self.dims[1] as u64 + 1;
-        ((idx % nx) as usize, ((idx / nx) % ny) as usize, (idx / (nx * ny)) as usize)
+        (
+            (idx % nx) as usize,
+            ((idx / nx) % ny) as usize,
+            (idx / (nx * ny)) as usize,
+        )
     }
     #[inline]
     fn point(&self, idx: u64) -> Point3 {
@@ -341,7 +347,11 @@ pub fn polygonise(
                 if face.iter().all(|&b| inside[b] == s0) {
                     continue;
                 }
-                let n = [c[0] as i64 + off[0], c[1] as i64 + off[1], c[2] as i64 + off[2]];
+                let n = [
+                    c[0] as i64 + off[0],
+                    c[1] as i64 + off[1],
+                    c[2] as i64 + off[2],
+                ];
                 if (0..3).all(|k| n[k] >= 0 && (n[k] as usize) < lat.dims[k]) {
                     let n = [n[0] as usize, n[1] as usize, n[2] as usize];
                     if visited.insert(n) {

@@ -20,121 +20,121 @@
 
 #[cfg(feature = "scalable")]
 mod imp {
-use super::super::IsmError;
-use super::super::constraints::Constraint;
-use super::super::solve::{Fit, Implicit, check_solvable, residual_of};
-use crate::predicates::Point3;
-use faer023::Mat;
-use ferreus_rbf::RBFInterpolator;
-use ferreus_rbf::config::Params;
-use ferreus_rbf::interpolant_config::{
-    FittingAccuracy, FittingAccuracyType, InterpolantSettings, RBFKernelType,
-};
+    use super::super::IsmError;
+    use super::super::constraints::Constraint;
+    use super::super::solve::{Fit, Implicit, check_solvable, residual_of};
+    use crate::predicates::Point3;
+    use faer023::Mat;
+    use ferreus_rbf::RBFInterpolator;
+    use ferreus_rbf::config::Params;
+    use ferreus_rbf::interpolant_config::{
+        FittingAccuracy, FittingAccuracyType, InterpolantSettings, RBFKernelType,
+    };
 
-/// Absolute residual the iterative solver is asked for (h values are ±1, 0).
-pub const SCALABLE_TOLERANCE: f64 = 1e-7;
+    /// Absolute residual the iterative solver is asked for (h values are ±1, 0).
+    pub const SCALABLE_TOLERANCE: f64 = 1e-7;
 
-/// A fitted interpolant with its fast evaluator.
-pub struct FmmRbf {
-    rbf: RBFInterpolator,
-    n: usize,
-    extents: Option<[f64; 6]>,
-}
+    /// A fitted interpolant with its fast evaluator.
+    pub struct FmmRbf {
+        rbf: RBFInterpolator,
+        n: usize,
+        extents: Option<[f64; 6]>,
+    }
 
-impl FmmRbf {
-    pub fn len(&self) -> usize {
-        self.n
-    }
-    pub fn is_empty(&self) -> bool {
-        self.n == 0
-    }
-    /// Builds the FMM evaluator over `[lo, hi]` grown by 1 % (and the constraints' extent).
-    pub fn prepare(&mut self, lo: Point3, hi: Point3) {
-        let g = 0.01 * (hi.x - lo.x).max(hi.y - lo.y).max(hi.z - lo.z).max(1e-300);
-        let e = [
-            lo.x - g,
-            lo.y - g,
-            lo.z - g,
-            hi.x + g,
-            hi.y + g,
-            hi.z + g,
-        ];
-        if let Some(old) = self.extents
-            && old[0] <= e[0]
-            && old[1] <= e[1]
-            && old[2] <= e[2]
-            && old[3] >= e[3]
-            && old[4] >= e[4]
-            && old[5] >= e[5]
-        {
-            return;
+    impl FmmRbf {
+        pub fn len(&self) -> usize {
+            self.n
         }
-        self.rbf.build_evaluator(Some(e.to_vec()));
-        self.extents = Some(e);
+        pub fn is_empty(&self) -> bool {
+            self.n == 0
+        }
+        /// Builds the FMM evaluator over `[lo, hi]` grown by 1 % (and the constraints' extent).
+        pub fn prepare(&mut self, lo: Point3, hi: Point3) {
+            let g = 0.01 * (hi.x - lo.x).max(hi.y - lo.y).max(hi.z - lo.z).max(1e-300);
+            let e = [lo.x - g, lo.y - g, lo.z - g, hi.x + g, hi.y + g, hi.z + g];
+            if let Some(old) = self.extents
+                && old[0] <= e[0]
+                && old[1] <= e[1]
+                && old[2] <= e[2]
+                && old[3] >= e[3]
+                && old[4] >= e[4]
+                && old[5] >= e[5]
+            {
+                return;
+            }
+            self.rbf.build_evaluator(Some(e.to_vec()));
+            self.extents = Some(e);
+        }
+        pub fn eval_many(&mut self, pts: &[Point3]) -> Vec<f64> {
+            if pts.is_empty() {
+                return Vec::new();
+            }
+            let Some(e) = self.extents else {
+                return vec![f64::NAN; pts.len()];
+            };
+            let inside = |p: &Point3| {
+                p.x >= e[0]
+                    && p.y >= e[1]
+                    && p.z >= e[2]
+                    && p.x <= e[3]
+                    && p.y <= e[4]
+                    && p.z <= e[5]
+            };
+            let idx: Vec<usize> = (0..pts.len()).filter(|&i| inside(&pts[i])).collect();
+            let mut out = vec![-1.0; pts.len()];
+            if idx.is_empty() {
+                return out;
+            }
+            let m = Mat::<f64>::from_fn(idx.len(), 3, |r, c| {
+                let p = pts[idx[r]];
+                [p.x, p.y, p.z][c]
+            });
+            let v = self.rbf.evaluate_targets(m.as_ref());
+            for (r, &i) in idx.iter().enumerate() {
+                out[i] = v[(r, 0)];
+            }
+            out
+        }
     }
-    pub fn eval_many(&mut self, pts: &[Point3]) -> Vec<f64> {
-        if pts.is_empty() {
-            return Vec::new();
-        }
-        let Some(e) = self.extents else {
-            return vec![f64::NAN; pts.len()];
-        };
-        let inside = |p: &Point3| {
-            p.x >= e[0] && p.y >= e[1] && p.z >= e[2] && p.x <= e[3] && p.y <= e[4] && p.z <= e[5]
-        };
-        let idx: Vec<usize> = (0..pts.len()).filter(|&i| inside(&pts[i])).collect();
-        let mut out = vec![-1.0; pts.len()];
-        if idx.is_empty() {
-            return out;
-        }
-        let m = Mat::<f64>::from_fn(idx.len(), 3, |r, c| {
-            let p = pts[idx[r]];
+
+    /// Fits the constraints with `ferreus_rbf` (FGMRES + domain decomposition + FMM).
+    pub fn solve_scalable(cs: &[Constraint]) -> Result<Fit, IsmError> {
+        check_solvable(cs)?;
+        let n = cs.len();
+        let pts = Mat::<f64>::from_fn(n, 3, |r, c| {
+            let p = cs[r].location;
             [p.x, p.y, p.z][c]
         });
-        let v = self.rbf.evaluate_targets(m.as_ref());
-        for (r, &i) in idx.iter().enumerate() {
-            out[i] = v[(r, 0)];
+        let vals = Mat::<f64>::from_fn(n, 1, |r, _| cs[r].value);
+        let settings = InterpolantSettings::builder(RBFKernelType::Cubic)
+            .fitting_accuracy(FittingAccuracy {
+                tolerance: SCALABLE_TOLERANCE,
+                tolerance_type: FittingAccuracyType::Absolute,
+            })
+            .build();
+        // Our constraints are already de-duplicated exactly; the crate's own near-duplicate
+        // removal would drop constraints silently, so it is off.
+        let params = Params::builder(RBFKernelType::Cubic)
+            .test_unique(false)
+            .build();
+        let rbf = RBFInterpolator::builder(pts, vals, settings)
+            .params(params)
+            .build();
+        let mut implicit = Implicit::Scalable(FmmRbf {
+            rbf,
+            n,
+            extents: None,
+        });
+        let residual = residual_of(&mut implicit, cs);
+        if !residual.is_finite() {
+            return Err(IsmError::Singular);
         }
-        out
-    }
-}
-
-/// Fits the constraints with `ferreus_rbf` (FGMRES + domain decomposition + FMM).
-pub fn solve_scalable(cs: &[Constraint]) -> Result<Fit, IsmError> {
-    check_solvable(cs)?;
-    let n = cs.len();
-    let pts = Mat::<f64>::from_fn(n, 3, |r, c| {
-        let p = cs[r].location;
-        [p.x, p.y, p.z][c]
-    });
-    let vals = Mat::<f64>::from_fn(n, 1, |r, _| cs[r].value);
-    let settings = InterpolantSettings::builder(RBFKernelType::Cubic)
-        .fitting_accuracy(FittingAccuracy {
-            tolerance: SCALABLE_TOLERANCE,
-            tolerance_type: FittingAccuracyType::Absolute,
+        Ok(Fit {
+            implicit,
+            residual,
+            iterations: 0,
         })
-        .build();
-    // Our constraints are already de-duplicated exactly; the crate's own near-duplicate
-    // removal would drop constraints silently, so it is off.
-    let params = Params::builder(RBFKernelType::Cubic).test_unique(false).build();
-    let rbf = RBFInterpolator::builder(pts, vals, settings)
-        .params(params)
-        .build();
-    let mut implicit = Implicit::Scalable(FmmRbf {
-        rbf,
-        n,
-        extents: None,
-    });
-    let residual = residual_of(&mut implicit, cs);
-    if !residual.is_finite() {
-        return Err(IsmError::Singular);
     }
-    Ok(Fit {
-        implicit,
-        residual,
-        iterations: 0,
-    })
-}
 }
 #[cfg(feature = "scalable")]
 pub use imp::{FmmRbf, SCALABLE_TOLERANCE, solve_scalable};

@@ -86,7 +86,12 @@ pub fn slice_mesh(mesh: &TriMesh, plane: &Plane) -> Option<Vec<Vec<Point3>>> {
         let mut e = start;
         loop {
             used.insert(e, true);
-            lp.push(point(e));
+            // A vertex on the plane is the crossing point of all its crossed edges: keep it
+            // once (consecutive equal points are one point).
+            let q = point(e);
+            if lp.last() != Some(&q) {
+                lp.push(q);
+            }
             e = *next.get(&e)?;
             if e == start {
                 break;
@@ -94,6 +99,9 @@ pub fn slice_mesh(mesh: &TriMesh, plane: &Plane) -> Option<Vec<Vec<Point3>>> {
             if used.contains_key(&e) {
                 return None;
             }
+        }
+        while lp.len() > 1 && lp.first() == lp.last() {
+            lp.pop();
         }
         loops.push(lp);
     }

@@ -109,7 +109,12 @@ impl DenseRbf {
         let mut acc = 0.0;
         // Plain indexed loop over equal-length slices: auto-vectorised.
         let n = self.weights.len();
-        let (xs, ys, zs, ws) = (&self.xs[..n], &self.ys[..n], &self.zs[..n], &self.weights[..n]);
+        let (xs, ys, zs, ws) = (
+            &self.xs[..n],
+            &self.ys[..n],
+            &self.zs[..n],
+            &self.weights[..n],
+        );
         for j in 0..n {
             let dx = q[0] - xs[j];
             let dy = q[1] - ys[j];

@@ -6,12 +6,14 @@ use delone::contour::{CrossSections, PlanarContour, Plane, Section, SourceRef};
 use delone::io::read::{ReadOptions, read_contours};
 use delone::ism::slice::slice_mesh;
 use delone::mesh::TriMesh;
-use delone::predicates::Point3;
 use delone::mesh::check::{MeshReport, check};
+use delone::predicates::Point3;
 use std::path::{Path, PathBuf};
 
 pub fn data(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ism").join(rel)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/ism")
+        .join(rel)
 }
 
 /// Reads a contour fixture with the crate's reader (validated, oriented).
@@ -126,8 +128,16 @@ pub fn polyline_distance(input: &[Point3], loops: &[Vec<Point3>]) -> f64 {
         let ab = sub(b, a);
         let ap = sub(p, a);
         let l2 = dot(ab, ab);
-        let t = if l2 > 0.0 { (dot(ap, ab) / l2).clamp(0.0, 1.0) } else { 0.0 };
-        let q = [a.x + t * ab[0] - p.x, a.y + t * ab[1] - p.y, a.z + t * ab[2] - p.z];
+        let t = if l2 > 0.0 {
+            (dot(ap, ab) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let q = [
+            a.x + t * ab[0] - p.x,
+            a.y + t * ab[1] - p.y,
+            a.z + t * ab[2] - p.z,
+        ];
         dot(q, q).sqrt()
     };
     input
