@@ -49,7 +49,10 @@ pub enum IsmError {
         defect: String,
     },
     #[error("two constraints at ({}, {}, {}) with different values {} and {}", location.x, location.y, location.z, values.0, values.1)]
-    ConflictingConstraints { location: Point3, values: (f64, f64) },
+    ConflictingConstraints {
+        location: Point3,
+        values: (f64, f64),
+    },
     #[error("all constraints lie on one plane: the ISM needs contours on at least two planes")]
     Coplanar,
     #[error("all constraints have the same value (no margin could be placed)")]
@@ -60,6 +63,8 @@ pub enum IsmError {
     BadCell(String),
     #[error("the implicit function is not finite at ({}, {}, {})", .0.x, .0.y, .0.z)]
     NonFiniteValue(Point3),
+    #[error("the scalable solver is not built in (cargo feature `scalable`)")]
+    ScalableUnavailable,
 }
 
 /// All ISM options.
@@ -115,10 +120,7 @@ pub fn fit(
 }
 
 /// Fits constraints with the chosen solver.
-pub fn fit_constraints(
-    cs: &[constraints::Constraint],
-    solver: Solver,
-) -> Result<Fit, IsmError> {
+pub fn fit_constraints(cs: &[constraints::Constraint], solver: Solver) -> Result<Fit, IsmError> {
     let dense = match solver {
         Solver::Dense => true,
         Solver::Scalable => false,
