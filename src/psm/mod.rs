@@ -252,7 +252,12 @@ pub fn reconstruct(stack: &ContourStack, progress: Option<Progress>) -> Result<R
     stats.seconds.assembly = (t3 - t2).as_secs_f64();
     report(Stage::Assembly, 1, 1);
 
-    crate::mesh::require_ok(&mesh).map_err(|e| PsmError::Check(e.to_string()))?;
+    crate::mesh::require_ok(&mesh).map_err(|e| {
+        PsmError::Check(format!(
+            "{e} (repairs: {})",
+            serde_json::to_string(&stats.repairs).unwrap_or_default()
+        ))
+    })?;
     stats.shells = assembly::shells(&mesh);
     let t4 = Instant::now();
     stats.seconds.check = (t4 - t3).as_secs_f64();
