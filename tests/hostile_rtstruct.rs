@@ -267,7 +267,9 @@ fn rt_nan_x() {
         "Body",
         vec![
             Item::closed(&square(0.0)),
-            Item::closed(&square(2.0)).with_data(VR::DS, "0\\0\\2\\nan\\0\\2\\4\\4\\2"),
+            Item::closed(&square(2.0))
+                .with_declared("3")
+                .with_data(VR::DS, "0\\0\\2\\nan\\0\\2\\4\\4\\2"),
         ],
     );
     let e = err(&rtstruct(&[r]), "Body");

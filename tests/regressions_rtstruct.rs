@@ -18,7 +18,9 @@ fn regression_rtstruct_nan_z_is_non_finite() {
         "Body",
         vec![
             Item::closed(&square(0.0)),
-            Item::closed(&square(2.0)).with_data(VR::DS, "0\\0\\nan\\4\\0\\nan\\4\\4\\nan"),
+            Item::closed(&square(2.0))
+                .with_declared("3")
+                .with_data(VR::DS, "0\\0\\nan\\4\\0\\nan\\4\\4\\nan"),
         ],
     );
     let e = read_contours_from_bytes(
