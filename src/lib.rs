@@ -17,6 +17,10 @@
 //! * [`mesh`] — indexed triangle meshes and the mesh checker.
 //! * [`io`] — SLC/CNT, `.contour`, DICOM RT Structure Set readers; B-Rep, PLY, OBJ, STL, OFF.
 
+// `!(a < b)` is how the crate rejects NaN together with the ordinary failing case (a NaN makes
+// every comparison false); rewriting it with `partial_cmp` would hide that intent.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod cli;
 pub mod contour;
 pub mod delone_tree;

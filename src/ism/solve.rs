@@ -132,7 +132,9 @@ impl DenseRbf {
     }
 }
 
-/// The implicit function, whichever path fitted it.
+/// The implicit function, whichever path fitted it. (One value per run: the size difference
+/// between the variants does not matter.)
+#[allow(clippy::large_enum_variant)]
 pub enum Implicit {
     Dense(DenseRbf),
     Scalable(super::scalable::FmmRbf),

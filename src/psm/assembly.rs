@@ -576,6 +576,6 @@ pub fn shells(mesh: &TriMesh) -> Vec<ShellInfo> {
             }
         })
         .collect();
-    out.sort_by(|a, b| b.faces.cmp(&a.faces));
+    out.sort_by_key(|o| std::cmp::Reverse(o.faces));
     out
 }
