@@ -134,7 +134,8 @@ impl RefinedLevel {
     }
     fn record(&mut self, v: VertexId, kind: PointKind) {
         if self.kinds.len() < self.tree.num_vertices() {
-            self.kinds.resize(self.tree.num_vertices(), PointKind::Input);
+            self.kinds
+                .resize(self.tree.num_vertices(), PointKind::Input);
         }
         if let Some(k) = self.kinds.get_mut(v.idx()) {
             *k = kind;
@@ -164,12 +165,13 @@ pub fn refine_level(
         contours.push(ids[i..i + c.points.len()].to_vec());
         i += c.points.len();
     }
-    let stats = satisfy_conditions(&mut tree, &mut contours, DEFAULT_MAX_ROUNDS).map_err(
-        |source| PlotError::Conditions {
-            level: index,
-            source,
-        },
-    )?;
+    let stats =
+        satisfy_conditions(&mut tree, &mut contours, DEFAULT_MAX_ROUNDS).map_err(|source| {
+            PlotError::Conditions {
+                level: index,
+                source,
+            }
+        })?;
     let depth = (0..level.contours.len())
         .map(|k| forest.nodes.get(k).map_or(0, |n| n.depth))
         .collect();
@@ -258,10 +260,7 @@ pub fn level_plot(
             DEFAULT_MAX_ROUNDS,
             InternalPointPolicy::NonEncroaching,
         )
-        .map_err(|source| PlotError::Skeleton {
-            level: s,
-            source,
-        })?;
+        .map_err(|source| PlotError::Skeleton { level: s, source })?;
         for (lv, st) in [(lower, &ip.lower), (upper, &ip.upper)] {
             for &v in &st.inserted {
                 lv.record(v, PointKind::Internal);
@@ -272,11 +271,8 @@ pub fn level_plot(
         }
         other = Some(oth);
     }
-    let classification =
-        classify(&drawn.tree, &drawn.contours).map_err(|source| PlotError::Skeleton {
-            level,
-            source,
-        })?;
+    let classification = classify(&drawn.tree, &drawn.contours)
+        .map_err(|source| PlotError::Skeleton { level, source })?;
     let sk = skeletons(&drawn.tree, &classification);
     let slab_plot = match (slab, other) {
         (Some(s), Some(other)) => {

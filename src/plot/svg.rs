@@ -171,12 +171,8 @@ impl Frame {
         if len == 0.0 || !len.is_finite() {
             return None;
         }
-        let (cx, cy) = (
-            0.5 * (self.xmin + self.xmax),
-            0.5 * (self.ymin + self.ymax),
-        );
-        let reach = 2.0
-            * ((self.xmax - self.xmin) + (self.ymax - self.ymin))
+        let (cx, cy) = (0.5 * (self.xmin + self.xmax), 0.5 * (self.ymin + self.ymax));
+        let reach = 2.0 * ((self.xmax - self.xmin) + (self.ymax - self.ymin))
             + (c.x - cx).abs()
             + (c.y - cy).abs();
         let k = reach / len;
@@ -229,7 +225,14 @@ fn tri_center(tree: &DeloneTree, t: crate::delone_tree::TriangleId) -> Point2 {
 
 /// The Voronoi segment dual to the Delone edge `(a, b)`: between the circumcenters of its two
 /// triangles, or the ray from the one triangle's circumcenter away from it (hull edge).
-fn voronoi_edge(out: &mut String, fr: &Frame, class: &str, tree: &DeloneTree, a: VertexId, b: VertexId) -> bool {
+fn voronoi_edge(
+    out: &mut String,
+    fr: &Frame,
+    class: &str,
+    tree: &DeloneTree,
+    a: VertexId,
+    b: VertexId,
+) -> bool {
     let Some(e) = tree.edge(a, b) else {
         return false;
     };
@@ -239,7 +242,11 @@ fn voronoi_edge(out: &mut String, fr: &Frame, class: &str, tree: &DeloneTree, a:
             let (pa, pb) = (tree.point(a), tree.point(b));
             let (dx, dy) = (pb.x - pa.x, pb.y - pa.y);
             // Away from the triangle: to the right of a → b when the triangle is on the left.
-            let d = if e.left.is_some() { (dy, -dx) } else { (-dy, dx) };
+            let d = if e.left.is_some() {
+                (dy, -dx)
+            } else {
+                (-dy, dx)
+            };
             match fr.ray(tri_center(tree, t), d) {
                 Some((p, q)) => line(out, fr, class, p, q),
                 None => false,
@@ -282,8 +289,9 @@ fn points_attr(fr: &Frame, pts: &[Point2], close: bool) -> String {
     s.trim_end().to_string()
 }
 
-/// Direction chevrons along a contour: about one per 90 units of drawn length, 3 … 24, each
-/// at the middle of an edge, pointing along the contour's direction.
+/// Direction chevrons along a contour: about one per 90 units of drawn length, 3 … 24 (one on
+/// a contour shorter than 60 units), each at the middle of an edge, pointing along the
+/// contour's direction.
 fn arrows(out: &mut String, fr: &Frame, pts: &[Point2], class: &str) {
     let n = pts.len();
     if n < 2 {
@@ -300,7 +308,12 @@ fn arrows(out: &mut String, fr: &Frame, pts: &[Point2], class: &str) {
     if total <= 0.0 {
         return;
     }
-    let m = ((total / 90.0).round() as usize).clamp(3, 24).min(n);
+    // Short contours (small holes) get one chevron, so as not to hide them.
+    let m = if total < 60.0 {
+        1
+    } else {
+        ((total / 90.0).round() as usize).clamp(3, 24).min(n)
+    };
     let mut next = 0.5 * total / m as f64;
     let mut acc = 0.0;
     let size = 6.0;
@@ -315,7 +328,10 @@ fn arrows(out: &mut String, fr: &Frame, pts: &[Point2], class: &str) {
         let (a, b) = (scr[i], scr[(i + 1) % n]);
         let (ux, uy) = ((b.0 - a.0) / lens[i], (b.1 - a.1) / lens[i]);
         let (nx, ny) = (-uy, ux);
-        let (mx, my) = (0.5 * (a.0 + b.0) + 0.5 * size * ux, 0.5 * (a.1 + b.1) + 0.5 * size * uy);
+        let (mx, my) = (
+            0.5 * (a.0 + b.0) + 0.5 * size * ux,
+            0.5 * (a.1 + b.1) + 0.5 * size * uy,
+        );
         let _ = writeln!(
             out,
             r#"<polyline class="arrow {class}" points="{},{} {},{} {},{}"/>"#,
@@ -609,7 +625,9 @@ pub fn write_svg(plot: &LevelPlot, title: &str) -> (String, SvgSummary) {
     lg.text("title", title);
     lg.text("", &format!("level {} (z = {})", lv.index, lv.z));
     lg.y += 6.0;
-    let outer = (0..lv.contours.len()).filter(|&k| wall(lv, k) == "outer").count();
+    let outer = (0..lv.contours.len())
+        .filter(|&k| wall(lv, k) == "outer")
+        .count();
     lg.row(
         swatch_line("contour outer", "stroke-width:2.2"),
         &format!("outer wall, counter-clockwise ({outer})"),
@@ -632,7 +650,10 @@ pub fn write_svg(plot: &LevelPlot, title: &str) -> (String, SvgSummary) {
     );
     lg.row(
         swatch_line("evs", ""),
-        &format!("EVS edge / ray, dashed ({} + {})", sum.evs_edges, sum.evs_rays),
+        &format!(
+            "EVS edge / ray, dashed ({} + {})",
+            sum.evs_edges, sum.evs_rays
+        ),
     );
     lg.row(
         swatch_circle("pt input", 1.6),
@@ -662,7 +683,10 @@ pub fn write_svg(plot: &LevelPlot, title: &str) -> (String, SvgSummary) {
             &format!("slab {} (levels {} and {})", s.slab, s.slab, s.slab + 1),
         );
         lg.row(
-            swatch_line("contour other outer", "stroke-width:1.4;stroke-dasharray:7 4"),
+            swatch_line(
+                "contour other outer",
+                "stroke-width:1.4;stroke-dasharray:7 4",
+            ),
             &format!(
                 "level {} contours, dashed ({})",
                 s.other.index,
@@ -670,9 +694,15 @@ pub fn write_svg(plot: &LevelPlot, title: &str) -> (String, SvgSummary) {
             ),
         );
         if s.jvd.is_ok() {
-            lg.row(swatch_line("jvd", "stroke-width:1"), "JVD tetrahedra edges, projected");
+            lg.row(
+                swatch_line("jvd", "stroke-width:1"),
+                "JVD tetrahedra edges, projected",
+            );
         } else {
-            lg.row(swatch_line("vor", "stroke-width:1"), "Voronoi edges, both levels");
+            lg.row(
+                swatch_line("vor", "stroke-width:1"),
+                "Voronoi edges, both levels",
+            );
         }
         for chunk in wrap(&jvd_note, 44) {
             lg.text("", &chunk);
@@ -693,11 +723,7 @@ pub fn write_svg(plot: &LevelPlot, title: &str) -> (String, SvgSummary) {
             };
             lg.row(
                 swatch_line("group", &format!("stroke:{col};stroke-width:8;opacity:0.5")),
-                &format!(
-                    "g{g} {kind}: {} | {}",
-                    list(&grp.lower),
-                    list(&grp.upper)
-                ),
+                &format!("g{g} {kind}: {} | {}", list(&grp.lower), list(&grp.upper)),
             );
         }
         if s.similarity.groups.len() > MAX_GROUPS {
