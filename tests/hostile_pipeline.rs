@@ -97,16 +97,33 @@ fn psm_no_level() {
 
 #[test]
 fn psm_unvalidated_levels_out_of_order() {
-    // The PSM checks the order itself (it may be called without a reader).
+    // The PSM validates the stack itself (it may be called without a reader): the defect is
+    // named with its level.
     let e = delone::psm::reconstruct(&stack(&[0.0, 2.0, 1.0]), None).unwrap_err();
-    assert_eq!(e, PsmError::UnsortedLevels { index: 2, z: 1.0 });
+    match e {
+        PsmError::Contours(ce) => {
+            assert_eq!(ce.level, 2);
+            assert_eq!(
+                ce.defect,
+                delone::contour::ContourDefect::LevelOrder {
+                    previous: 2.0,
+                    z: 1.0
+                }
+            );
+        }
+        e => panic!("expected a level-order defect, got {e}"),
+    }
 }
 
 #[test]
 fn psm_unvalidated_nan_level() {
     let e = delone::psm::reconstruct(&stack(&[0.0, f64::NAN]), None).unwrap_err();
     assert!(
-        matches!(e, PsmError::UnsortedLevels { index: 1, z } if z.is_nan()),
+        matches!(
+            &e,
+            PsmError::Contours(ce) if ce.level == 1
+                && matches!(ce.defect, delone::contour::ContourDefect::NonFinite { .. })
+        ),
         "{e}"
     );
 }

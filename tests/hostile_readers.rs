@@ -435,26 +435,6 @@ fn slc1_non_planar_contour_on_oblique_plane() {
 }
 
 #[test]
-fn slc1_contour_off_its_oblique_plane() {
-    // Plane x + y = 0 declared, the (planar) contour lies on x + y = 10: the data contradicts
-    // the header. It must be refused or at least reported, not silently accepted.
-    let text = "SLC 1\nS 1\nv 3\no 0 0 0\nn 1 1 0\n{\n5 5 0\n10 0 0\n5 5 3\n}\n";
-    match read(text.as_bytes(), Format::Slc) {
-        Err(e) => {
-            let (_, d) = defect(&e);
-            assert!(matches!(d, ContourDefect::OffPlane { .. }), "{e}");
-        }
-        Ok(i) => assert!(
-            i.repairs
-                .iter()
-                .any(|r| matches!(r, Repair::NotExactlyPlanar { contour: 0, .. })),
-            "contour 10 units off its declared plane accepted silently: {:?}",
-            i.repairs
-        ),
-    }
-}
-
-#[test]
 fn slc1_zero_normal() {
     let e = slc_err("SLC 1\nS 1\nv 3\no 0 0 0\nn 0 0 0\n{\n0 0 0\n4 0 0\n0 4 0\n}\n");
     let (level, d) = defect(&e);

@@ -97,6 +97,10 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     let t_write = Instant::now();
     // `write_mesh` checks the stored form of the mesh again before writing it.
     write_mesh(&output, &result.mesh)?;
+    if let Some(png) = &args.preview {
+        let report = crate::mesh::check(&result.mesh);
+        super::preview::write_preview(&result.mesh, &report, png)?;
+    }
     let bytes = std::fs::metadata(&output).map(|m| m.len()).unwrap_or(0);
     let write_s = t_write.elapsed().as_secs_f64();
     bar.finish_and_clear();

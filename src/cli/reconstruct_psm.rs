@@ -1,10 +1,10 @@
 //! `delone reconstruct --method psm`: contours on parallel planes → a closed, checked mesh.
 //!
 //! * INPUT by extension (`.slc`, `.cnt`, `.contour`, `.dcm` with `--roi`), read, validated and
-//!   oriented by `io::read`. Without INPUT the bundled sample (`examples/data/pelvis1_2_3.slc`,
+//!   oriented by `io::read`. Without INPUT the bundled sample (`examples/data/knot1_60.slc`, the shared knot mesh cut by 60 planes;
 //!   embedded in the binary) is reconstructed.
 //! * OUT by extension (`.ply`, `.obj`, `.stl`, `.off`, `.brep`; `io::mesh_formats`). Default
-//!   when `-o` is absent: `<INPUT file stem>.ply` in the current directory (`pelvis1_2_3.ply`
+//!   when `-o` is absent: `<INPUT file stem>.ply` in the current directory (`knot1_60.ply`
 //!   for the bundled sample). The path written is printed on stdout (unless `--quiet`).
 //! * The mesh is checked (`mesh::check`) inside the PSM before anything is written; a failed
 //!   check is an error (one line, exit status 2).
@@ -20,9 +20,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// The bundled sample (see `examples/data/README.md` for its provenance).
-pub const SAMPLE: &[u8] = include_bytes!("../../examples/data/pelvis1_2_3.slc");
+pub const SAMPLE: &[u8] = include_bytes!("../../examples/data/knot1_60.slc");
 /// The bundled sample's name, used for the default output path.
-pub const SAMPLE_NAME: &str = "pelvis1_2_3";
+pub const SAMPLE_NAME: &str = "knot1_60";
 
 pub fn run(args: ReconstructArgs) -> CliResult {
     let options = ReadOptions {
@@ -76,6 +76,10 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     bar.finish_and_clear();
     let r = result?;
     crate::io::mesh_formats::write_mesh(&out, &r.mesh)?;
+    if let Some(png) = &args.preview {
+        let report = crate::mesh::check(&r.mesh);
+        super::preview::write_preview(&r.mesh, &report, png)?;
+    }
     if let Some(sp) = &args.stats {
         let json = serde_json::to_string_pretty(&r.stats)?;
         std::fs::write(sp, json + "\n")

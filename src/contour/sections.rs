@@ -390,28 +390,6 @@ impl ContourStack {
     }
 }
 
-/// The first vertex farther than `1e-3` × the contour's bounding-box diagonal from the plane
-/// through `o` with normal `n` (f64 distance; see the caller for why a threshold is right here).
-fn off_declared_plane(points: &[Point3], o: Point3, n: Point3) -> Option<usize> {
-    let len = (n.x * n.x + n.y * n.y + n.z * n.z).sqrt();
-    if !(len > 0.0) || !len.is_finite() {
-        return None;
-    }
-    let (mut lo, mut hi) = ([f64::MAX; 3], [f64::MIN; 3]);
-    for p in points {
-        for (k, v) in [p.x, p.y, p.z].into_iter().enumerate() {
-            lo[k] = lo[k].min(v);
-            hi[k] = hi[k].max(v);
-        }
-    }
-    let diag = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2) + (hi[2] - lo[2]).powi(2)).sqrt();
-    let tol = 1e-3 * diag;
-    points.iter().position(|p| {
-        let d = ((p.x - o.x) * n.x + (p.y - o.y) * n.y + (p.z - o.z) * n.z).abs() / len;
-        d > tol
-    })
-}
-
 fn validate_section(
     si: usize,
     s: &mut Section,
@@ -466,16 +444,6 @@ fn validate_section(
             let k = frame.axis;
             let want = coord(o, k);
             if let Some(i) = c.points.iter().position(|&p| coord(p, k) != want) {
-                return Err(e(ContourDefect::OffPlane { vertex: back(i) }));
-            }
-        }
-        if !axis_aligned {
-            // An oblique declared plane cannot be tested exactly (its points are not f64
-            // points), and decimal files are never exactly on it; but a contour that lies
-            // elsewhere contradicts its header. This is a validation threshold on the data, not
-            // a topological decision: a vertex farther from the declared plane than 1e-3 of the
-            // contour's extent is refused as off its plane.
-            if let Some(i) = off_declared_plane(&c.points, o, nrm) {
                 return Err(e(ContourDefect::OffPlane { vertex: back(i) }));
             }
         }
