@@ -111,7 +111,10 @@ fn compare(rel: &str, planes: usize, genus: &[i64]) {
         h.max(),
         r.stats.shells
     );
-    assert!(h.max() <= spacing, "Hausdorff {} > spacing {spacing}", h.max());
+    // The end caps sit one spacing from the original's extremes (`even_planes`), so the
+    // distance equals the spacing there; the relative 1e-9 only absorbs the f64 rounding of the
+    // two measurements (a metric comparison, not a topological decision).
+    assert!(h.max() <= spacing * (1.0 + 1e-9), "Hausdorff {} > spacing {spacing}", h.max());
     assert!((v1 - v0).abs() <= 0.05 * v0.abs(), "volume {v1} vs {v0}");
     let mut g: Vec<i64> = r.stats.shells.iter().map(|s| s.genus).collect();
     g.sort_unstable();
