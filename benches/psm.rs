@@ -53,7 +53,9 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     for roi in ["Lt Lung", "BODY"] {
         let s = rt(roi);
-        g.bench_function(roi, |b| b.iter(|| black_box(reconstruct(&s, None).expect("psm"))));
+        g.bench_function(roi, |b| {
+            b.iter(|| black_box(reconstruct(&s, None).expect("psm")))
+        });
     }
     for (l, n) in [(50, 1000), (100, 1000), (100, 2000)] {
         let s = synthetic(l, n);

@@ -15,11 +15,15 @@ use std::path::{Path, PathBuf};
 use support::common::check_cross_sections;
 
 fn data(rel: &str) -> PathBuf {
-    let local = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(rel);
+    let local = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(rel);
     if local.exists() {
         return local;
     }
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data").join(rel)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/data")
+        .join(rel)
 }
 
 fn read_stack(rel: &str, roi: Option<&str>) -> ContourStack {
@@ -114,7 +118,11 @@ fn compare(rel: &str, planes: usize, genus: &[i64]) {
     // The end caps sit one spacing from the original's extremes (`even_planes`), so the
     // distance equals the spacing there; the relative 1e-9 only absorbs the f64 rounding of the
     // two measurements (a metric comparison, not a topological decision).
-    assert!(h.max() <= spacing * (1.0 + 1e-9), "Hausdorff {} > spacing {spacing}", h.max());
+    assert!(
+        h.max() <= spacing * (1.0 + 1e-9),
+        "Hausdorff {} > spacing {spacing}",
+        h.max()
+    );
     assert!((v1 - v0).abs() <= 0.05 * v0.abs(), "volume {v1} vs {v0}");
     let mut g: Vec<i64> = r.stats.shells.iter().map(|s| s.genus).collect();
     g.sort_unstable();

@@ -2,9 +2,9 @@
 //! mesh check, has the shape's shells and genus, keeps every input contour vertex, and its
 //! edges on each input plane are the refined contours plus edges inside the material.
 
-mod support;
 #[path = "support/slicer.rs"]
 mod slicer;
+mod support;
 
 use delone::contour::ContourStack;
 use delone::psm::{Reconstruction, reconstruct};

@@ -130,7 +130,11 @@ impl Complex {
                 e.1 += 1;
             }
         }
-        let mut out: Vec<[u32; 3]> = m.into_values().filter(|(_, n)| *n == 1).map(|(f, _)| f).collect();
+        let mut out: Vec<[u32; 3]> = m
+            .into_values()
+            .filter(|(_, n)| *n == 1)
+            .map(|(f, _)| f)
+            .collect();
         out.sort_unstable();
         out
     }
@@ -281,7 +285,11 @@ impl Complex {
         let gaps: Vec<&Vec<u32>> = runs.iter().filter(|r| !r.0).map(|r| &r.1).collect();
         let solids: Vec<&Vec<u32>> = runs.iter().filter(|r| r.0).map(|r| &r.1).collect();
         // On a path the two outer sides are outside the complex: they count as one gap.
-        let need_fill = if cyclic { gaps.len().saturating_sub(1) } else { gaps.len() };
+        let need_fill = if cyclic {
+            gaps.len().saturating_sub(1)
+        } else {
+            gaps.len()
+        };
         let mut fill_ok: Vec<&Vec<u32>> = gaps
             .iter()
             .copied()
@@ -289,7 +297,10 @@ impl Complex {
             .collect();
         fill_ok.sort_by_key(|g| g.len());
         if fill_ok.len() >= need_fill && need_fill > 0 {
-            let fill: Vec<u32> = fill_ok[..need_fill].iter().flat_map(|g| g.iter().copied()).collect();
+            let fill: Vec<u32> = fill_ok[..need_fill]
+                .iter()
+                .flat_map(|g| g.iter().copied())
+                .collect();
             for t in fill {
                 self.tets[t as usize].kept = true;
                 counts.tetrahedra_filled += 1;
@@ -319,7 +330,11 @@ impl Complex {
         counts: &mut RepairCounts,
     ) -> bool {
         let star = &vt[v as usize];
-        let kept: Vec<u32> = star.iter().copied().filter(|&t| self.tets[t as usize].kept).collect();
+        let kept: Vec<u32> = star
+            .iter()
+            .copied()
+            .filter(|&t| self.tets[t as usize].kept)
+            .collect();
         let comps = components(&kept, v, &self.tets);
         if comps.len() > 1 {
             let mut c = comps.clone();
@@ -333,7 +348,11 @@ impl Complex {
                 return true;
             }
         }
-        let fill: Vec<u32> = star.iter().copied().filter(|&t| self.fillable(t as usize)).collect();
+        let fill: Vec<u32> = star
+            .iter()
+            .copied()
+            .filter(|&t| self.fillable(t as usize))
+            .collect();
         if !fill.is_empty() {
             for t in fill {
                 self.tets[t as usize].kept = true;
@@ -361,9 +380,11 @@ impl Complex {
             }
             let lvl = self.vertex_level[p];
             let z = self.level_z[lvl as usize];
-            let flat = vfaces[p]
-                .iter()
-                .all(|&f| bnd[f as usize].iter().all(|&x| self.positions[x as usize].z == z));
+            let flat = vfaces[p].iter().all(|&f| {
+                bnd[f as usize]
+                    .iter()
+                    .all(|&x| self.positions[x as usize].z == z)
+            });
             if !flat {
                 continue;
             }
@@ -375,9 +396,7 @@ impl Complex {
                 .iter()
                 .any(|&t| self.tets[t as usize].kept && self.tets[t as usize].slab + 1 == lvl);
             let target = match (above_kept, below_kept) {
-                (false, true) if lvl + 1 < nlev => {
-                    0.5 * (z + self.level_z[lvl as usize + 1])
-                }
+                (false, true) if lvl + 1 < nlev => 0.5 * (z + self.level_z[lvl as usize + 1]),
                 (true, false) if lvl > 0 => 0.5 * (z + self.level_z[lvl as usize - 1]),
                 _ => continue,
             };
@@ -449,7 +468,11 @@ pub fn non_manifold(faces: &[[u32; 3]], nv: usize) -> (Vec<(u32, u32)>, Vec<u32>
             *ecount.entry((a.min(b), a.max(b))).or_insert(0) += 1;
         }
     }
-    let mut bad_edges: Vec<(u32, u32)> = ecount.iter().filter(|(_, n)| **n > 2).map(|(e, _)| *e).collect();
+    let mut bad_edges: Vec<(u32, u32)> = ecount
+        .iter()
+        .filter(|(_, n)| **n > 2)
+        .map(|(e, _)| *e)
+        .collect();
     bad_edges.sort_unstable();
     // Fans: around v, faces are linked through shared edges at v.
     let mut vf: Vec<Vec<usize>> = vec![Vec::new(); nv];
@@ -510,7 +533,10 @@ pub fn to_mesh(positions: &[Point3], faces: &[[u32; 3]]) -> TriMesh {
     for f in faces {
         triangles.push(f.map(|x| map[x as usize]));
     }
-    TriMesh { vertices, triangles }
+    TriMesh {
+        vertices,
+        triangles,
+    }
 }
 
 /// Per-shell statistics.

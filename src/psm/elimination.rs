@@ -73,7 +73,11 @@ fn find(p: &mut [u32], mut x: u32) -> u32 {
 }
 
 /// Applies rules 1–3 to the tetrahedra of the slab `lo`–`hi` (vertex ids slab-local).
-pub fn eliminate(lo: &RefinedLevel, hi: &RefinedLevel, tets: &[Tet]) -> (Vec<Fate>, EliminationCounts) {
+pub fn eliminate(
+    lo: &RefinedLevel,
+    hi: &RefinedLevel,
+    tets: &[Tet],
+) -> (Vec<Fate>, EliminationCounts) {
     let n1 = lo.points.len() as u32;
     let mut fate = Vec::with_capacity(tets.len());
     let mut c = EliminationCounts::default();
@@ -87,7 +91,9 @@ pub fn eliminate(lo: &RefinedLevel, hi: &RefinedLevel, tets: &[Tet]) -> (Vec<Fat
                 c.external_t2 += 1;
                 Fate::External
             }
-            TetKind::T12 if !(lo.edge_solid(t.e1[0], t.e1[1]) && hi.edge_solid(t.e2[0], t.e2[1])) => {
+            TetKind::T12
+                if !(lo.edge_solid(t.e1[0], t.e1[1]) && hi.edge_solid(t.e2[0], t.e2[1])) =>
+            {
                 c.t12_not_solid += 1;
                 Fate::NotSolid
             }

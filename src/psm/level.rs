@@ -135,7 +135,12 @@ pub fn nesting_depths(polys: &[Vec<Point2>]) -> Vec<usize> {
 }
 
 fn bbox(p: &[Point2]) -> [f64; 4] {
-    let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    let mut b = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
     for q in p {
         b[0] = b[0].min(q.x);
         b[1] = b[1].min(q.y);
@@ -180,7 +185,11 @@ impl LevelBuilder {
     /// Loads the contours of `level` (validated and oriented: material on the left).
     pub fn new(level: &Level) -> Result<Self, LevelError> {
         let z = level.z;
-        let pts: Vec<Point2> = level.contours.iter().flat_map(|c| c.points.iter().copied()).collect();
+        let pts: Vec<Point2> = level
+            .contours
+            .iter()
+            .flat_map(|c| c.points.iter().copied())
+            .collect();
         let (tree, ids) = DeloneTree::bulk_load(&pts).map_err(|e| LevelError::Conditions {
             z,
             what: e.to_string(),
@@ -217,8 +226,13 @@ impl LevelBuilder {
     /// Algorithm 6 (`skeleton::add_internal_points`): the candidates strictly inside this
     /// level's material are inserted, then the conditions again.
     pub fn add_internal_points(&mut self, candidates: &[Point2]) -> Result<(), LevelError> {
-        let st = skeleton::add_internal_points(&mut self.tree, &mut self.contours, candidates, DEFAULT_MAX_ROUNDS)
-            .map_err(skel_err(self.z))?;
+        let st = skeleton::add_internal_points(
+            &mut self.tree,
+            &mut self.contours,
+            candidates,
+            DEFAULT_MAX_ROUNDS,
+        )
+        .map_err(skel_err(self.z))?;
         self.counts.internal += st.inserted.len();
         self.counts.condition01 += st.conditions.condition01_points;
         self.counts.condition2 += st.conditions.condition2_points;
@@ -259,7 +273,11 @@ impl LevelBuilder {
                 edge_tri.insert((tri[i], tri[(i + 1) % 3]), t as u32);
             }
         }
-        let contours: Vec<Vec<u32>> = self.contours.iter().map(|c| c.iter().map(|v| v.0).collect()).collect();
+        let contours: Vec<Vec<u32>> = self
+            .contours
+            .iter()
+            .map(|c| c.iter().map(|v| v.0).collect())
+            .collect();
         let mut contour_edges = HashSet::new();
         for c in &contours {
             for k in 0..c.len() {
@@ -312,9 +330,11 @@ impl RefinedLevel {
     /// Whether the Delone edge `(a, b)` is solid: at least one flanking triangle is internal
     /// (contour edges and internal edges; "i-solid" of §6.4).
     pub fn edge_solid(&self, a: u32, b: u32) -> bool {
-        [(a, b), (b, a)]
-            .iter()
-            .any(|e| self.edge_tri.get(e).is_some_and(|&t| self.internal[t as usize]))
+        [(a, b), (b, a)].iter().any(|e| {
+            self.edge_tri
+                .get(e)
+                .is_some_and(|&t| self.internal[t as usize])
+        })
     }
 
     /// The neighbours of every vertex (Delone edges).
@@ -333,4 +353,3 @@ impl RefinedLevel {
         adj
     }
 }
-

@@ -38,8 +38,8 @@ use crate::mesh::TriMesh;
 use crate::predicates::Point3;
 use assembly::{CTet, Complex, RepairCounts};
 use elimination::Fate;
-use level::{LevelBuilder, LevelError, RefinedLevel, VertexKind};
 use jvd::JvdError;
+use level::{LevelBuilder, LevelError, RefinedLevel, VertexKind};
 use rayon::prelude::*;
 use stats::Stats;
 use std::time::Instant;
@@ -86,7 +86,10 @@ pub struct Reconstruction {
 /// The stack is validated and oriented first (`ContourStack::prepare`: outer walls
 /// counter-clockwise, holes clockwise, by nesting depth); a readers' stack is already, and this
 /// is then a no-op check.
-pub fn reconstruct(stack: &ContourStack, progress: Option<Progress>) -> Result<Reconstruction, PsmError> {
+pub fn reconstruct(
+    stack: &ContourStack,
+    progress: Option<Progress>,
+) -> Result<Reconstruction, PsmError> {
     let t0 = Instant::now();
     let mut prepared = stack.clone();
     prepared.prepare(&crate::contour::ValidationOptions::default())?;
@@ -104,7 +107,11 @@ pub fn reconstruct(stack: &ContourStack, progress: Option<Progress>) -> Result<R
             });
         }
     }
-    let nonempty = stack.levels.iter().filter(|l| !l.contours.is_empty()).count();
+    let nonempty = stack
+        .levels
+        .iter()
+        .filter(|l| !l.contours.is_empty())
+        .count();
     if nonempty < 2 {
         return Err(PsmError::TooFewLevels(nonempty));
     }
@@ -274,7 +281,8 @@ pub fn signed_volume(mesh: &TriMesh) -> f64 {
     let mut v = 0.0;
     for f in &mesh.triangles {
         let [a, b, c]: [Point3; 3] = f.map(|i| mesh.vertices[i as usize]);
-        v += a.x * (b.y * c.z - b.z * c.y) - a.y * (b.x * c.z - b.z * c.x) + a.z * (b.x * c.y - b.y * c.x);
+        v += a.x * (b.y * c.z - b.z * c.y) - a.y * (b.x * c.z - b.z * c.x)
+            + a.z * (b.x * c.y - b.y * c.x);
     }
     v / 6.0
 }

@@ -22,7 +22,14 @@ pub struct Tet {
 /// Builds the JVD of the slab `lo`–`hi` from the levels' own Delone triangulations and
 /// converts its nodes. In debug builds (tests) the JVD's exact `is_valid` is run too.
 pub fn build(lo: &RefinedLevel, hi: &RefinedLevel) -> Result<(Vec<Tet>, JvdStats), JvdError> {
-    let jvd = Jvd::from_triangulations(&lo.points, &lo.triangles, lo.z, &hi.points, &hi.triangles, hi.z)?;
+    let jvd = Jvd::from_triangulations(
+        &lo.points,
+        &lo.triangles,
+        lo.z,
+        &hi.points,
+        &hi.triangles,
+        hi.z,
+    )?;
     if cfg!(debug_assertions) {
         jvd.is_valid()?;
     }

@@ -25,12 +25,20 @@ pub fn assert_genus(r: &Reconstruction, want: &[i64]) {
 /// other mesh edge lying on an input plane has its midpoint strictly inside the material.
 pub fn check_cross_sections(stack: &ContourStack, r: &Reconstruction) {
     let mesh = &r.mesh;
-    let index: HashMap<(u64, u64, u64), u32> =
-        mesh.vertices.iter().enumerate().map(|(i, &p)| (key(p), i as u32)).collect();
+    let index: HashMap<(u64, u64, u64), u32> = mesh
+        .vertices
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| (key(p), i as u32))
+        .collect();
     for l in &stack.levels {
         for c in &l.contours {
             for p in &c.points {
-                assert!(index.contains_key(&key(p.lift(l.z))), "input vertex {p:?} at z = {} missing", l.z);
+                assert!(
+                    index.contains_key(&key(p.lift(l.z))),
+                    "input vertex {p:?} at z = {} missing",
+                    l.z
+                );
             }
         }
     }
@@ -53,7 +61,10 @@ pub fn check_cross_sections(stack: &ContourStack, r: &Reconstruction) {
                 let pa = lv.points[c[k] as usize].lift(lv.z);
                 let pb = lv.points[c[(k + 1) % c.len()] as usize].lift(lv.z);
                 let (a, b) = (index[&key(pa)], index[&key(pb)]);
-                assert!(edges.contains(&(a.min(b), a.max(b))), "contour edge {pa:?}-{pb:?} is not a mesh edge");
+                assert!(
+                    edges.contains(&(a.min(b), a.max(b))),
+                    "contour edge {pa:?}-{pb:?} is not a mesh edge"
+                );
                 cedges.insert((a.min(b), a.max(b)));
             }
         }
@@ -63,8 +74,15 @@ pub fn check_cross_sections(stack: &ContourStack, r: &Reconstruction) {
                 continue;
             }
             let m = Point2::new(0.5 * (pa.x + pb.x), 0.5 * (pa.y + pb.y));
-            let depth = polys.iter().filter(|p| point_in_polygon(m, p) == Some(true)).count();
-            assert!(depth % 2 == 1, "mesh edge {pa:?}-{pb:?} on plane z = {} lies outside the contours", lv.z);
+            let depth = polys
+                .iter()
+                .filter(|p| point_in_polygon(m, p) == Some(true))
+                .count();
+            assert!(
+                depth % 2 == 1,
+                "mesh edge {pa:?}-{pb:?} on plane z = {} lies outside the contours",
+                lv.z
+            );
         }
     }
 }

@@ -102,7 +102,18 @@ pub fn sphere(r: f64, m: usize, n: usize) -> ContourStack {
         levels: zs(-r, r, m)
             .into_iter()
             .enumerate()
-            .map(|(k, z)| level(z, vec![circle(0.0, 0.0, (r * r - z * z).sqrt(), n, k as f64 * GOLDEN)]))
+            .map(|(k, z)| {
+                level(
+                    z,
+                    vec![circle(
+                        0.0,
+                        0.0,
+                        (r * r - z * z).sqrt(),
+                        n,
+                        k as f64 * GOLDEN,
+                    )],
+                )
+            })
             .collect(),
     }
 }
@@ -116,7 +127,13 @@ pub fn torus_flat(big: f64, small: f64, m: usize, n: usize) -> ContourStack {
             .map(|(k, z)| {
                 let w = (small * small - z * z).sqrt();
                 let ph = k as f64 * GOLDEN;
-                level(z, vec![circle(0.0, 0.0, big + w, n, ph), circle(0.0, 0.0, big - w, n, ph + 0.1)])
+                level(
+                    z,
+                    vec![
+                        circle(0.0, 0.0, big + w, n, ph),
+                        circle(0.0, 0.0, big - w, n, ph + 0.1),
+                    ],
+                )
             })
             .collect(),
     }
@@ -202,7 +219,13 @@ pub fn hollow_with_ball(outer: f64, cavity: f64, ball: f64, m: usize, n: usize) 
                 let ph = k as f64 * GOLDEN;
                 let mut cs = vec![circle(0.0, 0.0, (outer * outer - z * z).sqrt(), n, ph)];
                 if z.abs() < cavity {
-                    cs.push(circle(0.0, 0.0, (cavity * cavity - z * z).sqrt(), n, ph + 0.1));
+                    cs.push(circle(
+                        0.0,
+                        0.0,
+                        (cavity * cavity - z * z).sqrt(),
+                        n,
+                        ph + 0.1,
+                    ));
                 }
                 if z.abs() < ball {
                     cs.push(circle(0.0, 0.0, (ball * ball - z * z).sqrt(), n, ph + 0.2));
