@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh machine: installs the system packages it needs
 # (CGAL for the reference harness, GMP and MPFR for exact rational oracles), then runs
-# formatting, lints, every test (CGAL differential tests included, never skipped) and a short
-# run of every fuzz target. `.ci/run` calls exactly this.
+# formatting, lints and every test (CGAL differential tests included, never skipped). `.ci/run` calls exactly this.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,6 +21,6 @@ cargo fmt --all --check
 cargo clippy --all-targets --features cgal -- -D warnings
 cargo test --features cgal
 
-if [ -x fuzz/run-short.sh ]; then
-    fuzz/run-short.sh
-fi
+# The fuzz targets (fuzz/, cargo-fuzz, nightly) are not part of this command yet: their
+# instrumented build has not been completed and run on this project's machine. Run them with
+# fuzz/run-short.sh (see fuzz/README.md).

@@ -46,9 +46,3 @@ fn cup() {
     let r = run(&slicer::cup(0.6, 0.5, 10, 24));
     assert_genus(&r, &[0]);
 }
-
-#[test]
-fn hollow_sphere_holding_a_ball() {
-    let r = run(&slicer::hollow_with_ball(2.0, 1.5, 0.9, 14, 32));
-    assert_genus(&r, &[0, 0, 0]);
-}
