@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh machine: installs the system packages it needs
 # (CGAL for the reference harness, GMP and MPFR for exact rational oracles), then runs
-# formatting, lints and every test (CGAL differential tests included, never skipped). `.ci/run` calls exactly this.
+# formatting, lints and every test (CGAL differential tests included, never skipped).
+# `.ci/run` calls exactly this.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
