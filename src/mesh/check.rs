@@ -117,14 +117,8 @@ impl MeshReport {
     /// Closed, 2-manifold, consistently oriented, outward, no self-intersection, no zero-area,
     /// duplicate or invalid face, no bad coordinate, and not empty.
     pub fn is_ok(&self) -> bool {
-        self.face_count > 0
+        self.is_closed_oriented_manifold()
             && self.bad_coordinate_vertices.is_empty()
-            && self.bad_index_faces.is_empty()
-            && self.repeated_vertex_faces.is_empty()
-            && self.boundary_edges.is_empty()
-            && self.non_manifold_edges.is_empty()
-            && self.non_manifold_vertices.is_empty()
-            && self.inconsistent_edges.is_empty()
             && self.zero_area_faces.is_empty()
             && self.duplicate_faces.is_empty()
             && self.self_intersections.is_empty()
