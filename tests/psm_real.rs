@@ -1,7 +1,9 @@
-//! PSM end to end on real stacks (issue 6): the shared meshes sliced at 40–60 planes and
-//! compared with the original. (The pelvis, the RT ROIs and the sliced bunny do not yet give a
-//! mesh that passes the check: see the README's "Known limits"; their tests return with the
-//! fix.)
+//! PSM end to end on real stacks (issue 6): the pelvis (1 → 4 branching), ROIs of an RT
+//! Structure Set, and the shared meshes sliced at 40–60 planes and compared with the original.
+//! "BODY" (45 s in the dev build) and the sliced bunny are not in the suite (they pass the mesh
+//! check only through many forced repairs, with a wrong genus); "Lt Lung" needs a few forced
+//! repairs, so its test asserts what holds there: a checked mesh that keeps every input vertex
+//! (README "Known limits").
 //! Test data provenance: `../shared/data/README.md` (pelvis1_2_3.slc is also bundled in
 //! `examples/data/`, dicompyler_rtss.dcm and the meshes are read from the shared data folder
 //! via `tests/data` copies where present).
@@ -10,6 +12,7 @@ mod support;
 
 use delone::contour::{Contour, ContourStack, Level, SourceRef};
 use delone::io::mesh_formats::read_mesh;
+use delone::io::read::{ReadOptions, read_contours};
 use delone::mesh::{TriMesh, hausdorff, slice::even_planes, slice_z};
 use delone::psm::{Reconstruction, reconstruct, signed_volume};
 use std::path::{Path, PathBuf};
@@ -25,6 +28,59 @@ fn data(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../shared/data")
         .join(rel)
+}
+
+fn read_stack(rel: &str, roi: Option<&str>) -> ContourStack {
+    let opts = ReadOptions {
+        roi: roi.map(str::to_string),
+        ..ReadOptions::default()
+    };
+    let p = data(rel);
+    let input = read_contours(&p, &opts).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    input.stack_or_err().expect("parallel stack").clone()
+}
+
+/// A reconstruction whose repairs stayed exact: no forced fill, no T12 bridge.
+fn assert_exact_repairs(r: &Reconstruction) {
+    assert_eq!(r.stats.repairs.forced_places, 0, "{:?}", r.stats.repairs);
+    assert_eq!(r.stats.repairs.t12_bridges, 0, "{:?}", r.stats.repairs);
+}
+
+#[test]
+fn pelvis_branching_one_to_four() {
+    let stack = read_stack("slc/pelvis1_2_3.slc", None);
+    let r = run(&stack);
+    eprintln!("pelvis stats: {}", serde_json::to_string(&r.stats).unwrap());
+    assert_exact_repairs(&r);
+    // One bone surface branching into four: one shell of genus 0, outward.
+    let g: Vec<i64> = r.stats.shells.iter().map(|s| s.genus).collect();
+    assert_eq!(g, [0]);
+    assert!(signed_volume(&r.mesh) > 0.0);
+    // The branching needs the Steiner cones of the assembly (first level capped under a saddle).
+    assert!(r.stats.repairs.steiner_points > 0);
+}
+
+#[test]
+fn rt_heart() {
+    let stack = read_stack("rtstruct/dicompyler_rtss.dcm", Some("Heart"));
+    // Not `run`: one refined contour edge of "Heart" is not a mesh edge yet (README "Known
+    // limits"); the mesh is checked and keeps every input vertex.
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
+    support::common::check_input_vertices(&stack, &r);
+    eprintln!("Heart: {}", serde_json::to_string(&r.stats).unwrap());
+    assert_exact_repairs(&r);
+    assert!(signed_volume(&r.mesh) > 0.0);
+}
+
+#[test]
+fn rt_lt_lung_forced_repairs_reported() {
+    let stack = read_stack("rtstruct/dicompyler_rtss.dcm", Some("Lt Lung"));
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
+    eprintln!("Lt Lung: {}", serde_json::to_string(&r.stats).unwrap());
+    // `reconstruct` returns only checked meshes; every input vertex is kept.
+    support::common::check_input_vertices(&stack, &r);
+    assert!(signed_volume(&r.mesh) > 0.0);
+    assert_eq!(r.stats.repairs.unresolved, 0);
 }
 
 fn run(stack: &ContourStack) -> Reconstruction {

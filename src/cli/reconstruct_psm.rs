@@ -85,6 +85,16 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         std::fs::write(sp, json + "\n")
             .map_err(|e| format!("cannot write statistics to {}: {e}", sp.display()))?;
     }
+    let rp = &r.stats.repairs;
+    if rp.forced_places > 0 || rp.t12_bridges > 0 {
+        // Not silent: these repairs change the surface away from the input cross-sections.
+        eprintln!(
+            "delone: note: {} place(s) made manifold by forced fills ({} tetrahedra) and {} T12 \
+             bridge(s); there the surface does not reproduce the input contours exactly \
+             (see --stats, \"repairs\")",
+            rp.forced_places, rp.forced_fills, rp.t12_bridges
+        );
+    }
     if !args.quiet {
         let what = match &args.input {
             Some(p) => p.display().to_string(),

@@ -14,19 +14,40 @@
 //! **Non-manifold situations** (§11.2.2, fig. 11.3). A boundary of a union of tetrahedra can
 //! still be non-manifold: an edge with four or more boundary faces (two solid wedges touching
 //! along an edge, "one edge mapped to more than one edge") or a vertex whose boundary faces form
-//! more than one fan (two solids touching at a point). They are resolved locally, in the
-//! complex, never by moving or duplicating vertices:
-//! * around a non-manifold edge, the tetrahedra are ordered into a cycle (or a path on the
-//!   complex's hull) of kept and eliminated runs; every eliminated run but one is *filled* if
-//!   all its tetrahedra are fillable (Ti eliminated for a non-solid connection: internal base,
-//!   so the level cross-sections do not change), otherwise every kept run but the largest is
-//!   *removed* if all its tetrahedra are removable (T12, or a Ti whose base is covered by a kept
-//!   tetrahedron on the other side of its level);
-//! * at a non-manifold vertex, the kept tetrahedra of its star fall into several face-connected
-//!   fans; all but the largest are removed if removable, otherwise the eliminated fillable
-//!   tetrahedra of the star are filled;
-//! * the check is repeated until nothing changes (bounded rounds). What remains is reported
-//!   (statistics `repairs.unresolved`) and the mesh check then fails with its own message.
+//! more than one fan (two solids, or two empty regions, touching at a point). They are resolved
+//! in the complex, never by moving or duplicating an input vertex, in tiers tried in this order
+//! each round (the boundary is recomputed every round):
+//! 1. *exact* — around a non-manifold edge the tetrahedra are ordered into a cycle (or a path on
+//!    the complex's hull) of kept and eliminated runs; every eliminated run but one is *filled*
+//!    if all its tetrahedra are fillable (Ti eliminated for a non-solid connection: internal
+//!    base, so the level cross-sections do not change), otherwise every kept run but the
+//!    largest is *removed* if all its tetrahedra are removable (T12, or a Ti whose base is
+//!    covered by a kept tetrahedron on the other side of its level). At a non-manifold vertex
+//!    the kept fans of its star but the largest are removed if removable, else the fillable
+//!    tetrahedra of the star are filled.
+//! 2. *Steiner cones* — for a non-manifold level vertex or level edge σ, its star in one
+//!    adjacent slab is replaced by the cone from a new point q straight above (below) σ's
+//!    barycentre, at ½, ¼, … of the slab's height (rounded once to f64); each new tetrahedron
+//!    (q, f) inherits kept / kind / fate from the old tetrahedron that owned the face f. All new
+//!    tetrahedra must be positively oriented (exact `orient3d`), which makes the cone a valid
+//!    re-tetrahedralisation of the star (the winding number of its boundary is one inside), so
+//!    the complex stays conforming and the surface embedded. The level triangles at σ keep their
+//!    state, so the cross-sections are unchanged; what touched σ from inside the slab (the notch
+//!    of a branching saddle reaching a capped first level, typically) now ends at q. Accepted if
+//!    q is manifold and σ is nearer to manifold than before (a vertex touched from both slabs
+//!    takes a cone on each side); otherwise undone.
+//! 3. *T12 bridges* — an eliminated T12 may fill a gap around a non-manifold edge: no level's
+//!    cross-section area changes, but the T12's other Delone edge becomes a zero-width contact
+//!    with its level (`t12_bridges`).
+//! 4. *forced* — when the tiers above change nothing (or after 64 rounds), only fills: around an
+//!    edge every gap but the largest (or the one open to the outside of the complex), at a
+//!    vertex every empty wedge of its star not open to the outside but the largest, then the
+//!    rest. Only filling, so this phase ends (at worst with the whole star kept). The result
+//!    is manifold but there the surface no longer reproduces the input cross-sections and may
+//!    gain handles; counted in `forced_places` / `forced_fills`, and the CLI prints a note.
+//!
+//! What remains is reported (`repairs.unresolved`) and the mesh check then fails with its own
+//! message.
 //!
 //! **Lifting** (§6.2). An internal point whose boundary faces all lie on its level and whose
 //! star on one side of the level is entirely eliminated is moved to the mid-plane of the slab on
@@ -59,6 +80,17 @@ fn sorted(f: [u32; 3]) -> [u32; 3] {
     k
 }
 
+/// How far `repair_edge` may go.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum EdgeMode {
+    /// Fill fillable or remove removable tetrahedra: the level cross-sections stay exact.
+    Exact,
+    /// Also fill eliminated T12 (a zero-width contact with a level).
+    Bridge,
+    /// Fill whatever closes the gaps (last resort, counted as forced).
+    Force,
+}
+
 /// One tetrahedron of the stack complex (global vertex ids).
 #[derive(Clone, Copy, Debug)]
 pub struct CTet {
@@ -77,6 +109,15 @@ pub struct RepairCounts {
     pub non_manifold_vertices_found: usize,
     pub tetrahedra_filled: usize,
     pub tetrahedra_removed: usize,
+    /// Eliminated T12 filled to close a non-manifold edge (a zero-width contact with a level).
+    pub t12_bridges: usize,
+    /// Steiner points of the cones that resolved non-manifold level vertices and edges.
+    pub steiner_points: usize,
+    /// Last resort (module docs): eliminated tetrahedra filled, and kept ones removed, at the
+    /// places (`forced_places`) the other repairs left non-manifold; there the surface no longer
+    /// reproduces the input cross-sections exactly.
+    pub forced_fills: usize,
+    pub forced_places: usize,
     pub rounds: usize,
     pub unresolved: usize,
     pub lifted_points: usize,
@@ -169,6 +210,14 @@ impl Complex {
         !t.kept && t.fate == Fate::NonSolidConnection
     }
 
+    /// An eliminated T12 that may bridge a gap around a non-manifold edge: filling it changes
+    /// no level cross-section's area (a T12 has no base), only adds its other Delone edge as a
+    /// zero-width contact with that level (counted in `t12_bridges`).
+    fn bridgeable(&self, i: usize) -> bool {
+        let t = &self.tets[i];
+        !t.kept && t.kind == TetKind::T12
+    }
+
     fn removable(&self, i: usize, faces: &HashMap<[u32; 3], [u32; 2]>) -> bool {
         let t = &self.tets[i];
         t.kept && (t.kind == TetKind::T12 || self.base_covered_elsewhere(i, faces))
@@ -176,9 +225,11 @@ impl Complex {
 
     /// Resolves non-manifold edges and vertices of the boundary (module docs).
     pub fn repair(&mut self, counts: &mut RepairCounts) {
-        let faces = self.face_index();
-        let vt = self.vertex_tets();
-        for _round in 0..16 {
+        let mut faces = self.face_index();
+        let mut vt = self.vertex_tets();
+        // Once the exact repairs are stuck, only forced fills (monotone: this ends).
+        let mut forced = false;
+        for _round in 0..100_000 {
             counts.rounds += 1;
             let bnd = self.boundary();
             let (bad_edges, bad_vertices) = non_manifold(&bnd, self.positions.len());
@@ -188,8 +239,23 @@ impl Complex {
             counts.non_manifold_edges_found += bad_edges.len();
             counts.non_manifold_vertices_found += bad_vertices.len();
             let mut changed = false;
+            if forced || counts.rounds > 64 {
+                forced = true;
+                for &(u, v) in &bad_edges {
+                    changed |= self.repair_edge(u, v, &vt, &faces, counts, EdgeMode::Force);
+                }
+                if bad_edges.is_empty() {
+                    for &v in &bad_vertices {
+                        changed |= self.force_vertex(v, &vt, &faces, counts);
+                    }
+                }
+                if !changed {
+                    break;
+                }
+                continue;
+            }
             for &(u, v) in &bad_edges {
-                changed |= self.repair_edge(u, v, &vt, &faces, counts);
+                changed |= self.repair_edge(u, v, &vt, &faces, counts, EdgeMode::Exact);
             }
             if bad_edges.is_empty() {
                 for &v in &bad_vertices {
@@ -197,12 +263,351 @@ impl Complex {
                 }
             }
             if !changed {
-                break;
+                // Steiner cones (module docs), one element at a time: each changes the stars.
+                for &(u, v) in &bad_edges {
+                    if self.steiner_cone(&[u, v], &mut vt, &mut faces, counts) {
+                        changed = true;
+                    }
+                }
+                for &v in &bad_vertices {
+                    if self.steiner_cone(&[v], &mut vt, &mut faces, counts) {
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                for &(u, v) in &bad_edges {
+                    changed |= self.repair_edge(u, v, &vt, &faces, counts, EdgeMode::Bridge);
+                }
+            }
+            if !changed {
+                forced = true;
             }
         }
         let bnd = self.boundary();
         let (e, v) = non_manifold(&bnd, self.positions.len());
         counts.unresolved = e.len() + v.len();
+    }
+
+    /// Last resort at a non-manifold vertex (module docs): the empty wedges of its star not open
+    /// to the outside of the complex are filled, all but the largest if none is; if the vertex is
+    /// still pinched between solids, the last one too. Only fills, so the forced phase ends.
+    fn force_vertex(
+        &mut self,
+        v: u32,
+        vt: &[Vec<u32>],
+        faces: &HashMap<[u32; 3], [u32; 2]>,
+        counts: &mut RepairCounts,
+    ) -> bool {
+        let star = &vt[v as usize];
+        let hull_face = |t: u32| {
+            tet_faces(self.tets[t as usize].v)
+                .into_iter()
+                .any(|f| f.contains(&v) && faces.get(&sorted(f)).is_some_and(|e| e[1] == u32::MAX))
+        };
+        let on_hull = star.iter().any(|&t| hull_face(t));
+        let empty: Vec<u32> = star
+            .iter()
+            .copied()
+            .filter(|&t| !self.tets[t as usize].kept)
+            .collect();
+        let (mut comps, mut open): (Vec<Vec<u32>>, Vec<Vec<u32>>) =
+            components(&empty, v, &self.tets)
+                .into_iter()
+                .partition(|c| !c.iter().any(|&t| hull_face(t)));
+        comps.sort_by_key(|c| std::cmp::Reverse(c.len()));
+        open.sort_by_key(|c| std::cmp::Reverse(c.len()));
+        let skip = usize::from(!on_hull);
+        if comps.len() > skip {
+            counts.forced_places += 1;
+            for c in &comps[skip..] {
+                for &t in c {
+                    self.tets[t as usize].kept = true;
+                    counts.forced_fills += 1;
+                }
+            }
+            return true;
+        }
+        // Pinched between solids: the last closed empty wedge goes too, then the wedges open to
+        // the outside but the largest, then that one (monotone, so this ends).
+        let last = if let Some(c) = comps.first() {
+            Some(c)
+        } else if open.len() > 1 {
+            counts.forced_places += 1;
+            for c in &open[1..] {
+                for &t in c {
+                    self.tets[t as usize].kept = true;
+                    counts.forced_fills += 1;
+                }
+            }
+            return true;
+        } else {
+            open.first()
+        };
+        if let Some(c) = last {
+            counts.forced_places += 1;
+            for &t in c {
+                self.tets[t as usize].kept = true;
+                counts.forced_fills += 1;
+            }
+            return true;
+        }
+        false
+    }
+
+    /// How far the boundary of the kept tetrahedra is from manifold at the simplex `sigma` (a
+    /// vertex, or an edge of two vertices); 0 when manifold there. For a vertex: the excess
+    /// faces at its edges plus the number of extra fans; for an edge: its excess faces.
+    fn badness_at(&self, sigma: &[u32], vt: &[Vec<u32>]) -> usize {
+        let w = sigma[0];
+        let mut fc: HashMap<[u32; 3], ([u32; 3], u32)> = HashMap::new();
+        for &t in &vt[w as usize] {
+            let t = &self.tets[t as usize];
+            if !t.kept {
+                continue;
+            }
+            for f in tet_faces(t.v) {
+                if f.contains(&w) {
+                    fc.entry(sorted(f)).or_insert((f, 0)).1 += 1;
+                }
+            }
+        }
+        let bnd: Vec<[u32; 3]> = fc.into_values().filter(|x| x.1 == 1).map(|x| x.0).collect();
+        if sigma.len() == 2 {
+            let n = bnd.iter().filter(|f| f.contains(&sigma[1])).count();
+            return n.saturating_sub(2);
+        }
+        let mut by_other: HashMap<u32, Vec<usize>> = HashMap::new();
+        for (k, f) in bnd.iter().enumerate() {
+            for &x in f {
+                if x != w {
+                    by_other.entry(x).or_default().push(k);
+                }
+            }
+        }
+        let excess: usize = by_other.values().map(|l| l.len().saturating_sub(2)).sum();
+        let mut parent: Vec<usize> = (0..bnd.len()).collect();
+        fn find(p: &mut [usize], mut x: usize) -> usize {
+            while p[x] != x {
+                p[x] = p[p[x]];
+                x = p[x];
+            }
+            x
+        }
+        for l in by_other.values() {
+            for w2 in l.windows(2) {
+                let (a, b) = (find(&mut parent, w2[0]), find(&mut parent, w2[1]));
+                parent[a] = b;
+            }
+        }
+        let fans = (0..bnd.len())
+            .filter(|&k| find(&mut parent, k) == k)
+            .count();
+        excess + fans.saturating_sub(1)
+    }
+
+    /// Steiner cone at a level vertex or level edge `sigma` (module docs): its star in one
+    /// adjacent slab is re-tetrahedralised as the cone from a new point `q` above (or below)
+    /// it, inside the slab; every new tetrahedron inherits the state of the old one that owned
+    /// its base face. Accepted only if every new tetrahedron is positively oriented (exact
+    /// `orient3d` on the once-rounded `q`), `q` is manifold and `sigma` is nearer to manifold
+    /// than before (a vertex touched from both slabs needs a cone on each side).
+    fn steiner_cone(
+        &mut self,
+        sigma: &[u32],
+        vt: &mut Vec<Vec<u32>>,
+        faces: &mut HashMap<[u32; 3], [u32; 2]>,
+        counts: &mut RepairCounts,
+    ) -> bool {
+        let lv = self.vertex_level[sigma[0] as usize];
+        let nlev = self.level_z.len() as u32;
+        if sigma.iter().any(|&x| self.vertex_level[x as usize] != lv) || lv >= nlev {
+            return false;
+        }
+        let base = {
+            let p: Vec<Point3> = sigma.iter().map(|&x| self.positions[x as usize]).collect();
+            let k = p.len() as f64;
+            (
+                p.iter().map(|a| a.x).sum::<f64>() / k,
+                p.iter().map(|a| a.y).sum::<f64>() / k,
+            )
+        };
+        let z = self.level_z[lv as usize];
+        for (slab, other) in [(lv, lv + 1), (lv.wrapping_sub(1), lv.wrapping_sub(1))] {
+            if other >= nlev {
+                continue;
+            }
+            let zo = self.level_z[other as usize];
+            let star: Vec<u32> = vt[sigma[0] as usize]
+                .iter()
+                .copied()
+                .filter(|&t| {
+                    let t = &self.tets[t as usize];
+                    t.slab == slab && sigma.iter().all(|x| t.v.contains(x))
+                })
+                .collect();
+            if star.is_empty() {
+                continue;
+            }
+            // The boundary of the star, each face with its owner.
+            let mut fc: HashMap<[u32; 3], ([u32; 3], u32, u32)> = HashMap::new();
+            for &t in &star {
+                for f in tet_faces(self.tets[t as usize].v) {
+                    fc.entry(sorted(f)).or_insert((f, t, 0)).2 += 1;
+                }
+            }
+            let mut shell: Vec<([u32; 3], u32)> = fc
+                .into_values()
+                .filter(|x| x.2 == 1)
+                .map(|x| (x.0, x.1))
+                .collect();
+            shell.sort_unstable();
+            if shell.len() < star.len() {
+                continue;
+            }
+            let mut frac = 0.5;
+            for _ in 0..24 {
+                let q = Point3::new(base.0, base.1, z + frac * (zo - z));
+                frac *= 0.5;
+                if !(q.z != z && q.z != zo) {
+                    break;
+                }
+                let positive = shell.iter().all(|(f, _)| {
+                    let p = f.map(|x| self.positions[x as usize]);
+                    orient3d(p[0], p[1], p[2], q) == Sign::Positive
+                });
+                if !positive {
+                    continue;
+                }
+                let before = self.badness_at(sigma, vt);
+                let snapshot = (self.tets.len(), self.positions.len());
+                let old: Vec<CTet> = star.iter().map(|&t| self.tets[t as usize]).collect();
+                let qid = self.positions.len() as u32;
+                self.positions.push(q);
+                self.vertex_level.push(nlev + qid);
+                self.vertex_internal.push(false);
+                vt.push(Vec::new());
+                let new: Vec<CTet> = shell
+                    .iter()
+                    .map(|&(f, owner)| CTet {
+                        v: [f[0], f[1], f[2], qid],
+                        ..self.tets[owner as usize]
+                    })
+                    .collect();
+                self.replace_tets(&star, &new, vt, faces);
+                let (after, bq) = (self.badness_at(sigma, vt), self.badness_at(&[qid], vt));
+                if after < before && bq == 0 {
+                    counts.steiner_points += 1;
+                    return true;
+                }
+                // Revert.
+                let back: Vec<u32> = star.clone();
+                let cur: Vec<u32> = self.replace_ids(snapshot.0, &star, new.len());
+                self.restore(&cur, &back, &old, vt, faces);
+                self.positions.truncate(snapshot.1);
+                self.vertex_level.truncate(snapshot.1);
+                self.vertex_internal.truncate(snapshot.1);
+                vt.truncate(snapshot.1);
+                debug_assert_eq!(self.tets.len(), snapshot.0);
+                break;
+            }
+        }
+        false
+    }
+
+    /// The ids that `replace_tets` gave to `n` new tetrahedra replacing `old` when the complex
+    /// had `len` tetrahedra: the old slots first, then appended ones.
+    fn replace_ids(&self, len: usize, old: &[u32], n: usize) -> Vec<u32> {
+        let mut ids: Vec<u32> = old.iter().copied().take(n).collect();
+        ids.extend((len..len + n.saturating_sub(old.len())).map(|x| x as u32));
+        ids
+    }
+
+    /// Replaces the tetrahedra `old` (ids) by `new` (reusing the old slots, appending the rest;
+    /// requires `new.len() >= old.len()`), keeping `vt` and `faces` current. Returns the new ids.
+    fn replace_tets(
+        &mut self,
+        old: &[u32],
+        new: &[CTet],
+        vt: &mut [Vec<u32>],
+        faces: &mut HashMap<[u32; 3], [u32; 2]>,
+    ) -> Vec<u32> {
+        let len = self.tets.len();
+        let ids = self.replace_ids(len, old, new.len());
+        self.unlink(old, vt, faces);
+        for (k, t) in new.iter().enumerate() {
+            let id = ids[k];
+            if (id as usize) < self.tets.len() {
+                self.tets[id as usize] = *t;
+            } else {
+                self.tets.push(*t);
+            }
+        }
+        self.link(&ids, vt, faces);
+        ids
+    }
+
+    /// Undoes `replace_tets`: the tetrahedra `cur` go, `old` comes back in the slots `back`.
+    fn restore(
+        &mut self,
+        cur: &[u32],
+        back: &[u32],
+        old: &[CTet],
+        vt: &mut [Vec<u32>],
+        faces: &mut HashMap<[u32; 3], [u32; 2]>,
+    ) {
+        self.unlink(cur, vt, faces);
+        let keep = back.len();
+        for (k, &id) in back.iter().enumerate() {
+            self.tets[id as usize] = old[k];
+        }
+        let min_appended = cur.iter().skip(keep).copied().min();
+        if let Some(m) = min_appended {
+            self.tets.truncate(m as usize);
+        }
+        self.link(back, vt, faces);
+    }
+
+    fn unlink(&self, ids: &[u32], vt: &mut [Vec<u32>], faces: &mut HashMap<[u32; 3], [u32; 2]>) {
+        for &id in ids {
+            let t = self.tets[id as usize];
+            for &x in &t.v {
+                if let Some(l) = vt.get_mut(x as usize) {
+                    l.retain(|&y| y != id);
+                }
+            }
+            for f in tet_faces(t.v) {
+                let k = sorted(f);
+                if let Some(e) = faces.get_mut(&k) {
+                    if e[0] == id {
+                        e[0] = e[1];
+                        e[1] = u32::MAX;
+                    } else if e[1] == id {
+                        e[1] = u32::MAX;
+                    }
+                    if e[0] == u32::MAX {
+                        faces.remove(&k);
+                    }
+                }
+            }
+        }
+    }
+
+    fn link(&self, ids: &[u32], vt: &mut [Vec<u32>], faces: &mut HashMap<[u32; 3], [u32; 2]>) {
+        for &id in ids {
+            let t = self.tets[id as usize];
+            for &x in &t.v {
+                vt[x as usize].push(id);
+            }
+            for f in tet_faces(t.v) {
+                let e = faces.entry(sorted(f)).or_insert([u32::MAX; 2]);
+                if e[0] == u32::MAX {
+                    e[0] = id;
+                } else {
+                    e[1] = id;
+                }
+            }
+        }
     }
 
     fn repair_edge(
@@ -212,6 +617,7 @@ impl Complex {
         vt: &[Vec<u32>],
         faces: &HashMap<[u32; 3], [u32; 2]>,
         counts: &mut RepairCounts,
+        mode: EdgeMode,
     ) -> bool {
         // Tetrahedra around the edge, ordered through their faces containing it.
         let around: Vec<u32> = vt[u as usize]
@@ -290,10 +696,17 @@ impl Complex {
         } else {
             gaps.len()
         };
+        // Exact: fill fillable, else remove removable runs (both keep the level cross-sections
+        // exact). Bridge: eliminated T12 may fill a gap too. Force: anything fills.
+        let ok = |t: u32| match mode {
+            EdgeMode::Exact => self.fillable(t as usize),
+            EdgeMode::Bridge => self.fillable(t as usize) || self.bridgeable(t as usize),
+            EdgeMode::Force => true,
+        };
         let mut fill_ok: Vec<&Vec<u32>> = gaps
             .iter()
             .copied()
-            .filter(|g| g.iter().all(|&t| self.fillable(t as usize)))
+            .filter(|g| g.iter().all(|&t| ok(t)))
             .collect();
         fill_ok.sort_by_key(|g| g.len());
         if fill_ok.len() >= need_fill && need_fill > 0 {
@@ -301,13 +714,21 @@ impl Complex {
                 .iter()
                 .flat_map(|g| g.iter().copied())
                 .collect();
+            if mode == EdgeMode::Force {
+                counts.forced_places += 1;
+            }
             for t in fill {
+                if mode == EdgeMode::Force {
+                    counts.forced_fills += 1;
+                } else if !self.fillable(t as usize) {
+                    counts.t12_bridges += 1;
+                }
                 self.tets[t as usize].kept = true;
                 counts.tetrahedra_filled += 1;
             }
             return true;
         }
-        if solids.len() > 1 {
+        if mode == EdgeMode::Exact && solids.len() > 1 {
             let mut s: Vec<&Vec<u32>> = solids.clone();
             s.sort_by_key(|r| std::cmp::Reverse(r.len()));
             let drop: Vec<u32> = s[1..].iter().flat_map(|r| r.iter().copied()).collect();

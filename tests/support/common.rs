@@ -21,6 +21,22 @@ pub fn assert_genus(r: &Reconstruction, want: &[i64]) {
     assert_eq!(got, w, "shell genera; stats: {:?}", r.stats.shells);
 }
 
+/// Every input contour vertex is a mesh vertex.
+pub fn check_input_vertices(stack: &ContourStack, r: &Reconstruction) {
+    let index: HashSet<(u64, u64, u64)> = r.mesh.vertices.iter().map(|&p| key(p)).collect();
+    for l in &stack.levels {
+        for c in &l.contours {
+            for p in &c.points {
+                assert!(
+                    index.contains(&key(p.lift(l.z))),
+                    "input vertex {p:?} at z = {} missing",
+                    l.z
+                );
+            }
+        }
+    }
+}
+
 /// Every input contour vertex is a mesh vertex; every refined contour edge is a mesh edge; every
 /// other mesh edge lying on an input plane has its midpoint strictly inside the material.
 pub fn check_cross_sections(stack: &ContourStack, r: &Reconstruction) {
