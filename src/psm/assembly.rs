@@ -449,6 +449,63 @@ impl Complex {
             if star.is_empty() {
                 continue;
             }
+            // The whole star, and the star without its empty wedges that reach the level at
+            // sigma (the outside of the contour there): coning those too would pinch q between
+            // the outside and whatever touched sigma from inside the slab.
+            let on_level_face = |t: u32| {
+                tet_faces(self.tets[t as usize].v).into_iter().any(|f| {
+                    sigma.iter().all(|x| f.contains(x))
+                        && f.iter().all(|&x| self.vertex_level[x as usize] == lv)
+                })
+            };
+            let empty: Vec<u32> = star
+                .iter()
+                .copied()
+                .filter(|&t| !self.tets[t as usize].kept)
+                .collect();
+            let outside: HashSet<u32> = components(&empty, sigma[0], &self.tets)
+                .into_iter()
+                .filter(|c| c.iter().any(|&t| on_level_face(t)))
+                .flatten()
+                .collect();
+            let part: Vec<u32> = star
+                .iter()
+                .copied()
+                .filter(|t| !outside.contains(t))
+                .collect();
+            let mut cands = vec![(star.clone(), false)];
+            if !outside.is_empty() && !part.is_empty() {
+                cands.push((part, true));
+            }
+            for (star, partial) in cands {
+                if self.cone_candidate(sigma, &star, partial, base, z, zo, slab, vt, faces, counts)
+                {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// One Steiner-cone attempt on the tetrahedra `star` (see `steiner_cone`): q straight above
+    /// (below) sigma, or for a partial star towards the centroid of its vertices.
+    #[allow(clippy::too_many_arguments)]
+    fn cone_candidate(
+        &mut self,
+        sigma: &[u32],
+        star: &[u32],
+        partial: bool,
+        base: (f64, f64),
+        z: f64,
+        zo: f64,
+        _slab: u32,
+        vt: &mut Vec<Vec<u32>>,
+        faces: &mut HashMap<[u32; 3], [u32; 2]>,
+        counts: &mut RepairCounts,
+    ) -> bool {
+        let nlev = self.level_z.len() as u32;
+        {
+            let star: Vec<u32> = star.to_vec();
             // The boundary of the star, each face with its owner.
             let mut fc: HashMap<[u32; 3], ([u32; 3], u32, u32)> = HashMap::new();
             for &t in &star {
@@ -463,11 +520,31 @@ impl Complex {
                 .collect();
             shell.sort_unstable();
             if shell.len() < star.len() {
-                continue;
+                return false;
             }
+            let centroid = {
+                let mut c = (0.0, 0.0, 0.0);
+                let mut n = 0.0;
+                for &t in &star {
+                    for &x in &self.tets[t as usize].v {
+                        let p = self.positions[x as usize];
+                        c = (c.0 + p.x, c.1 + p.y, c.2 + p.z);
+                        n += 1.0;
+                    }
+                }
+                (c.0 / n, c.1 / n, c.2 / n)
+            };
             let mut frac = 0.5;
             for _ in 0..24 {
-                let q = Point3::new(base.0, base.1, z + frac * (zo - z));
+                let q = if partial {
+                    Point3::new(
+                        base.0 + frac * (centroid.0 - base.0),
+                        base.1 + frac * (centroid.1 - base.1),
+                        z + frac * (centroid.2 - z),
+                    )
+                } else {
+                    Point3::new(base.0, base.1, z + frac * (zo - z))
+                };
                 frac *= 0.5;
                 if !(q.z != z && q.z != zo) {
                     break;
