@@ -46,3 +46,20 @@ fn cup() {
     let r = run(&slicer::cup(0.6, 0.5, 10, 24));
     assert_genus(&r, &[0]);
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+    /// A random star-shaped blob (issue 6: "a random star-shaped blob per proptest case"): one
+    /// closed genus-0 shell with the cross-section properties of `run`.
+    #[test]
+    fn random_star_blob(
+        coef in proptest::collection::vec((-0.3f64..0.3, 0.0f64..6.3), 1..4),
+        m in 4usize..16,
+        n in 8usize..48,
+    ) {
+        let total: f64 = coef.iter().map(|c| c.0.abs()).sum();
+        proptest::prop_assume!(total < 0.9);
+        let r = run(&slicer::star_blob(&coef, m, n));
+        assert_genus(&r, &[0]);
+    }
+}
