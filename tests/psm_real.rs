@@ -69,6 +69,11 @@ fn rt_heart() {
     support::common::check_input_vertices(&stack, &r);
     eprintln!("Heart: {}", serde_json::to_string(&r.stats).unwrap());
     assert_exact_repairs(&r);
+    // Contours on a scanner's grid are degenerate: the JVD's special case "Voronoi vertex on a
+    // Voronoi edge of the other level" (five co-spherical points) occurs in this real run, in
+    // both directions, and is resolved exactly.
+    let sc = &r.stats.special_cases;
+    assert!(sc.vertex_on_edge[0] > 0 && sc.vertex_on_edge[1] > 0, "{sc:?}");
     assert!(signed_volume(&r.mesh) > 0.0);
 }
 
