@@ -67,13 +67,17 @@ fn rt_heart() {
     // limits"); the mesh is checked and keeps every input vertex.
     let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
     support::common::check_input_vertices(&stack, &r);
+    cgal_agrees(&r.mesh);
     eprintln!("Heart: {}", serde_json::to_string(&r.stats).unwrap());
     assert_exact_repairs(&r);
     // Contours on a scanner's grid are degenerate: the JVD's special case "Voronoi vertex on a
     // Voronoi edge of the other level" (five co-spherical points) occurs in this real run, in
     // both directions, and is resolved exactly.
     let sc = &r.stats.special_cases;
-    assert!(sc.vertex_on_edge[0] > 0 && sc.vertex_on_edge[1] > 0, "{sc:?}");
+    assert!(
+        sc.vertex_on_edge[0] > 0 && sc.vertex_on_edge[1] > 0,
+        "{sc:?}"
+    );
     assert!(signed_volume(&r.mesh) > 0.0);
 }
 
@@ -84,6 +88,7 @@ fn rt_lt_lung_forced_repairs_reported() {
     eprintln!("Lt Lung: {}", serde_json::to_string(&r.stats).unwrap());
     // `reconstruct` returns only checked meshes; every input vertex is kept.
     support::common::check_input_vertices(&stack, &r);
+    cgal_agrees(&r.mesh);
     assert!(signed_volume(&r.mesh) > 0.0);
     assert_eq!(r.stats.repairs.unresolved, 0);
 }
@@ -91,8 +96,23 @@ fn rt_lt_lung_forced_repairs_reported() {
 fn run(stack: &ContourStack) -> Reconstruction {
     let r = reconstruct(stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
     check_cross_sections(stack, &r);
+    cgal_agrees(&r.mesh);
     r
 }
+
+/// The reference harness's mesh checks (CGAL Polygon_mesh_processing) agree with ours: closed,
+/// oriented 2-manifold, outward, no self-intersection (the suite enables feature `cgal`).
+#[cfg(feature = "cgal")]
+fn cgal_agrees(mesh: &TriMesh) {
+    let p = delone::reference::mesh_properties(mesh).expect("CGAL mesh properties");
+    assert!(p.is_polygon_mesh && p.orientable_manifold, "{p:?}");
+    assert_eq!(p.closed, Some(true), "{p:?}");
+    assert_eq!(p.outward, Some(true), "{p:?}");
+    assert_eq!(p.self_intersects, Some(false), "{p:?}");
+}
+
+#[cfg(not(feature = "cgal"))]
+fn cgal_agrees(_: &TriMesh) {}
 
 fn sliced(mesh: &TriMesh, planes: usize) -> (ContourStack, f64) {
     let zs = even_planes(mesh, planes);
