@@ -18,21 +18,27 @@
 //! `dt2_grid_1000` (the 1000 × 1000 integer grid, in a shuffled order so that one-by-one
 //! insertions see a random order), and `jvd_uniform_2x50k`, `jvd_uniform_2x500k`,
 //! `jvd_copy_2x500k` (two planes z = 0 and z = 1 with independent uniform points, or the same
-//! points copied): for now only `cgal_dt3` on those, `delone_jvd` joins when the Joint Voronoi
-//! Diagram lands. `ism_solve_*` is reserved for the implicit surface method's solver.
+//! points copied). `ism_solve_*` is reserved for the implicit surface method's solver.
 //!
 //! Implementations: `delone_tree` (`DeloneTree::from_points`: random order, history DAG),
 //! `delone_bulk` (`DeloneTree::bulk_load`), `spade_insert` (spade 2 one by one in the input
 //! order with its `HierarchyHintGenerator`), `spade_bulk` (spade's `bulk_load`), `cgal_range`
 //! (CGAL `Delaunay_triangulation_2` range insertion: spatial sort), `cgal_hier_1by1` (CGAL
-//! `Triangulation_hierarchy_2`, one by one in a random order), `cgal_dt3`
-//! (`Delaunay_triangulation_3` range insertion).
+//! `Triangulation_hierarchy_2`, one by one in a random order); on the JVD cases `delone_jvd`
+//! (`Jvd::build` from the two levels' Delone trees, built by `DeloneTree::bulk_load` before
+//! the clock starts: the trees are **not** timed, as in the issue's "from the two Delone
+//! trees"), `delone_jvd_total` (`build_jvd_from_points`: both trees and the JVD, timed from the
+//! 2D points, the like-for-like figure against CGAL, which starts from the points too) and
+//! `cgal_dt3` (`Delaunay_triangulation_3` range insertion of the lifted points, one thread).
+//! The JVD uses rayon (both levels' walks run side by side): its wall time on the 2 cores
+//! here can be up to half its CPU time, so the CPU ratio is the single-thread comparison.
 
 use std::process::{Command, ExitCode};
 use std::time::Instant;
 
 use delone::delone_tree::DeloneTree;
 use delone::predicates::{Point2, Point3};
+use delone::psm::jvd::{Jvd, build_jvd_from_points};
 use delone::reference::{self, Dt2Mode};
 use rand::rngs::StdRng;
 use rand::seq::SliceRandom;
@@ -49,14 +55,23 @@ const DT2_IMPLS: [&str; 6] = [
     "cgal_range",
     "cgal_hier_1by1",
 ];
-const OURS: [&str; 2] = ["delone_tree", "delone_bulk"];
-const JVD_IMPLS: [&str; 1] = ["cgal_dt3"];
+const OURS: [&str; 4] = [
+    "delone_tree",
+    "delone_bulk",
+    "delone_jvd",
+    "delone_jvd_total",
+];
+const JVD_IMPLS: [&str; 3] = ["delone_jvd", "delone_jvd_total", "cgal_dt3"];
+
+/// Heights of the two planes of the JVD cases.
+const JVD_Z: [f64; 2] = [0.0, 1.0];
 
 /// One measured (case, implementation).
 struct Measure {
     case: String,
     imp: String,
     seconds: f64,
+    cpu_seconds: f64,
     peak_rss_kb: u64,
     /// Triangles (or tetrahedra) built, to check that all implementations agree.
     simplices: usize,
@@ -83,11 +98,12 @@ fn dt2_input(case: &str) -> Option<Vec<Point2>> {
     }
 }
 
-fn jvd_input(case: &str) -> Option<Vec<Point3>> {
+/// The two levels of a JVD case (planes z = 0 and z = 1).
+fn jvd_input(case: &str) -> Option<[Vec<Point2>; 2]> {
     let mut rng = StdRng::seed_from_u64(0x3d);
-    let plane = |n: usize, z: f64, rng: &mut StdRng| -> Vec<Point3> {
+    let plane = |n: usize, rng: &mut StdRng| -> Vec<Point2> {
         (0..n)
-            .map(|_| Point3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), z))
+            .map(|_| Point2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)))
             .collect()
     };
     let (n, copy) = match case {
@@ -96,14 +112,13 @@ fn jvd_input(case: &str) -> Option<Vec<Point3>> {
         "jvd_copy_2x500k" => (500_000, true),
         _ => return None,
     };
-    let mut pts = plane(n, 0.0, &mut rng);
-    if copy {
-        let up: Vec<Point3> = pts.iter().map(|p| Point3::new(p.x, p.y, 1.0)).collect();
-        pts.extend(up);
+    let bottom = plane(n, &mut rng);
+    let top = if copy {
+        bottom.clone()
     } else {
-        pts.extend(plane(n, 1.0, &mut rng));
-    }
-    Some(pts)
+        plane(n, &mut rng)
+    };
+    Some([bottom, top])
 }
 
 /// Builds once with `imp` on a 2D input; returns the number of finite triangles.
@@ -143,10 +158,12 @@ fn dt2_builder(imp: &str, pts: Vec<Point2>) -> Result<Build2, String> {
             // starts (see `time_runs`).
             Box::new(move || {
                 let input = sp.clone();
+                let c0 = process_cpu_seconds();
                 let t0 = Instant::now();
                 let t: DelaunayTriangulation<spade::Point2<f64>> =
                     DelaunayTriangulation::bulk_load(input).expect("spade bulk_load");
                 CLONE_EXCLUDED.with(|c| c.set(Some(t0)));
+                CPU_EXCLUDED.with(|c| c.set(Some(c0)));
                 t.num_inner_faces()
             })
         }
@@ -166,6 +183,8 @@ fn dt2_builder(imp: &str, pts: Vec<Point2>) -> Result<Build2, String> {
 thread_local! {
     /// Set by a builder that must copy its input first: the instant its real work started.
     static CLONE_EXCLUDED: std::cell::Cell<Option<Instant>> = const { std::cell::Cell::new(None) };
+    /// The process CPU time at that instant.
+    static CPU_EXCLUDED: std::cell::Cell<Option<f64>> = const { std::cell::Cell::new(None) };
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -178,24 +197,55 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-/// Runs `build` `runs` times; median seconds and the simplex count (equal in every run).
-fn time_runs(mut build: impl FnMut() -> usize, runs: usize) -> (f64, usize) {
+/// CPU time of the whole process (all threads, user + system), in seconds.
+fn process_cpu_seconds() -> f64 {
+    #[repr(C)]
+    struct Timespec {
+        tv_sec: i64,
+        tv_nsec: i64,
+    }
+    unsafe extern "C" {
+        fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
+    }
+    const CLOCK_PROCESS_CPUTIME_ID: i32 = 2;
+    let mut ts = Timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: Linux x86_64/aarch64 `clock_gettime` with a valid out-pointer to a `timespec`
+    // (two 64-bit fields); the C library is linked by std.
+    let rc = unsafe { clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    if rc != 0 {
+        return f64::NAN;
+    }
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+/// Runs `build` `runs` times; median wall seconds, median CPU seconds and the simplex count
+/// (equal in every run).
+fn time_runs(mut build: impl FnMut() -> usize, runs: usize) -> (f64, f64, usize) {
     let mut times = Vec::with_capacity(runs);
+    let mut cpu = Vec::with_capacity(runs);
     let mut count = None;
     for _ in 0..runs {
         CLONE_EXCLUDED.with(|c| c.set(None));
+        CPU_EXCLUDED.with(|c| c.set(None));
+        let c0 = process_cpu_seconds();
         let t0 = Instant::now();
         let n = build();
         let t1 = Instant::now();
+        let c1 = process_cpu_seconds();
         let start = CLONE_EXCLUDED.with(|c| c.get()).unwrap_or(t0);
+        let cstart = CPU_EXCLUDED.with(|c| c.get()).unwrap_or(c0);
         times.push((t1 - start).as_secs_f64());
+        cpu.push(c1 - cstart);
         assert!(
             count.is_none_or(|c| c == n),
             "simplex count changed between runs"
         );
         count = Some(n);
     }
-    (median(times), count.unwrap_or(0))
+    (median(times), median(cpu), count.unwrap_or(0))
 }
 
 fn peak_rss_kb() -> u64 {
@@ -210,23 +260,46 @@ fn peak_rss_kb() -> u64 {
         .unwrap_or(0)
 }
 
-/// The child: measure one (case, implementation) and print `RESULT seconds peak_kb simplices`.
+/// The child: measure one (case, implementation) and print
+/// `RESULT seconds cpu_seconds peak_kb simplices`.
 fn child(case: &str, imp: &str, runs: usize) -> Result<(), String> {
-    let (seconds, simplices) = if let Some(pts) = dt2_input(case) {
+    let (seconds, cpu, simplices) = if let Some(pts) = dt2_input(case) {
         let b = dt2_builder(imp, pts)?;
         time_runs(b, runs)
-    } else if let Some(pts) = jvd_input(case) {
+    } else if let Some([p0, p1]) = jvd_input(case) {
+        let [z0, z1] = JVD_Z;
         match imp {
+            "delone_jvd" => {
+                let (t0, _) = DeloneTree::bulk_load(&p0).map_err(|e| e.to_string())?;
+                let (t1, _) = DeloneTree::bulk_load(&p1).map_err(|e| e.to_string())?;
+                drop((p0, p1));
+                time_runs(
+                    || Jvd::build(&t0, z0, &t1, z1).expect("JVD").tets.len(),
+                    runs,
+                )
+            }
+            "delone_jvd_total" => time_runs(
+                || {
+                    build_jvd_from_points(&p0, z0, &p1, z1)
+                        .expect("JVD")
+                        .tets
+                        .len()
+                },
+                runs,
+            ),
             "cgal_dt3" => {
+                let mut pts: Vec<Point3> = p0.iter().map(|p| p.lift(z0)).collect();
+                pts.extend(p1.iter().map(|p| p.lift(z1)));
                 let xyz = reference::flatten3(&pts);
+                drop((p0, p1, pts));
                 time_runs(|| reference::dt3_count_flat(&xyz).expect("CGAL dt3"), runs)
             }
-            _ => return Err(format!("implementation {imp} does not run JVD cases (yet)")),
+            _ => return Err(format!("implementation {imp} does not run JVD cases")),
         }
     } else {
         return Err(format!("unknown case {case}"));
     };
-    println!("RESULT {seconds} {} {simplices}", peak_rss_kb());
+    println!("RESULT {seconds} {cpu} {} {simplices}", peak_rss_kb());
     Ok(())
 }
 
@@ -257,12 +330,16 @@ fn run_child(case: &str, imp: &str, runs: usize) -> Result<Measure, String> {
             .first()
             .and_then(|v| v.parse().ok())
             .ok_or_else(|| parse_err("seconds"))?,
-        peak_rss_kb: f
+        cpu_seconds: f
             .get(1)
+            .and_then(|v| v.parse().ok())
+            .ok_or_else(|| parse_err("cpu seconds"))?,
+        peak_rss_kb: f
+            .get(2)
             .and_then(|v| v.parse().ok())
             .ok_or_else(|| parse_err("peak"))?,
         simplices: f
-            .get(2)
+            .get(3)
             .and_then(|v| v.parse().ok())
             .ok_or_else(|| parse_err("count"))?,
     })
@@ -285,14 +362,15 @@ fn print_table(ms: &[Measure]) {
         let rows: Vec<&Measure> = ms.iter().filter(|m| m.case == case).collect();
         println!("\n{case}");
         println!(
-            "  {:<16} {:>10} {:>12} {:>12}",
-            "impl", "seconds", "peak MiB", "simplices"
+            "  {:<18} {:>10} {:>10} {:>12} {:>12}",
+            "impl", "wall s", "cpu s", "peak MiB", "simplices"
         );
         for m in &rows {
             println!(
-                "  {:<16} {:>10.3} {:>12.1} {:>12}",
+                "  {:<18} {:>10.3} {:>10.3} {:>12.1} {:>12}",
                 m.imp,
                 m.seconds,
+                m.cpu_seconds,
                 m.peak_rss_kb as f64 / 1024.0,
                 m.simplices
             );
@@ -308,21 +386,22 @@ fn print_table(ms: &[Measure]) {
         if ours.is_empty() || peers.is_empty() {
             continue;
         }
-        println!("  ratio ours/peer, time (memory):");
-        print!("  {:<16}", "");
+        println!("  ratio ours/peer, wall time / cpu time (memory):");
+        print!("  {:<18}", "");
         for p in &peers {
-            print!(" {:>18}", p.imp);
+            print!(" {:>22}", p.imp);
         }
         println!();
         for o in &ours {
-            print!("  {:<16}", o.imp);
+            print!("  {:<18}", o.imp);
             for p in &peers {
                 let cell = format!(
-                    "{:.2} ({:.2})",
+                    "{:.2} / {:.2} ({:.2})",
                     o.seconds / p.seconds,
+                    o.cpu_seconds / p.cpu_seconds,
                     o.peak_rss_kb as f64 / p.peak_rss_kb as f64
                 );
-                print!(" {cell:>18}");
+                print!(" {cell:>22}");
             }
             println!();
         }
@@ -408,11 +487,15 @@ fn main() -> ExitCode {
                                 "case": m.case,
                                 "impl": m.imp,
                                 "seconds": m.seconds,
+                                "cpu_seconds": m.cpu_seconds,
                                 "peak_rss_kb": m.peak_rss_kb,
                             })
                         );
                     } else {
-                        eprintln!("  {case} {imp}: {:.3} s", m.seconds);
+                        eprintln!(
+                            "  {case} {imp}: {:.3} s wall, {:.3} s cpu",
+                            m.seconds, m.cpu_seconds
+                        );
                     }
                     measures.push(m);
                 }

@@ -2,7 +2,7 @@
 //! Voronoi edges of level 0 across the diagram of level 1 for the T12 nodes, then the face
 //! adjacency of the tetrahedra.
 
-use super::decide::Geo;
+use super::decide::{Geo, incircle_approx};
 use super::level::{Level, NONE};
 use super::special;
 use super::{Jvd, JvdError, JvdNode, JvdStats, JvdVertex};
@@ -18,29 +18,21 @@ fn apexes(geo: &Geo, lv: usize) -> Result<(Vec<u32>, Vec<u8>), JvdError> {
     let nt = a.tris.len();
     let mut apex = vec![NONE; nt];
     let mut ties = vec![0u8; nt];
-    let mut hint = vec![NONE; nt];
-    let mut queue: Vec<u32> = Vec::with_capacity(nt);
-    for root in 0..nt {
-        if hint[root] != NONE {
-            continue;
-        }
-        hint[root] = 0;
-        queue.clear();
-        queue.push(root as u32);
-        let mut head = 0;
-        while head < queue.len() {
-            let t = queue[head] as usize;
-            head += 1;
-            let (p, k) = nearest(geo, lv, a.tris[t], hint[t], o.pts.len())?;
-            apex[t] = p;
-            ties[t] = k;
-            for &nb in &a.tri_nbr[t] {
-                if nb != NONE && hint[nb as usize] == NONE {
-                    hint[nb as usize] = p;
-                    queue.push(nb);
-                }
+    // Triangles in storage order (sequential memory access); each walk starts from the answer
+    // of an already treated neighbour, else from the previous triangle's.
+    let mut last = 0u32;
+    for t in 0..nt {
+        let mut start = last;
+        for &nb in &a.tri_nbr[t] {
+            if nb != NONE && apex[nb as usize] != NONE {
+                start = apex[nb as usize];
+                break;
             }
         }
+        let (p, k) = nearest(geo, lv, a.tris[t], start, o.pts.len())?;
+        apex[t] = p;
+        ties[t] = k;
+        last = p;
     }
     Ok((apex, ties))
 }
@@ -50,6 +42,9 @@ fn apexes(geo: &Geo, lv: usize) -> Result<(Vec<u32>, Vec<u8>), JvdError> {
 /// the nearest to a point always has a strictly nearer Delone neighbour (its Voronoi cell is
 /// the intersection of the half-planes of its Delone neighbours), so the walk ends at the
 /// nearest vertex; the perturbed distances strictly decrease, so it visits each vertex once.
+/// Each comparison goes through the floating-point filter of [`Geo::nearer_filtered`] (the
+/// current vertex's in-circle value computed once per step), the exact predicates deciding
+/// whatever the filter does not certify.
 fn nearest(
     geo: &Geo,
     lv: usize,
@@ -58,14 +53,18 @@ fn nearest(
     n: usize,
 ) -> Result<(u32, u8), JvdError> {
     let o = geo.l[1 - lv];
+    let [ta, tb, tc] = geo.tri2(lv, tri);
     let mut p = start;
+    let mut ip = incircle_approx(ta, tb, tc, o.p2(p));
     let mut steps = 0usize;
     'walk: loop {
         let mut k = 0u8;
         for &(q, _) in o.neighbors(p) {
-            let (nearer, tie) = geo.nearer(lv, tri, p, q);
+            let iq = incircle_approx(ta, tb, tc, o.p2(q));
+            let (nearer, tie) = geo.nearer_filtered(lv, tri, p, ip, q, iq);
             if nearer {
                 p = q;
+                ip = iq;
                 steps += 1;
                 if steps > n {
                     return Err(JvdError::Internal(
@@ -88,6 +87,18 @@ fn nearest(
 /// edge of the other level crossed is a T12 node, pushed as `(level-0 edge, level-1 edge)`. In
 /// each cell the edge enters through the Voronoi edge shared with the previous cell and leaves
 /// through exactly one other (cells are convex; the perturbed overlay is generic).
+///
+/// In a middle cell (entered from `prev`, not the `target`) the test is cheaper than the full
+/// crossing test: the bisector line `L` of the walking edge enters the convex cell through the
+/// shared Voronoi edge and, since the walking Voronoi edge's end is not in this cell, leaves it
+/// through exactly one other Voronoi edge, which is the next crossing; the walking edge's own
+/// flank conditions hold there and need no test. A Voronoi edge (the segment between the
+/// circumcenters of the two triangles of the Delone edge `pq`) crosses `L` iff its endpoints
+/// lie strictly on opposite sides of `L`, that is, are nearer to `a` for one and to `b` for
+/// the other: two nearest-vertex signs (filtered, [`Geo::nearer_sign_filtered`]). An exact zero
+/// (five co-spherical points) and Voronoi rays (hull edges) go to the full perturbed test
+/// [`Geo::crossing`], as do the first cell (both crossings of `L` with its boundary are
+/// candidates there) and walks on level 1.
 fn follow(
     geo: &Geo,
     w: usize,
@@ -110,7 +121,18 @@ fn follow(
             }
             let fe = &lo.edges[f as usize];
             let hit = if w == 0 {
-                geo.crossing(e.a, e.b, fw, p, q, [fe.c, fe.d])
+                if prev != NONE && fe.left != NONE && fe.right != NONE {
+                    // A middle cell: only the line of the walking edge matters (see above).
+                    let side = |t: u32| geo.nearer_sign_filtered(1, lo.tris[t as usize], e.a, e.b);
+                    match (side(fe.left), side(fe.right)) {
+                        (Sign::Zero, _) | (_, Sign::Zero) => {
+                            geo.crossing(e.a, e.b, fw, p, q, [fe.c, fe.d])
+                        }
+                        (sl, sr) => sl != sr,
+                    }
+                } else {
+                    geo.crossing(e.a, e.b, fw, p, q, [fe.c, fe.d])
+                }
             } else {
                 geo.crossing(p, q, [fe.c, fe.d], e.a, e.b, fw)
             };
@@ -243,10 +265,6 @@ fn pair_faces(entries: &mut [(u32, u32, u8)], nbr: &mut [[u32; 4]]) -> Result<()
     Ok(())
 }
 
-fn slot(tet: &[JvdVertex; 4], v: JvdVertex) -> u8 {
-    tet.iter().position(|&w| w == v).unwrap_or(0) as u8
-}
-
 pub(crate) fn build(l0: Level, l1: Level) -> Result<Jvd, JvdError> {
     if l0.pts.is_empty() || l1.pts.is_empty() {
         return Err(JvdError::EmptyLevel {
@@ -307,9 +325,15 @@ pub(crate) fn build(l0: Level, l1: Level) -> Result<Jvd, JvdError> {
     }
 
     // Face adjacency: a face with two level-0 vertices a, b lies in a tetrahedron around the
-    // Delone edge ab (the T1 on either side, the T12 of that edge); likewise for level 1.
+    // Delone edge ab (the T1 on either side, the T12 of that edge); likewise for level 1. The
+    // slot of the vertex opposite each face follows from how the tetrahedra were laid out
+    // above (T1/T2: the base triangle's order, swapped or not; T12: level 0 in slots 0–1,
+    // level 1 in 2–3), so only the T12 tetrahedra are read back.
     let mut nbr = vec![[NONE; 4]; total];
     let base12 = (n_t1 + n_t2) as u32;
+    // Position in the tetrahedron of the base triangle's vertex i: T1 tetrahedra are laid out
+    // [a, c, b, apex] when `up`, T2 when not.
+    let tri_slot = |i: u8, swapped: bool| -> u8 { if swapped { [0, 2, 1][i as usize] } else { i } };
     for lv in 0..2usize {
         let l = geo.l[lv];
         let ne = l.edges.len();
@@ -327,33 +351,28 @@ pub(crate) fn build(l0: Level, l1: Level) -> Result<Jvd, JvdError> {
             grouped[fill[e] as usize] = k as u32;
             fill[e] += 1;
         }
-        let (apex, tbase) = if lv == 0 {
-            (&apex0, 0u32)
+        drop(fill);
+        let (apex, tbase, swapped) = if lv == 0 {
+            (&apex0, 0u32, up)
         } else {
-            (&apex1, n_t1 as u32)
+            (&apex1, n_t1 as u32, !up)
         };
+        // In a T12 tetrahedron the other level's vertices are in slots `os` and `os + 1`.
+        let os = if lv == 0 { 2 } else { 0 };
         let mut entries: Vec<(u32, u32, u8)> = Vec::new();
         for (id, e) in l.edges.iter().enumerate() {
             entries.clear();
-            for (t, opp) in [(e.left, e.c), (e.right, e.d)] {
+            for (t, i) in [(e.left, e.ci), (e.right, e.di)] {
                 if t != NONE {
-                    let tet = tbase + t;
-                    let s = slot(&tets[tet as usize], jv(lv as u8, opp));
-                    entries.push((apex[t as usize], tet, s));
+                    entries.push((apex[t as usize], tbase + t, tri_slot(i, swapped)));
                 }
             }
             for &k in &grouped[start[id] as usize..start[id + 1] as usize] {
                 let tet = base12 + k;
-                let (e0, e1) = t12[k as usize];
-                let other = if lv == 0 {
-                    l1.edges[e1 as usize]
-                } else {
-                    l0.edges[e0 as usize]
-                };
-                let ol = 1 - lv as u8;
                 let tv = &tets[tet as usize];
-                entries.push((other.a, tet, slot(tv, jv(ol, other.b))));
-                entries.push((other.b, tet, slot(tv, jv(ol, other.a))));
+                // The face opposite one of the other level's vertices holds the other one.
+                entries.push((tv[os + 1].v.0, tet, os as u8));
+                entries.push((tv[os].v.0, tet, os as u8 + 1));
             }
             pair_faces(&mut entries, &mut nbr)?;
         }

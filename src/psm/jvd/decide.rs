@@ -27,6 +27,52 @@ pub(crate) fn cross_dirs(a: Point2, b: Point2, c: Point2, d: Point2) -> Sign {
     orient3d(a.lift(0.0), b.lift(0.0), c.lift(1.0), d.lift(1.0))
 }
 
+/// Shewchuk's first-stage error bound of `incircle` (`iccerrboundA = (10 + 96ε)ε`, ε = 2⁻⁵³),
+/// doubled: a bound on the absolute error of [`incircle_approx`] relative to its permanent.
+const ICC_ERRBOUND: f64 = 2.0 * (10.0 + 96.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
+
+/// `incircle(a, b, c, x)` in plain f64 (Shewchuk's `incirclefast`, the same polynomial as the
+/// exact predicate: positive iff `x` is inside the circle of the counter-clockwise `abc`) and
+/// a bound on the absolute error of that value: twice Shewchuk's stage-A bound
+/// `iccerrboundA · permanent`. Inside `EXACT_RANGE` no product overflows and none underflows
+/// to a subnormal, so the usual relative error of each operation holds and the bound is
+/// rigorous.
+#[inline]
+pub(crate) fn incircle_approx(a: Point2, b: Point2, c: Point2, x: Point2) -> (f64, f64) {
+    let (adx, ady) = (a.x - x.x, a.y - x.y);
+    let (bdx, bdy) = (b.x - x.x, b.y - x.y);
+    let (cdx, cdy) = (c.x - x.x, c.y - x.y);
+    let (bdxcdy, cdxbdy) = (bdx * cdy, cdx * bdy);
+    let alift = adx * adx + ady * ady;
+    let (cdxady, adxcdy) = (cdx * ady, adx * cdy);
+    let blift = bdx * bdx + bdy * bdy;
+    let (adxbdy, bdxady) = (adx * bdy, bdx * ady);
+    let clift = cdx * cdx + cdy * cdy;
+    let det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
+    let permanent = (bdxcdy.abs() + cdxbdy.abs()) * alift
+        + (cdxady.abs() + adxcdy.abs()) * blift
+        + (adxbdy.abs() + bdxady.abs()) * clift;
+    (det, ICC_ERRBOUND * permanent)
+}
+
+/// The sign of `I(q) − I(p)` for two [`incircle_approx`] values `(I, error)` of the same
+/// triangle if the float difference certifies it, else `None`. The subtraction's own rounding
+/// (relative ε/2) is covered by the factor `1 − 4ε` on the left.
+#[inline]
+pub(crate) fn certified_diff(q: (f64, f64), p: (f64, f64)) -> Option<Sign> {
+    let d = q.0 - p.0;
+    let bound = (q.1 + p.1) * (1.0 + 8.0 * f64::EPSILON);
+    if d.abs() * (1.0 - 4.0 * f64::EPSILON) > bound {
+        Some(if d > 0.0 {
+            Sign::Positive
+        } else {
+            Sign::Negative
+        })
+    } else {
+        None
+    }
+}
+
 /// Same projection (exact comparison of input coordinates).
 #[inline]
 fn same_xy(u: Point3, v: Point3) -> bool {
@@ -92,6 +138,48 @@ impl<'a> Geo<'a> {
                 (nearer, true)
             }
         }
+    }
+
+    /// The 2D points of triangle `t` of level `lv`.
+    #[inline]
+    pub fn tri2(&self, lv: usize, t: [u32; 3]) -> [Point2; 3] {
+        let a = self.l[lv];
+        [a.p2(t[0]), a.p2(t[1]), a.p2(t[2])]
+    }
+
+    /// [`nearer`](Self::nearer) with a floating-point filter in front: `ip`, `iq` are the
+    /// [`incircle_approx`] values of `p` and `q` against `t`. With `v` the circumcenter and
+    /// `R` the radius of the counter-clockwise `t`, `incircle(t, x) = K (R² − |x − v|²)` for a
+    /// constant `K > 0` (the polynomial is quadratic in `x` with leading term `K |x|²` and
+    /// vanishes on the circle), so "`q` nearer than `p`" has exactly the sign of
+    /// `incircle(t, q) − incircle(t, p)`; when the float difference certifies that sign (it is
+    /// then non-zero, so no tie and no perturbation) it is returned, otherwise the exact path
+    /// decides.
+    #[inline]
+    pub fn nearer_filtered(
+        &self,
+        lv: usize,
+        t: [u32; 3],
+        p: u32,
+        ip: (f64, f64),
+        q: u32,
+        iq: (f64, f64),
+    ) -> (bool, bool) {
+        match certified_diff(iq, ip) {
+            Some(s) => (s == Sign::Positive, false),
+            None => self.nearer(lv, t, p, q),
+        }
+    }
+
+    /// Unperturbed sign of "`q` nearer than `p` to the circumcenter of `t`", through the
+    /// floating-point filter of [`nearer_filtered`](Self::nearer_filtered) first.
+    #[inline]
+    pub fn nearer_sign_filtered(&self, lv: usize, t: [u32; 3], p: u32, q: u32) -> Sign {
+        let [a, b, c] = self.tri2(lv, t);
+        let o = self.l[1 - lv];
+        let ip = incircle_approx(a, b, c, o.p2(p));
+        let iq = incircle_approx(a, b, c, o.p2(q));
+        certified_diff(iq, ip).unwrap_or_else(|| self.nearer_sign(lv, t, p, q))
     }
 
     /// Unperturbed sign of "`q` nearer than `p` to the circumcenter of `t`". A vertex of the

@@ -23,6 +23,9 @@ pub(crate) struct Edge {
     pub right: u32,
     pub c: u32,
     pub d: u32,
+    /// Index of `c` in `tris[left]` and of `d` in `tris[right]` (0 when absent).
+    pub ci: u8,
+    pub di: u8,
 }
 
 #[derive(Clone, Debug)]
@@ -138,6 +141,7 @@ impl Level {
                 }
                 let (a, b) = (tri[(i + 1) % 3], tri[(i + 2) % 3]);
                 let mut d = NONE;
+                let mut di = 0u8;
                 if nb != NONE {
                     let other = tris[nb as usize];
                     let Some(j) = (0..3).find(|&j| other[j] != a && other[j] != b) else {
@@ -147,6 +151,7 @@ impl Level {
                         return Err(bad(format!("adjacency of {t} and {nb} is not symmetric")));
                     }
                     d = other[j];
+                    di = j as u8;
                 }
                 edges.push(Edge {
                     a,
@@ -155,6 +160,8 @@ impl Level {
                     right: nb,
                     c: tri[i],
                     d,
+                    ci: i as u8,
+                    di,
                 });
             }
         }
@@ -180,6 +187,8 @@ impl Level {
                     right: NONE,
                     c: NONE,
                     d: NONE,
+                    ci: 0,
+                    di: 0,
                 });
             }
         }
