@@ -16,9 +16,10 @@
 //!
 //! Cases: `dt2_uniform_1e5`, `dt2_uniform_1e6` (uniform random points in [−1, 1]²),
 //! `dt2_grid_1000` (the 1000 × 1000 integer grid, in a shuffled order so that one-by-one
-//! insertions see a random order), and `jvd_uniform_2x50k`, `jvd_uniform_2x500k`,
-//! `jvd_copy_2x500k` (two planes z = 0 and z = 1 with independent uniform points, or the same
-//! points copied). `ism_solve_*` is reserved for the implicit surface method's solver.
+//! insertions see a random order), and `jvd_uniform_2x50k`, `jvd_uniform_2x250k`,
+//! `jvd_uniform_2x500k`, `jvd_copy_2x500k` (two planes z = 0 and z = 1 with independent
+//! uniform points in [−1, 1]², or the same points copied; 2x250k is there to measure one
+//! doubling of the input directly). `ism_solve_*` is reserved for the implicit surface method's solver.
 //!
 //! Implementations: `delone_tree` (`DeloneTree::from_points`: random order, history DAG),
 //! `delone_bulk` (`DeloneTree::bulk_load`), `spade_insert` (spade 2 one by one in the input
@@ -46,7 +47,12 @@ use rand::{Rng, SeedableRng};
 use spade::{DelaunayTriangulation, HierarchyHintGenerator, Triangulation};
 
 const DT2_CASES: [&str; 3] = ["dt2_uniform_1e5", "dt2_uniform_1e6", "dt2_grid_1000"];
-const JVD_CASES: [&str; 3] = ["jvd_uniform_2x50k", "jvd_uniform_2x500k", "jvd_copy_2x500k"];
+const JVD_CASES: [&str; 4] = [
+    "jvd_uniform_2x50k",
+    "jvd_uniform_2x250k",
+    "jvd_uniform_2x500k",
+    "jvd_copy_2x500k",
+];
 const DT2_IMPLS: [&str; 6] = [
     "delone_tree",
     "delone_bulk",
@@ -108,6 +114,7 @@ fn jvd_input(case: &str) -> Option<[Vec<Point2>; 2]> {
     };
     let (n, copy) = match case {
         "jvd_uniform_2x50k" => (50_000, false),
+        "jvd_uniform_2x250k" => (250_000, false),
         "jvd_uniform_2x500k" => (500_000, false),
         "jvd_copy_2x500k" => (500_000, true),
         _ => return None,

@@ -97,8 +97,8 @@ fn nearest(
 /// lie strictly on opposite sides of `L`, that is, are nearer to `a` for one and to `b` for
 /// the other: two nearest-vertex signs (filtered, [`Geo::nearer_sign_filtered`]). An exact zero
 /// (five co-spherical points) and Voronoi rays (hull edges) go to the full perturbed test
-/// [`Geo::crossing`], as do the first cell (both crossings of `L` with its boundary are
-/// candidates there) and walks on level 1.
+/// [`Geo::crossing`], as do walks on level 1. In the first cell both crossings of `L` with
+/// the boundary are candidates: the side signs select them, the full test decides.
 fn follow(
     geo: &Geo,
     w: usize,
@@ -115,24 +115,42 @@ fn follow(
     let mut steps = 0usize;
     while p != target {
         let mut next = NONE;
+        let mut sides = [(NONE, Sign::Zero); 16];
+        let mut n_sides = 0usize;
         for &(q, f) in lo.neighbors(p) {
             if q == prev {
                 continue;
             }
             let fe = &lo.edges[f as usize];
-            let hit = if w == 0 {
-                if prev != NONE && fe.left != NONE && fe.right != NONE {
-                    // A middle cell: only the line of the walking edge matters (see above).
-                    let side = |t: u32| geo.nearer_sign_filtered(1, lo.tris[t as usize], e.a, e.b);
-                    match (side(fe.left), side(fe.right)) {
-                        (Sign::Zero, _) | (_, Sign::Zero) => {
-                            geo.crossing(e.a, e.b, fw, p, q, [fe.c, fe.d])
-                        }
-                        (sl, sr) => sl != sr,
+            let hit = if w == 0 && fe.left != NONE && fe.right != NONE {
+                // The Voronoi edge of pq crosses the line L iff its two endpoints lie strictly
+                // on opposite sides of L (see above).
+                let mut side = |t: u32| {
+                    // Each triangle around p flanks two candidates: remember its sign.
+                    if let Some(&(_, s)) = sides[..n_sides].iter().find(|&&(u, _)| u == t) {
+                        return s;
                     }
-                } else {
-                    geo.crossing(e.a, e.b, fw, p, q, [fe.c, fe.d])
+                    let s = geo.nearer_sign_filtered(1, lo.tris[t as usize], e.a, e.b);
+                    if n_sides < sides.len() {
+                        sides[n_sides] = (t, s);
+                        n_sides += 1;
+                    }
+                    s
+                };
+                let sl = side(fe.left);
+                let sr = side(fe.right);
+                match (sl, sr) {
+                    (Sign::Zero, _) | (_, Sign::Zero) => {
+                        geo.crossing(e.a, e.b, fw, p, q, [fe.c, fe.d])
+                    }
+                    (sl, sr) if sl == sr => false,
+                    // A middle cell: this is the exit, the walking edge's flanks hold there.
+                    _ if prev != NONE => true,
+                    // The first cell: one of the two crossings of L may lie behind the start.
+                    _ => geo.crossing(e.a, e.b, fw, p, q, [fe.c, fe.d]),
                 }
+            } else if w == 0 {
+                geo.crossing(e.a, e.b, fw, p, q, [fe.c, fe.d])
             } else {
                 geo.crossing(p, q, [fe.c, fe.d], e.a, e.b, fw)
             };
@@ -391,7 +409,7 @@ pub(crate) fn build(l0: Level, l1: Level) -> Result<Jvd, JvdError> {
 
     Ok(Jvd {
         z: [l0.z, l1.z],
-        points: [l0.pts.clone(), l1.pts.clone()],
+        points: [l0.pts, l1.pts],
         tets,
         nodes,
         neighbors: nbr,

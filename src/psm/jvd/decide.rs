@@ -234,7 +234,13 @@ impl<'a> Geo<'a> {
     pub fn crossing(&self, a: u32, b: u32, fa: [u32; 2], p: u32, q: u32, fb: [u32; 2]) -> bool {
         let (l0, l1) = (self.l[0], self.l[1]);
         let (a3, b3, p3, q3) = (l0.p3(a), l0.p3(b), l1.p3(p), l1.p3(q));
-        let o = orient3d(a3, b3, p3, q3);
+        // The same edge on both levels (levels sharing points): exactly parallel, known
+        // without the exact path of orient3d.
+        let o = if (same_xy(a3, p3) && same_xy(b3, q3)) || (same_xy(a3, q3) && same_xy(b3, p3)) {
+            Sign::Zero
+        } else {
+            orient3d(a3, b3, p3, q3)
+        };
         if o == Sign::Zero {
             self.ties.parallel.fetch_add(1, Relaxed);
             return false;
@@ -321,6 +327,94 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The exact sign of "q nearer than p to the circumcenter of the ccw triangle t": the
+    /// lifted insphere of `nearer_sign` (t on z = 0, p and q on z = 1, so p is above t's
+    /// plane and the orientation factor is −1).
+    fn exact_nearer(t: [Point2; 3], p: Point2, q: Point2) -> Sign {
+        let [a, b, c] = t.map(|v| v.lift(0.0));
+        insphere(a, b, c, p.lift(1.0), q.lift(1.0)).reversed()
+    }
+
+    fn check_filter(t: [Point2; 3], p: Point2, q: Point2, certified: &mut usize) {
+        let [a, b, c] = t;
+        assert_eq!(orient2d(a, b, c), Sign::Positive);
+        let ip = incircle_approx(a, b, c, p);
+        let iq = incircle_approx(a, b, c, q);
+        let want = exact_nearer(t, p, q);
+        if let Some(s) = certified_diff(iq, ip) {
+            *certified += 1;
+            assert_eq!(s, want, "filter wrong on {t:?} {p:?} {q:?}");
+        }
+    }
+
+    /// Whenever the filter of the nearest-vertex comparison answers, it agrees with the exact
+    /// predicate: random triangles and points, near-ties (q the rounded rotation of p about
+    /// the f64 circumcenter), exact ties on integer co-circular points, thin triangles, and
+    /// coordinates of very different magnitudes.
+    #[test]
+    fn nearest_filter_agrees_with_insphere() {
+        use rand::rngs::StdRng;
+        use rand::{Rng, SeedableRng};
+        let mut rng = StdRng::seed_from_u64(7);
+        let mut certified = 0usize;
+        let mut total = 0usize;
+        for scale in [1e-3, 1.0, 1e3, 1e6] {
+            for _ in 0..4000 {
+                let mut r = |s: f64| Point2::new(rng.random_range(-s..s), rng.random_range(-s..s));
+                let (mut a, mut b, c) = (r(scale), r(scale), r(scale));
+                match orient2d(a, b, c) {
+                    Sign::Zero => continue,
+                    Sign::Negative => std::mem::swap(&mut a, &mut b),
+                    Sign::Positive => {}
+                }
+                let t = [a, b, c];
+                let (p, q) = (r(2.0 * scale), r(2.0 * scale));
+                check_filter(t, p, q, &mut certified);
+                // Near-tie: q at the same f64 distance from the f64 circumcenter as p.
+                let d = 2.0 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+                let (bx, by, cx, cy) = (b.x - a.x, b.y - a.y, c.x - a.x, c.y - a.y);
+                let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
+                let v = Point2::new(a.x + (cy * b2 - by * c2) / d, a.y + (bx * c2 - cx * b2) / d);
+                let ang: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+                let (dx, dy) = (p.x - v.x, p.y - v.y);
+                let q2 = Point2::new(
+                    v.x + dx * ang.cos() - dy * ang.sin(),
+                    v.y + dx * ang.sin() + dy * ang.cos(),
+                );
+                check_filter(t, p, q2, &mut certified);
+                // A vertex of t against another point (a zero in-circle value).
+                check_filter(t, a, q, &mut certified);
+                check_filter(t, q, b, &mut certified);
+                total += 4;
+            }
+        }
+        // Exact ties: integer points on the circle x² + y² = 25.
+        let on = [
+            (5., 0.),
+            (4., 3.),
+            (3., 4.),
+            (0., 5.),
+            (-3., 4.),
+            (-4., -3.),
+            (0., -5.),
+        ]
+        .map(|(x, y)| Point2::new(x, y));
+        let t = [on[0], on[2], on[4]];
+        for &p in &on {
+            for &q in &on {
+                assert_eq!(exact_nearer(t, p, q), Sign::Zero);
+                let [a, b, c] = t;
+                let r = certified_diff(incircle_approx(a, b, c, q), incircle_approx(a, b, c, p));
+                assert_eq!(r, None, "filter answered an exact tie {p:?} {q:?}");
+            }
+        }
+        // The filter must answer most random cases, or it is useless.
+        assert!(
+            certified * 2 > total,
+            "filter certified {certified} of {total}"
+        );
     }
 
     #[test]
