@@ -196,7 +196,9 @@ pub enum JvdError {
 /// The Joint Voronoi Diagram of a slab and its tetrahedra.
 ///
 /// `nodes[i]` and `tets[i]` describe the same node: T1 nodes first (one per level-0 Delone
-/// triangle, in the order of the tree's `triangles()`), then T2, then T12. Each tetrahedron is
+/// triangle, ordered by the triangle's largest vertex id, ties in the order of the tree's
+/// `triangles()` or of the given list: a spatially coherent order for the walks), then T2,
+/// then T12. Each tetrahedron is
 /// positively oriented (`orient3d(t[0], t[1], t[2], t[3]) == Positive` on the lifted points);
 /// `neighbors[i][j]` is the node sharing the face opposite `tets[i][j]` (`None` on the convex
 /// hull). Those face adjacencies are the edges of the JVD graph (T1–T1, T1–T12, T12–T12,
