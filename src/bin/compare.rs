@@ -19,7 +19,8 @@
 //! insertions see a random order), and `jvd_uniform_2x50k`, `jvd_uniform_2x250k`,
 //! `jvd_uniform_2x500k`, `jvd_copy_2x500k` (two planes z = 0 and z = 1 with independent
 //! uniform points in [−1, 1]², or the same points copied; 2x250k is there to measure one
-//! doubling of the input directly). `ism_solve_*` is reserved for the implicit surface method's solver.
+//! doubling of the input directly). `ism_solve_*` is reserved for the implicit surface
+//! method's solver.
 //!
 //! Implementations: `delone_tree` (`DeloneTree::from_points`: random order, history DAG),
 //! `delone_bulk` (`DeloneTree::bulk_load`), `spade_insert` (spade 2 one by one in the input

@@ -66,6 +66,23 @@
 //! neither level has a triangle, all pairs of Voronoi lines are tested (every non-parallel
 //! pair crosses, so that is output-sensitive but for parallel levels). The walks run in
 //! parallel (rayon) in fixed chunks; the output does not depend on the scheduling.
+//!
+//! # Speed (design choices; figures in `benches/README.md`)
+//! * **Floating-point filter** in front of the nearest-vertex decision: "q nearer than p to
+//!   the circumcenter of t" has the sign of `incircle(t, q) − incircle(t, p)` (the in-circle
+//!   polynomial is `K (R² − |x − v|²)`, `K > 0`), evaluated in f64 with Shewchuk's stage-A
+//!   error bound (doubled); only what the bound does not certify (in particular every exact
+//!   tie) goes to the exact lifted `insphere`. The filter only ever answers a sign it has
+//!   proved, so every decision stays exact ([`decide`]).
+//! * **Crossings as two side signs**: the Voronoi edge of a level-1 Delone edge crosses the
+//!   bisector line of the walking level-0 edge iff its two endpoints (circumcenters) are
+//!   nearer to different ends of that edge: two filtered nearest-vertex signs, cached per
+//!   cell. In a cell after the first that is the whole test (the walk leaves the convex cell
+//!   through exactly one other edge); in the first cell it selects the candidates for the full
+//!   perturbed test, which also decides every exact zero and every Voronoi ray.
+//! * **Spatial order**: each level's triangles are renumbered by their largest vertex id, so
+//!   that the walks (in storage order, each starting from a treated neighbour's answer) and
+//!   the edges listed from the triangles touch memory coherently.
 
 mod build;
 pub(crate) mod decide;
