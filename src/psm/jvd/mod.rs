@@ -66,6 +66,23 @@
 //! neither level has a triangle, all pairs of Voronoi lines are tested (every non-parallel
 //! pair crosses, so that is output-sensitive but for parallel levels). The walks run in
 //! parallel (rayon) in fixed chunks; the output does not depend on the scheduling.
+//!
+//! # Speed (design choices; figures in `benches/README.md`)
+//! * **Floating-point filter** in front of the nearest-vertex decision: "q nearer than p to
+//!   the circumcenter of t" has the sign of `incircle(t, q) − incircle(t, p)` (the in-circle
+//!   polynomial is `K (R² − |x − v|²)`, `K > 0`), evaluated in f64 with Shewchuk's stage-A
+//!   error bound (doubled); only what the bound does not certify (in particular every exact
+//!   tie) goes to the exact lifted `insphere`. The filter only ever answers a sign it has
+//!   proved, so every decision stays exact ([`decide`]).
+//! * **Crossings as two side signs**: the Voronoi edge of a level-1 Delone edge crosses the
+//!   bisector line of the walking level-0 edge iff its two endpoints (circumcenters) are
+//!   nearer to different ends of that edge: two filtered nearest-vertex signs, cached per
+//!   cell. In a cell after the first that is the whole test (the walk leaves the convex cell
+//!   through exactly one other edge); in the first cell it selects the candidates for the full
+//!   perturbed test, which also decides every exact zero and every Voronoi ray.
+//! * **Spatial order**: each level's triangles are renumbered by their largest vertex id, so
+//!   that the walks (in storage order, each starting from a treated neighbour's answer) and
+//!   the edges listed from the triangles touch memory coherently.
 
 mod build;
 pub(crate) mod decide;
@@ -196,7 +213,9 @@ pub enum JvdError {
 /// The Joint Voronoi Diagram of a slab and its tetrahedra.
 ///
 /// `nodes[i]` and `tets[i]` describe the same node: T1 nodes first (one per level-0 Delone
-/// triangle, in the order of the tree's `triangles()`), then T2, then T12. Each tetrahedron is
+/// triangle, ordered by the triangle's largest vertex id, ties in the order of the tree's
+/// `triangles()` or of the given list: a spatially coherent order for the walks), then T2,
+/// then T12. Each tetrahedron is
 /// positively oriented (`orient3d(t[0], t[1], t[2], t[3]) == Positive` on the lifted points);
 /// `neighbors[i][j]` is the node sharing the face opposite `tets[i][j]` (`None` on the convex
 /// hull). Those face adjacencies are the edges of the JVD graph (T1–T1, T1–T12, T12–T12,
