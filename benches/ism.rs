@@ -3,8 +3,11 @@
 //! (dense LBLᵀ) and 1e5 (scalable, ferreus_rbf), and the polygonisation of the bunny cut by
 //! 3 × 4 planes at the default resolution.
 //!
-//! `cargo bench --bench ism` runs all; `ISM_BENCH=1k,4k` selects cases
-//! (1k, 4k, 10k, 100k, bunny). Results: `benches/README.md`.
+//! `cargo bench --bench ism` runs the dense cases and the bunny; `ISM_BENCH=1k,4k` selects
+//! cases (1k, 4k, 10k dense; 10k-scalable, 100k with `--features scalable`; bunny). Each line
+//! gives wall seconds and the process's CPU seconds (user + system, from /proc/self/stat) for
+//! the stage: the machine is shared, CPU time is the steadier figure. Results:
+//! `benches/README.md`.
 
 use delone::contour::{CrossSections, PlanarContour, Plane, Section, SourceRef};
 use delone::ism::constraints::{ConstraintOptions, build_constraints};
@@ -44,6 +47,21 @@ fn sphere_sections(planes: usize, per: usize) -> CrossSections {
     CrossSections { sections }
 }
 
+/// CPU seconds (user + system) of this process so far; 0 where /proc is missing.
+fn cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    // Fields after the parenthesised command name: state is field 3, utime 14, stime 15.
+    let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) else {
+        return 0.0;
+    };
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |i: usize| f.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    // Clock ticks per second: 100 on Linux (USER_HZ).
+    (ticks(11) + ticks(12)) / 100.0
+}
+
 fn bench_solve(label: &str, n_target: usize, solver: Solver) {
     let m = n_target / 3;
     let planes = ((m as f64).sqrt() / 3.0).max(3.0) as usize;
@@ -57,9 +75,16 @@ fn bench_solve(label: &str, n_target: usize, solver: Solver) {
     )
     .expect("constraints");
     let n = set.constraints.len();
-    let t0 = Instant::now();
-    let mut fit = fit_constraints(&set.constraints, solver).expect("fit");
+    let (t0, c0) = (Instant::now(), cpu_seconds());
+    let mut fit = match fit_constraints(&set.constraints, solver) {
+        Ok(f) => f,
+        Err(e) => {
+            println!("{label:>6}  n = {n:>6}  {}: {e}", solver.name());
+            return;
+        }
+    };
     let solve = t0.elapsed().as_secs_f64();
+    let solve_cpu = cpu_seconds() - c0;
     // Evaluation: 100k points in the unit cube.
     let pts: Vec<Point3> = (0..100_000)
         .map(|i| {
@@ -69,12 +94,13 @@ fn bench_solve(label: &str, n_target: usize, solver: Solver) {
         .collect();
     fit.implicit
         .prepare(Point3::new(-1.0, -1.0, -1.0), Point3::new(1.0, 1.0, 1.0));
-    let t1 = Instant::now();
+    let (t1, c1) = (Instant::now(), cpu_seconds());
     let v = fit.implicit.eval_many(&pts);
     let eval = t1.elapsed().as_secs_f64();
+    let eval_cpu = cpu_seconds() - c1;
     assert_eq!(v.len(), pts.len());
     println!(
-        "{label:>6}  n = {n:>6}  {:<22} solve+residual {solve:>8.2} s   100k evaluations {eval:>7.2} s   residual {:.2e}",
+        "{label:>6}  n = {n:>6}  {:<22} fit+residual {solve:>8.2} s ({solve_cpu:>7.1} CPU-s)   100k evaluations {eval:>7.2} s ({eval_cpu:>6.1} CPU-s)   residual {:.2e}",
         fit.implicit.solver().name(),
         fit.residual
     );
@@ -138,14 +164,15 @@ fn bench_bunny() {
         }
     }
     let cs = CrossSections { sections };
-    let t0 = Instant::now();
+    let (t0, c0) = (Instant::now(), cpu_seconds());
     let r = reconstruct(&cs, &IsmOptions::default()).expect("bunny");
     let total = t0.elapsed().as_secs_f64();
+    let total_cpu = cpu_seconds() - c0;
     let t1 = Instant::now();
     let rep = delone::mesh::check::check(&r.mesh);
     let check = t1.elapsed().as_secs_f64();
     println!(
-        " bunny  n = {:>6}  constraints {:.3} s, solve {:.3} s, polygonise {:.3} s ({} cells {:?}, {} evaluations, {} triangles), total {total:.2} s, mesh check {check:.2} s ok = {}",
+        " bunny  n = {:>6}  constraints {:.3} s, solve {:.3} s, polygonise {:.3} s ({} cells {:?}, {} evaluations, {} triangles), total {total:.2} s ({total_cpu:.1} CPU-s), residual {:.2e}, mesh check {check:.2} s ok = {}",
         r.constraints.constraints.len(),
         r.timings.constraints,
         r.timings.solve,
@@ -154,18 +181,20 @@ fn bench_bunny() {
         r.polygonise.dims,
         r.polygonise.evaluations,
         r.mesh.triangles.len(),
+        r.fit.residual,
         rep.is_ok()
     );
 }
 
 fn main() {
-    let sel = std::env::var("ISM_BENCH").unwrap_or_else(|_| "1k,4k,10k,100k,bunny".into());
+    let sel = std::env::var("ISM_BENCH").unwrap_or_else(|_| "1k,4k,10k,bunny".into());
     // `cargo bench` passes --bench; nothing else is parsed.
     for case in sel.split(',') {
         match case.trim() {
             "1k" => bench_solve("1k", 1_000, Solver::Dense),
             "4k" => bench_solve("4k", 4_000, Solver::Dense),
             "10k" => bench_solve("10k", 10_000, Solver::Dense),
+            "10k-scalable" => bench_solve("10k", 10_000, Solver::Scalable),
             "100k" => bench_solve("100k", 100_000, Solver::Scalable),
             "bunny" => bench_bunny(),
             other => eprintln!("unknown case {other}"),

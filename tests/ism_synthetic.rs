@@ -88,11 +88,9 @@ fn opts(cells: f64, extent: f64) -> IsmOptions {
 
 fn report(name: &str, r: &delone::ism::IsmResult, extent: f64) {
     println!(
-        "{name}: {} constraints ({} merged, {} margins dropped), solver {}, residual {:.3e} \
+        "{name}: {}; solver {}, residual {:.3e} \
          (relative to extent {:.3e}), {} triangles, {} vertices, times {:?}",
-        r.constraints.constraints.len(),
-        r.constraints.merged_points,
-        r.constraints.dropped_margins,
+        filter_summary(&r.constraints),
         r.fit.implicit.solver().name(),
         r.fit.residual,
         r.fit.residual / extent,
@@ -111,8 +109,9 @@ fn branching_pipe_fixture() {
     let r = reconstruct(&cs, &opts(40.0, ext)).unwrap();
     report("branching pipe", &r, ext);
     // 92 vertices give 276 constraints in the thesis; the crowding filter has nothing to merge
-    // on parallel planes.
-    assert_eq!(r.constraints.constraints.len(), 276);
+    // on parallel planes; the far-field points come on top.
+    assert_eq!(r.constraints.far_field, 98);
+    assert_eq!(r.constraints.constraints.len(), 276 + 98);
     assert!(r.fit.residual <= 1e-8, "residual {}", r.fit.residual);
     let t = assert_checked(&r.mesh, "branching pipe");
     assert_eq!(
@@ -143,7 +142,7 @@ fn tamarind_fixture() {
     let r = reconstruct(&cs, &opts(40.0, ext)).unwrap();
     report("tamarind", &r, ext);
     assert!(
-        r.constraints.merged_groups > 0,
+        r.constraints.crowding_groups > 0,
         "orthogonal planes cross: filter must act"
     );
     assert!(r.fit.residual <= 1e-8, "residual {}", r.fit.residual);
@@ -216,7 +215,7 @@ fn margins_follow_nesting_not_input_winding() {
     let set = build_constraints(&cs, &ConstraintOptions::default()).unwrap();
     assert_eq!(set.depths, vec![vec![0, 1], vec![0, 1]]);
     assert_eq!(set.dropped_margins, 0);
-    for c in &set.constraints {
+    for c in set.constraints.iter().filter(|c| c.section != u32::MAX) {
         let r = (c.location.x.powi(2) + c.location.y.powi(2)).sqrt();
         match c.kind {
             ConstraintKind::Boundary => {}
@@ -329,4 +328,22 @@ fn dense_and_scalable_residuals() {
     let scale = a.iter().map(|x| x.abs()).fold(0.0, f64::max);
     println!("dense vs scalable at probes: max diff {diff:.3e} (max |f| {scale:.3e})");
     assert!(diff <= 1e-3 * scale.max(1.0), "diff {diff}");
+}
+
+#[cfg(not(feature = "scalable"))]
+/// Without the `scalable` feature, asking for that path is a typed error naming the size, and
+/// `Auto` stays on the dense path beyond `DENSE_LIMIT`.
+#[test]
+fn scalable_path_absent_is_an_error() {
+    let balls = [(Point3::new(0.0, 0.0, 0.0), 1.0)];
+    let cs = sphere_sections(&balls, &[(2, -0.5), (2, 0.0), (2, 0.5)], 12);
+    let set = build_constraints(&cs, &ConstraintOptions::default()).unwrap();
+    let n = set.constraints.len();
+    assert_eq!(
+        fit_constraints(&set.constraints, Solver::Scalable).unwrap_err(),
+        IsmError::ScalableUnavailable { constraints: n }
+    );
+    let fit = fit_constraints(&set.constraints, Solver::Auto).unwrap();
+    assert!(matches!(fit.implicit, Implicit::Dense(_)));
+    assert!(fit.residual <= 1e-8, "residual {}", fit.residual);
 }

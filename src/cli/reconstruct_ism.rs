@@ -9,7 +9,8 @@
 //! * Default output path (no `-o`): next to the input, its file stem with `.ism.off`
 //!   (`pipe.slc` → `pipe.ism.off`).
 //! * `--stats FILE`: JSON with the input, the constraint counts (boundary, inner, outer,
-//!   merged, dropped margins), the solver used, the residual max|f(c_i) − h_i|, the lattice,
+//!   merged — exact duplicates, crowding filter, minimum spacing — and dropped margins), the
+//!   solver used, the residual max|f(c_i) − h_i|, the lattice,
 //!   seconds per stage and the output size.
 //! * Formats: every contour input of `io::read::read_contours` (`.slc`/`.cnt` SLC 0 or 1,
 //!   `.contour`, `.dcm` with `--roi`), every mesh output of `io::mesh_formats::write_mesh`
@@ -121,6 +122,12 @@ pub fn run(args: ReconstructArgs) -> CliResult {
                 "outer": count(ConstraintKind::Outer),
                 "merged_points": cs.merged_points,
                 "merged_groups": cs.merged_groups,
+                "duplicate_points": cs.duplicate_points,
+                "crowding_points": cs.crowding_points,
+                "crowding_groups": cs.crowding_groups,
+                "spacing_points": cs.spacing_points,
+                "spacing_groups": cs.spacing_groups,
+                "spacing_dropped_margins": cs.spacing_dropped,
                 "dropped_margins": cs.dropped_margins,
             },
             "solver": result.fit.implicit.solver().name(),

@@ -16,25 +16,67 @@
 //!
 //! # Offset rule (documented design choice; the thesis only says "a TINY distance")
 //! The offset of vertex `i` is `d_i = min(α·ℓ_i, β·D)` where `ℓ_i` is the longer of its two
-//! contour edges (a local sampling size; the longer one, so that a tiny edge left by a cut
-//! through a mesh vertex does not put margins next to the vertex), `D` the diagonal of the contour's bounding box,
-//! `α = 0.5` ([`ConstraintOptions::margin_edge_fraction`]) and `β = 0.1`
-//! ([`ConstraintOptions::margin_size_fraction`]). The direction is the bisector of the two edge
-//! normals in the plane. A margin point is accepted only if it falls, by an exact
-//! point-in-polygon count over all contours of its plane, on the side its value claims
-//! (material for +1, void for −1); otherwise the offset is halved, at most 3 times, and a point
-//! that still fails, or whose offset would be below `10⁻³·D` (near-coincident constraints with
-//! different values make (8.4) ill-conditioned), is left out and *counted*
-//! ([`ConstraintSet::dropped_margins`]).
+//! contour edges, `D` the diagonal of the contour's bounding box, `β = 0.1`
+//! ([`ConstraintOptions::margin_size_fraction`]) and by default `α = ∞`
+//! ([`ConstraintOptions::margin_edge_fraction`]): the margin is at a tenth of the contour's
+//! size. Measured on cuts of the shared meshes, an offset tied to the sampling instead
+//! (`α = 0.5`: half an edge, a *tiny* distance on densely sampled contours) leaves the r³
+//! interpolant free to turn positive far from the contours: the sphere cut by 12 planes came
+//! out closed on the box corners (Hausdorff distance 32 % of the diagonal against 0.5 % with
+//! `β·D`). The direction is the bisector of the two edge normals in the plane. A margin point
+//! is accepted only if it falls, by an exact point-in-polygon count over all contours of its
+//! plane, on the side its value claims (material for +1, void for −1); otherwise the offset is
+//! halved, at most 3 times, and a point that still fails, or whose offset would be below
+//! `10⁻³·D` (near-coincident constraints with different values make (8.4) ill-conditioned),
+//! is left out and *counted* ([`ConstraintSet::dropped_margins`]).
+//!
+//! # Far field (design choice)
+//! The data say nothing about the space far from the contours, and the r³ interpolant of a
+//! narrow band of constraints may change sign there (observed with the bunny's 12 cuts: the
+//! surface reached the polygoniser box's corners, Hausdorff distance 43 % of the diagonal).
+//! So h = −1 is also imposed at the 98 points of a 5 × 5 × 5 grid on the surface of the
+//! contours' bounding box grown by 30 % of its largest side
+//! ([`ConstraintOptions::far_field_fraction`]; 0 disables): outside the polygoniser's box
+//! (10 %, §11.1). Measured: at 10 % (on the box) the far field cuts the ends of the
+//! branching pipe, whose open ends reach the box, off as separate shells; at 30 % the pipe is
+//! whole and the bunny's leak shrinks (43 % → 29 % of the diagonal; the rest is the smooth
+//! interpolant bridging what the cuts do not show). They are counted in
+//! [`ConstraintSet::far_field`] and have kind [`ConstraintKind::Outer`] and section `u32::MAX`.
+//! Coplanar or single-valued data are refused before they are added.
+//!
+//! # Local spacing
+//! Every constraint carries the *spacing* of its contour: the median of the contour's edge
+//! lengths (the median, so that a tiny edge left by a cut passing near a mesh vertex does not
+//! count as the sampling size). The two rules below are relative to it, never absolute.
 //!
 //! # Crowding filter (§9.1)
 //! Where planes cross, hand-drawn contours put nearly coincident points of different planes.
-//! Rule: inside one class (same h), two points of *different* planes whose Chebyshev distance
-//! is at most `δ = γ·S` (`S` the largest side of the bounding box of all contour vertices,
-//! `γ = 0.05` as in the thesis, [`ConstraintOptions::crowding_fraction`]; 0 disables) are
-//! linked; each connected group of linked points is replaced by its centroid (rounded once).
-//! Exact duplicates (same location) of one class are merged; the same location with two
-//! different values is an error ([`IsmError::ConflictingConstraints`]).
+//! The thesis replaces the points that fall in a box of 5 % of the bounding box by their
+//! centroid. Rule here: two points of the same class (same h) and of *different* planes are
+//! crowded if their Chebyshev (max-norm) distance is at most
+//! `δ = min(γ·S, κ·min(spacing_a, spacing_b))`, `S` the largest side of the bounding box of
+//! all contour vertices, `γ = 0.05` as in the thesis ([`ConstraintOptions::crowding_fraction`];
+//! 0 disables) and `κ = 0.5` ([`ConstraintOptions::crowding_spacing_fraction`]). The κ term
+//! is what keeps the filter from eating densely sampled contours (cuts of a mesh: with the
+//! thesis's 5 % alone, whole arcs near a crossing collapse). Groups are formed greedily,
+//! closest pairs first, by *complete linkage*: every two members of a group are crowded, and
+//! a group holds at most one point per plane (so chains along one contour never collapse into
+//! one point). Each group is replaced by its centroid (rounded once), counted in
+//! [`ConstraintSet::crowding_points`] / [`ConstraintSet::crowding_groups`].
+//!
+//! # Minimum spacing (conditioning of (8.4))
+//! Two constraints closer (Euclidean) than `σ = μ·min(spacing_a, spacing_b)`, `μ = 0.2`
+//! ([`ConstraintOptions::min_spacing_fraction`]; 0 disables), make two nearly equal rows of
+//! (8.4) — cuts of a mesh through or near a mesh vertex produce such pairs (the bunny). Same
+//! value: merged into their centroid, by the same greedy complete linkage (every two members
+//! within σ), counted in [`ConstraintSet::spacing_points`] / [`ConstraintSet::spacing_groups`].
+//! Different values (a margin next to a contour vertex or a margin of the other side, at thin
+//! parts): the margin point(s) are dropped and counted in [`ConstraintSet::spacing_dropped`];
+//! a contour vertex is never dropped. Nothing is removed without being counted.
+//!
+//! Exact duplicates (same location) of one value are merged
+//! ([`ConstraintSet::duplicate_points`]); the same location with two different values is an
+//! error ([`IsmError::ConflictingConstraints`]).
 
 use super::IsmError;
 use crate::contour::{CrossSections, PlanarContour, Plane};
@@ -77,22 +119,37 @@ pub struct Constraint {
     pub kind: ConstraintKind,
     /// Index of the section (plane) it came from (the first one for a merged group).
     pub section: u32,
+    /// Local sampling size: the median edge length of the contour it came from (the smallest
+    /// one for a merged group). The crowding and minimum-spacing rules are relative to it.
+    pub spacing: f64,
 }
 
 /// Tunables of Algorithm 13 (see the module doc for their meaning).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ConstraintOptions {
+    /// α of the offset rule.
     pub margin_edge_fraction: f64,
+    /// β of the offset rule.
     pub margin_size_fraction: f64,
+    /// γ of the crowding filter (0 disables it).
     pub crowding_fraction: f64,
+    /// κ of the crowding filter: the crowding distance is at most κ times the local spacing.
+    pub crowding_spacing_fraction: f64,
+    /// μ of the minimum-spacing rule (0 disables it).
+    pub min_spacing_fraction: f64,
+    /// Growth of the far-field box (fraction of the largest side; 0: no far-field points).
+    pub far_field_fraction: f64,
 }
 
 impl Default for ConstraintOptions {
     fn default() -> Self {
         ConstraintOptions {
-            margin_edge_fraction: 0.5,
+            margin_edge_fraction: f64::INFINITY,
             margin_size_fraction: 0.1,
             crowding_fraction: 0.05,
+            crowding_spacing_fraction: 0.5,
+            min_spacing_fraction: 0.2,
+            far_field_fraction: 0.3,
         }
     }
 }
@@ -105,10 +162,24 @@ pub struct ConstraintSet {
     pub input_vertices: usize,
     /// Margin points that could not be placed on their side (see the module doc).
     pub dropped_margins: usize,
-    /// Points removed by the crowding filter (replaced by centroids) or exact-duplicate merge.
+    /// All points removed by merging: `duplicate_points + crowding_points + spacing_points`.
     pub merged_points: usize,
-    /// Groups replaced by a centroid.
+    /// All groups replaced by a centroid: `crowding_groups + spacing_groups`.
     pub merged_groups: usize,
+    /// Exact duplicates (same location, same value) merged into one.
+    pub duplicate_points: usize,
+    /// Points removed by the crowding filter (§9.1) ...
+    pub crowding_points: usize,
+    /// ... in this many groups, each replaced by its centroid.
+    pub crowding_groups: usize,
+    /// Points removed by the minimum-spacing rule (same value, near-coincident) ...
+    pub spacing_points: usize,
+    /// ... in this many groups, each replaced by its centroid.
+    pub spacing_groups: usize,
+    /// Margin points dropped by the minimum-spacing rule (near a constraint of another value).
+    pub spacing_dropped: usize,
+    /// Far-field constraints added (h = −1 around the data; see the module doc).
+    pub far_field: usize,
     /// Nesting depth of each contour, per section, in input order.
     pub depths: Vec<Vec<u32>>,
 }
@@ -260,8 +331,57 @@ pub fn build_constraints(
     if out.input_vertices == 0 {
         return Err(IsmError::NoContours);
     }
-    out.constraints = filter(raw, opts.crowding_fraction, &mut out)?;
+    out.constraints = filter(raw, opts, &mut out)?;
+    // Refuse coplanar or single-valued data before the far field would hide it.
+    super::solve::check_solvable(&out.constraints)?;
+    add_far_field(&mut out, opts.far_field_fraction);
     Ok(out)
+}
+
+/// Points per side of the far-field grid.
+pub const FAR_FIELD_PER_SIDE: usize = 5;
+
+/// Far-field constraints: h = −1 at the 98 points of the 5 × 5 × 5 grid that lie on the
+/// surface of the contours' bounding box grown by `fraction` of its largest side;
+/// `fraction` ≤ 0 adds none.
+fn add_far_field(out: &mut ConstraintSet, fraction: f64) {
+    if !(fraction > 0.0) {
+        return;
+    }
+    let Some((lo, hi)) = out.boundary_bbox() else {
+        return;
+    };
+    let side = (hi.x - lo.x).max(hi.y - lo.y).max(hi.z - lo.z);
+    let g = fraction * side;
+    let (lo, hi) = (
+        [lo.x - g, lo.y - g, lo.z - g],
+        [hi.x + g, hi.y + g, hi.z + g],
+    );
+    let spacing = out
+        .constraints
+        .iter()
+        .map(|c| c.spacing)
+        .fold(f64::INFINITY, f64::min);
+    let per = FAR_FIELD_PER_SIDE;
+    let last = per - 1;
+    for i in 0..per {
+        for j in 0..per {
+            for k in 0..per {
+                if i != 0 && i != last && j != 0 && j != last && k != 0 && k != last {
+                    continue;
+                }
+                let at = |t: usize, a: usize| lo[a] + (hi[a] - lo[a]) * t as f64 / last as f64;
+                out.constraints.push(Constraint {
+                    location: Point3::new(at(i, 0), at(j, 1), at(k, 2)),
+                    value: EXTERNAL_VALUE,
+                    kind: ConstraintKind::Outer,
+                    section: u32::MAX,
+                    spacing,
+                });
+                out.far_field += 1;
+            }
+        }
+    }
 }
 
 fn section_constraints(
@@ -329,6 +449,11 @@ fn section_constraints(
         out.input_vertices += n;
         let (lo, hi) = bbox(pts.iter().copied()).unwrap_or_default();
         let diag = norm(sub(hi, lo));
+        let mut edges: Vec<f64> = (0..n)
+            .map(|i| norm(sub(pts[(i + 1) % n], pts[i])))
+            .collect();
+        edges.sort_by(f64::total_cmp);
+        let spacing = edges[n / 2];
         for i in 0..n {
             let prev = pts[(i + n - 1) % n];
             let p = pts[i];
@@ -338,6 +463,7 @@ fn section_constraints(
                 value: BOUNDARY_VALUE,
                 kind: ConstraintKind::Boundary,
                 section: si as u32,
+                spacing,
             });
             let e0 = sub(p, prev);
             let e1 = sub(next, p);
@@ -372,6 +498,7 @@ fn section_constraints(
                             value: kind.value(),
                             kind,
                             section: si as u32,
+                            spacing,
                         });
                         placed = true;
                         break;
@@ -396,38 +523,19 @@ fn in_material(q: Point2, flat: &[Vec<Point2>]) -> Option<bool> {
     Some(count % 2 == 1)
 }
 
-struct Dsu(Vec<usize>);
-impl Dsu {
-    fn find(&mut self, mut i: usize) -> usize {
-        while self.0[i] != i {
-            self.0[i] = self.0[self.0[i]];
-            i = self.0[i];
-        }
-        i
-    }
-    fn union(&mut self, a: usize, b: usize) {
-        let (a, b) = (self.find(a), self.find(b));
-        if a != b {
-            self.0[a.max(b)] = a.min(b);
-        }
-    }
-}
-
 fn key(p: Point3) -> (u64, u64, u64) {
     // +0.0 and −0.0 are the same location.
     let f = |v: f64| if v == 0.0 { 0u64 } else { v.to_bits() };
     (f(p.x), f(p.y), f(p.z))
 }
 
-fn filter(
-    raw: Vec<Constraint>,
-    crowding: f64,
-    out: &mut ConstraintSet,
-) -> Result<Vec<Constraint>, IsmError> {
-    // Exact duplicates first: same location, same value → one; different values → error.
+/// Merges exact duplicates (same location, same value); the same location with two values is
+/// an error. Returns the kept constraints and how many were merged.
+fn dedup(cs: Vec<Constraint>) -> Result<(Vec<Constraint>, usize), IsmError> {
     let mut seen: HashMap<(u64, u64, u64), usize> = HashMap::new();
-    let mut uniq: Vec<Constraint> = Vec::with_capacity(raw.len());
-    for c in raw {
+    let mut uniq: Vec<Constraint> = Vec::with_capacity(cs.len());
+    let mut merged = 0;
+    for c in cs {
         match seen.get(&key(c.location)) {
             Some(&j) => {
                 if uniq[j].value != c.value {
@@ -436,7 +544,8 @@ fn filter(
                         values: (uniq[j].value, c.value),
                     });
                 }
-                out.merged_points += 1;
+                uniq[j].spacing = uniq[j].spacing.min(c.spacing);
+                merged += 1;
             }
             None => {
                 seen.insert(key(c.location), uniq.len());
@@ -444,31 +553,37 @@ fn filter(
             }
         }
     }
-    let Some((lo, hi)) = bbox(
-        uniq.iter()
-            .filter(|c| c.kind == ConstraintKind::Boundary)
-            .map(|c| c.location),
-    ) else {
-        return Ok(uniq);
-    };
-    let side = (hi.x - lo.x).max(hi.y - lo.y).max(hi.z - lo.z);
-    let delta = crowding * side;
-    if !(delta > 0.0) {
-        return Ok(uniq);
+    Ok((uniq, merged))
+}
+
+/// Pairs `(distance, i, j)`, `i < j`, with `distance ≤ radius(i, j)`, where `reach` bounds
+/// every radius; `chebyshev` picks the distance (max norm, else Euclidean). Sorted by
+/// distance, then indices (deterministic).
+fn close_pairs(
+    cs: &[Constraint],
+    reach: f64,
+    chebyshev: bool,
+    radius: impl Fn(&Constraint, &Constraint) -> f64,
+) -> Vec<(f64, usize, usize)> {
+    let mut pairs = Vec::new();
+    if !(reach > 0.0 && reach.is_finite()) || cs.is_empty() {
+        return pairs;
     }
+    let Some((lo, _)) = bbox(cs.iter().map(|c| c.location)) else {
+        return pairs;
+    };
     let cell = |p: Point3| {
         (
-            ((p.x - lo.x) / delta).floor() as i64,
-            ((p.y - lo.y) / delta).floor() as i64,
-            ((p.z - lo.z) / delta).floor() as i64,
+            ((p.x - lo.x) / reach).floor() as i64,
+            ((p.y - lo.y) / reach).floor() as i64,
+            ((p.z - lo.z) / reach).floor() as i64,
         )
     };
     let mut grid: HashMap<(i64, i64, i64), Vec<usize>> = HashMap::new();
-    for (i, c) in uniq.iter().enumerate() {
+    for (i, c) in cs.iter().enumerate() {
         grid.entry(cell(c.location)).or_default().push(i);
     }
-    let mut dsu = Dsu((0..uniq.len()).collect());
-    for (i, c) in uniq.iter().enumerate() {
+    for (i, c) in cs.iter().enumerate() {
         let (cx, cy, cz) = cell(c.location);
         for dx in -1..=1 {
             for dy in -1..=1 {
@@ -477,64 +592,184 @@ fn filter(
                         continue;
                     };
                     for &j in list {
-                        let d = &uniq[j];
-                        if j > i
-                            && d.kind == c.kind
-                            && d.section != c.section
-                            && (d.location.x - c.location.x).abs() <= delta
-                            && (d.location.y - c.location.y).abs() <= delta
-                            && (d.location.z - c.location.z).abs() <= delta
-                        {
-                            dsu.union(i, j);
+                        if j <= i {
+                            continue;
+                        }
+                        let d = sub(cs[j].location, c.location);
+                        let dist = if chebyshev {
+                            d[0].abs().max(d[1].abs()).max(d[2].abs())
+                        } else {
+                            norm(d)
+                        };
+                        if dist <= radius(c, &cs[j]) {
+                            pairs.push((dist, i, j));
                         }
                     }
                 }
             }
         }
     }
-    let mut groups: HashMap<usize, Vec<usize>> = HashMap::new();
-    for i in 0..uniq.len() {
-        let r = dsu.find(i);
-        groups.entry(r).or_default().push(i);
-    }
-    let mut result = Vec::with_capacity(uniq.len());
-    for i in 0..uniq.len() {
-        let Some(g) = groups.get(&i) else { continue };
-        if g.len() == 1 {
-            result.push(uniq[i]);
-            continue;
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    pairs
+}
+
+/// Greedy complete-linkage grouping: the pairs are taken closest first, and a pair joins
+/// (or creates, or unites) groups only if every two members of the result satisfy `fits`.
+/// Returns the groups of at least two members.
+fn greedy_groups(
+    n: usize,
+    pairs: &[(f64, usize, usize)],
+    fits: impl Fn(usize, usize) -> bool,
+) -> Vec<Vec<usize>> {
+    let mut group_of: Vec<Option<usize>> = vec![None; n];
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for &(_, i, j) in pairs {
+        match (group_of[i], group_of[j]) {
+            (None, None) => {
+                group_of[i] = Some(groups.len());
+                group_of[j] = Some(groups.len());
+                groups.push(vec![i, j]);
+            }
+            (Some(g), None) | (None, Some(g)) => {
+                let k = if group_of[i].is_none() { i } else { j };
+                if groups[g].iter().all(|&m| fits(m, k)) {
+                    group_of[k] = Some(g);
+                    groups[g].push(k);
+                }
+            }
+            (Some(g), Some(h)) if g != h => {
+                if groups[g]
+                    .iter()
+                    .all(|&a| groups[h].iter().all(|&b| fits(a, b)))
+                {
+                    let moved = std::mem::take(&mut groups[h]);
+                    for &m in &moved {
+                        group_of[m] = Some(g);
+                    }
+                    groups[g].extend(moved);
+                }
+            }
+            _ => {}
         }
+    }
+    groups.retain(|g| g.len() >= 2);
+    groups
+}
+
+/// Replaces each group by its centroid (rounded once; kind, value and section of its first
+/// member, the smallest spacing). Returns the new list and how many points were removed.
+fn replace_groups(cs: Vec<Constraint>, groups: &[Vec<usize>]) -> (Vec<Constraint>, usize) {
+    let mut rep: Vec<Option<Constraint>> = cs.iter().copied().map(Some).collect();
+    let mut removed = 0;
+    for g in groups {
+        let mut g = g.clone();
+        g.sort_unstable();
         let k = g.len() as f64;
         let (mut sx, mut sy, mut sz) = (0.0, 0.0, 0.0);
-        for &j in g {
-            sx += uniq[j].location.x;
-            sy += uniq[j].location.y;
-            sz += uniq[j].location.z;
+        let mut spacing = f64::INFINITY;
+        for &j in &g {
+            sx += cs[j].location.x;
+            sy += cs[j].location.y;
+            sz += cs[j].location.z;
+            spacing = spacing.min(cs[j].spacing);
         }
-        result.push(Constraint {
+        for &j in &g[1..] {
+            rep[j] = None;
+        }
+        rep[g[0]] = Some(Constraint {
             location: Point3::new(sx / k, sy / k, sz / k),
-            ..uniq[i]
+            spacing,
+            ..cs[g[0]]
         });
-        out.merged_points += g.len() - 1;
-        out.merged_groups += 1;
+        removed += g.len() - 1;
     }
-    // A centroid may land exactly on another constraint.
-    let mut seen: HashMap<(u64, u64, u64), f64> = HashMap::new();
-    let mut fin = Vec::with_capacity(result.len());
-    for c in result {
-        match seen.get(&key(c.location)) {
-            Some(&v) if v != c.value => {
-                return Err(IsmError::ConflictingConstraints {
-                    location: c.location,
-                    values: (v, c.value),
-                });
+    (rep.into_iter().flatten().collect(), removed)
+}
+
+fn filter(
+    raw: Vec<Constraint>,
+    opts: &ConstraintOptions,
+    out: &mut ConstraintSet,
+) -> Result<Vec<Constraint>, IsmError> {
+    let (mut cs, dups) = dedup(raw)?;
+    out.duplicate_points += dups;
+    let max_spacing = cs.iter().map(|c| c.spacing).fold(0.0, f64::max);
+
+    // Crowding filter (§9.1): same class, different planes, pairwise within δ (max norm), at
+    // most one point per plane in a group.
+    if let Some((lo, hi)) = bbox(
+        cs.iter()
+            .filter(|c| c.kind == ConstraintKind::Boundary)
+            .map(|c| c.location),
+    ) {
+        let side = (hi.x - lo.x).max(hi.y - lo.y).max(hi.z - lo.z);
+        let cap = opts.crowding_fraction * side;
+        let kappa = opts.crowding_spacing_fraction;
+        let delta = |a: &Constraint, b: &Constraint| {
+            if a.kind != b.kind || a.section == b.section {
+                return -1.0;
             }
-            Some(_) => out.merged_points += 1,
-            None => {
-                seen.insert(key(c.location), c.value);
-                fin.push(c);
+            cap.min(kappa * a.spacing.min(b.spacing))
+        };
+        let pairs = close_pairs(&cs, cap.min(kappa * max_spacing), true, delta);
+        let groups = greedy_groups(cs.len(), &pairs, |a, b| {
+            let (a, b) = (&cs[a], &cs[b]);
+            let d = sub(a.location, b.location);
+            d[0].abs().max(d[1].abs()).max(d[2].abs()) <= delta(a, b)
+        });
+        let (next, removed) = replace_groups(cs, &groups);
+        out.crowding_points += removed;
+        out.crowding_groups += groups.len();
+        cs = next;
+    }
+
+    // Minimum spacing (conditioning of (8.4)): constraints closer than σ = μ·min(spacing)
+    // (Euclidean). Same value: merged, pairwise within σ. Different values: margins dropped.
+    let mu = opts.min_spacing_fraction;
+    if mu > 0.0 {
+        let sigma = |a: &Constraint, b: &Constraint| mu * a.spacing.min(b.spacing);
+        let same = close_pairs(&cs, mu * max_spacing, false, |a, b| {
+            if a.value == b.value {
+                sigma(a, b)
+            } else {
+                -1.0
+            }
+        });
+        let groups = greedy_groups(cs.len(), &same, |a, b| {
+            let (a, b) = (&cs[a], &cs[b]);
+            a.value == b.value && norm(sub(a.location, b.location)) <= sigma(a, b)
+        });
+        let (next, removed) = replace_groups(cs, &groups);
+        out.spacing_points += removed;
+        out.spacing_groups += groups.len();
+        cs = next;
+        let other = close_pairs(&cs, mu * max_spacing, false, |a, b| {
+            if a.value != b.value {
+                sigma(a, b)
+            } else {
+                -1.0
+            }
+        });
+        let mut drop = vec![false; cs.len()];
+        for &(_, i, j) in &other {
+            for k in [i, j] {
+                if cs[k].kind != ConstraintKind::Boundary {
+                    drop[k] = true;
+                }
             }
         }
+        out.spacing_dropped += drop.iter().filter(|&&d| d).count();
+        cs = cs
+            .into_iter()
+            .zip(drop)
+            .filter_map(|(c, d)| (!d).then_some(c))
+            .collect();
     }
-    Ok(fin)
+
+    // A centroid may land exactly on another constraint.
+    let (cs, dups) = dedup(cs)?;
+    out.duplicate_points += dups;
+    out.merged_points = out.duplicate_points + out.crowding_points + out.spacing_points;
+    out.merged_groups = out.crowding_groups + out.spacing_groups;
+    Ok(cs)
 }

@@ -8,11 +8,18 @@
 //!
 //! Pipeline ([`reconstruct`]):
 //! 1. [`constraints`] — Algorithm 13: contour vertices h = 0, inner margin h = +1, outer
-//!    margin h = −1, margins following each contour's nesting depth in its plane (holes, §12.2),
-//!    crowding filter where planes cross (§9.1).
+//!    margin h = −1 at a tenth of the contour's size, margins following each contour's nesting
+//!    depth in its plane (holes, §12.2), crowding filter where planes cross (§9.1, relative to
+//!    the local spacing), a minimum-spacing rule that merges or drops near-coincident
+//!    constraints (conditioning of (8.4)), and far-field points h = −1 outside the
+//!    polygoniser's box. Everything merged or dropped is counted in the
+//!    [`constraints::ConstraintSet`] (and in the CLI's `--stats`).
 //! 2. [`solve`] / [`scalable`] — the r³ interpolant with a degree-one polynomial, system (8.4):
-//!    dense LBLᵀ (faer) up to [`solve::DENSE_LIMIT`] constraints, FMM-accelerated iterative
-//!    solve (`ferreus_rbf`) beyond. Both report max |f(c_i) − h_i|.
+//!    dense LBLᵀ (faer) with iterative refinement on compensated residuals up to
+//!    [`solve::DENSE_LIMIT`] constraints; beyond, the FMM-accelerated iterative solve of
+//!    `ferreus_rbf` when the crate is built with the (non-default) cargo feature `scalable`,
+//!    else the dense path is used anyway (memory permitting: n = 10k needs ≈ 1.6 GB). Both
+//!    report max |f(c_i) − h_i|.
 //! 3. [`polygonise`] — continuation marching tetrahedra on a cubic lattice, seeded at the
 //!    contour vertices, bounded and closed on the contours' box plus a margin (§11.1).
 //! 4. [`slice`] — contours of the surface on given planes (§9.3.1).
@@ -63,8 +70,12 @@ pub enum IsmError {
     BadCell(String),
     #[error("the implicit function is not finite at ({}, {}, {})", .0.x, .0.y, .0.z)]
     NonFiniteValue(Point3),
-    #[error("the scalable solver is not built in (cargo feature `scalable`)")]
-    ScalableUnavailable,
+    #[error(
+        "{constraints} constraints: the scalable solver is not built in (cargo feature \
+         `scalable`), and the dense path takes at most {} constraints",
+        solve::DENSE_MAX
+    )]
+    ScalableUnavailable { constraints: usize },
 }
 
 /// All ISM options.
@@ -124,8 +135,14 @@ pub fn fit_constraints(cs: &[constraints::Constraint], solver: Solver) -> Result
     let dense = match solver {
         Solver::Dense => true,
         Solver::Scalable => false,
-        Solver::Auto => cs.len() <= solve::DENSE_LIMIT,
+        // Without the scalable path, the dense one goes on up to its memory limit.
+        Solver::Auto => cs.len() <= solve::DENSE_LIMIT || !scalable::AVAILABLE,
     };
+    if dense && cs.len() > solve::DENSE_MAX {
+        return Err(IsmError::ScalableUnavailable {
+            constraints: cs.len(),
+        });
+    }
     if dense {
         solve::solve_dense(cs)
     } else {

@@ -15,8 +15,9 @@
 //! box (grown slightly) before evaluating, and refuses targets outside with a −1 ("outside")
 //! value never reached in practice (the polygoniser only evaluates inside its box).
 //!
-//! Behind the default cargo feature `scalable`; without it [`solve_scalable`] returns
-//! [`IsmError::ScalableUnavailable`].
+//! Behind the cargo feature `scalable` (not a default: see `benches/README.md` for the
+//! measurements behind that choice; enable it with `cargo build --release --features
+//! scalable`). Without it [`solve_scalable`] returns [`IsmError::ScalableUnavailable`].
 
 #[cfg(feature = "scalable")]
 mod imp {
@@ -138,6 +139,8 @@ mod imp {
 }
 #[cfg(feature = "scalable")]
 pub use imp::{FmmRbf, SCALABLE_TOLERANCE, solve_scalable};
+/// Whether the scalable path is built in (cargo feature `scalable`).
+pub const AVAILABLE: bool = cfg!(feature = "scalable");
 
 #[cfg(not(feature = "scalable"))]
 mod imp {
@@ -166,8 +169,10 @@ mod imp {
     }
 
     /// Without the `scalable` feature there is no scalable path.
-    pub fn solve_scalable(_cs: &[Constraint]) -> Result<Fit, IsmError> {
-        Err(IsmError::ScalableUnavailable)
+    pub fn solve_scalable(cs: &[Constraint]) -> Result<Fit, IsmError> {
+        Err(IsmError::ScalableUnavailable {
+            constraints: cs.len(),
+        })
     }
 }
 #[cfg(not(feature = "scalable"))]

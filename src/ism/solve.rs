@@ -34,13 +34,18 @@ use crate::predicates::{Point3, Sign, orient2d, orient3d};
 use faer::{Mat, Side, linalg::solvers::Solve};
 use rayon::prelude::*;
 
-/// Above this many constraints [`Solver::Auto`] uses the scalable path.
+/// Above this many constraints [`Solver::Auto`] uses the scalable path when it is built in
+/// (cargo feature `scalable`).
 pub const DENSE_LIMIT: usize = 10_000;
+/// The dense path refuses more constraints than this (memory: 16·n² bytes for the matrix and
+/// as much for its factor, ≈ 13 GB at 20k).
+pub const DENSE_MAX: usize = 20_000;
 
 /// Which linear solver fits the weights.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Solver {
-    /// Dense up to [`DENSE_LIMIT`] constraints, scalable beyond.
+    /// Dense up to [`DENSE_LIMIT`] constraints, scalable beyond if built in (else dense up to
+    /// [`DENSE_MAX`]).
     #[default]
     Auto,
     Dense,
@@ -104,10 +109,15 @@ pub struct DenseRbf {
 
 impl DenseRbf {
     /// f at a point given in local coordinates.
+    ///
+    /// The sum Σ w_j |q − c_j|³ is accumulated with compensated (TwoSum, Neumaier) summation
+    /// in four independent lanes: the weights of (8.4) are large and of both signs, so a plain
+    /// f64 sum loses digits to cancellation — enough to put the residual at the constraints
+    /// above 1e-8 for a few thousand contour points (the bunny). The compensation costs a few
+    /// additions per term next to the square root.
     #[inline]
     pub fn eval_local(&self, q: [f64; 3]) -> f64 {
-        let mut acc = 0.0;
-        // Plain indexed loop over equal-length slices: auto-vectorised.
+        const L: usize = 4;
         let n = self.weights.len();
         let (xs, ys, zs, ws) = (
             &self.xs[..n],
@@ -115,14 +125,52 @@ impl DenseRbf {
             &self.zs[..n],
             &self.weights[..n],
         );
-        for j in 0..n {
-            let dx = q[0] - xs[j];
-            let dy = q[1] - ys[j];
-            let dz = q[2] - zs[j];
-            let r2 = dx * dx + dy * dy + dz * dz;
-            acc += ws[j] * r2 * r2.sqrt();
+        let mut sum = [0.0f64; L];
+        let mut comp = [0.0f64; L];
+        let full = n - n % L;
+        let mut j = 0;
+        while j < full {
+            for l in 0..L {
+                let k = j + l;
+                let dx = q[0] - xs[k];
+                let dy = q[1] - ys[k];
+                let dz = q[2] - zs[k];
+                let r2 = dx * dx + dy * dy + dz * dz;
+                let t = ws[k] * (r2 * r2.sqrt());
+                let u = sum[l] + t;
+                let bp = u - sum[l];
+                comp[l] += (sum[l] - (u - bp)) + (t - bp);
+                sum[l] = u;
+            }
+            j += L;
         }
-        acc + self.poly[0] + self.poly[1] * q[0] + self.poly[2] * q[1] + self.poly[3] * q[2]
+        for k in full..n {
+            let dx = q[0] - xs[k];
+            let dy = q[1] - ys[k];
+            let dz = q[2] - zs[k];
+            let r2 = dx * dx + dy * dy + dz * dz;
+            let t = ws[k] * (r2 * r2.sqrt());
+            let u = sum[0] + t;
+            let bp = u - sum[0];
+            comp[0] += (sum[0] - (u - bp)) + (t - bp);
+            sum[0] = u;
+        }
+        let poly = [
+            self.poly[0],
+            self.poly[1] * q[0],
+            self.poly[2] * q[1],
+            self.poly[3] * q[2],
+        ];
+        // Final exact-ish combination of the lanes and the polynomial terms.
+        let mut s = 0.0f64;
+        let mut c = 0.0f64;
+        for t in sum.into_iter().chain(poly) {
+            let u = s + t;
+            let bp = u - s;
+            c += (s - (u - bp)) + (t - bp);
+            s = u;
+        }
+        s + (c + comp.iter().sum::<f64>())
     }
     pub fn len(&self) -> usize {
         self.weights.len()
@@ -260,29 +308,14 @@ pub fn solve_dense(cs: &[Constraint]) -> Result<Fit, IsmError> {
         rhs[(i, 0)] = c.value;
     }
     let fact = a.lblt(Side::Lower);
-    let mut x = fact.solve(&rhs);
+    // The factor holds its own copy: the matrix is not needed again (the residuals below are
+    // computed from the weights, with the compensated evaluator).
+    drop(a);
+    let x = fact.solve(&rhs);
     if !(0..m).all(|i| x[(i, 0)].is_finite()) {
         return Err(IsmError::Singular);
     }
-    let mut steps = 0;
-    let mut res = residual_vec(&a, &x, &rhs);
-    let mut rmax = max_abs(&res);
-    // Iterative refinement while it helps (at most 3 steps).
-    while steps < 3 && rmax > 1e-14 {
-        let dx = fact.solve(&res);
-        let x2 = &x + &dx;
-        let res2 = residual_vec(&a, &x2, &rhs);
-        let r2 = max_abs(&res2);
-        if !(r2 < rmax) {
-            break;
-        }
-        x = x2;
-        res = res2;
-        rmax = r2;
-        steps += 1;
-    }
-    drop(a);
-    let rbf = DenseRbf {
+    let mut rbf = DenseRbf {
         frame,
         xs: local.iter().map(|p| p[0]).collect(),
         ys: local.iter().map(|p| p[1]).collect(),
@@ -290,6 +323,28 @@ pub fn solve_dense(cs: &[Constraint]) -> Result<Fit, IsmError> {
         weights: (0..n).map(|i| x[(i, 0)]).collect(),
         poly: [x[(n, 0)], x[(n + 1, 0)], x[(n + 2, 0)], x[(n + 3, 0)]],
     };
+    // Iterative refinement with residuals computed by compensated sums (so more accurately
+    // than the solution), while it reduces max |r| (at most 4 steps).
+    let mut steps = 0;
+    let (mut res, mut rmax) = system_residual(&rbf, &local, cs);
+    while steps < 4 && rmax > 0.0 {
+        let dx = fact.solve(&res);
+        let mut next = rbf.clone();
+        for (k, w) in next.weights.iter_mut().enumerate() {
+            *w += dx[(k, 0)];
+        }
+        for k in 0..4 {
+            next.poly[k] += dx[(n + k, 0)];
+        }
+        let (res2, r2) = system_residual(&next, &local, cs);
+        if !(r2 < rmax) {
+            break;
+        }
+        rbf = next;
+        res = res2;
+        rmax = r2;
+        steps += 1;
+    }
     let mut implicit = Implicit::Dense(rbf);
     let residual = residual_of(&mut implicit, cs);
     if !residual.is_finite() {
@@ -302,12 +357,36 @@ pub fn solve_dense(cs: &[Constraint]) -> Result<Fit, IsmError> {
     })
 }
 
-fn residual_vec(a: &Mat<f64>, x: &Mat<f64>, b: &Mat<f64>) -> Mat<f64> {
-    b - a * x
-}
-
-fn max_abs(v: &Mat<f64>) -> f64 {
-    (0..v.nrows()).map(|i| v[(i, 0)].abs()).fold(0.0, f64::max)
+/// The residual of (8.4), `b − A·x`, from the fitted function: `h_i − f(c_i)` for the
+/// constraint rows and `−Σ_j w_j P_j` for the polynomial rows (compensated sums), with its
+/// largest magnitude.
+fn system_residual(rbf: &DenseRbf, local: &[[f64; 3]], cs: &[Constraint]) -> (Mat<f64>, f64) {
+    let n = cs.len();
+    let top: Vec<f64> = local
+        .par_iter()
+        .with_min_len(64)
+        .zip(cs.par_iter())
+        .map(|(&p, c)| c.value - rbf.eval_local(p))
+        .collect();
+    let mut bottom = [0.0f64; 4];
+    for (k, b) in bottom.iter_mut().enumerate() {
+        let (mut s, mut c) = (0.0f64, 0.0f64);
+        for j in 0..n {
+            let t = -rbf.weights[j] * if k == 0 { 1.0 } else { local[j][k - 1] };
+            let u = s + t;
+            let bp = u - s;
+            c += (s - (u - bp)) + (t - bp);
+            s = u;
+        }
+        *b = s + c;
+    }
+    let r = Mat::<f64>::from_fn(n + 4, 1, |i, _| if i < n { top[i] } else { bottom[i - n] });
+    let rmax = top
+        .iter()
+        .chain(&bottom)
+        .map(|v| v.abs())
+        .fold(0.0, |m, v| if v.is_nan() || v > m { v } else { m });
+    (r, rmax)
 }
 
 /// max_i |f(c_i) − h_i| with the function's own evaluator.

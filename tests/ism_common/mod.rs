@@ -178,3 +178,21 @@ pub fn count_points(cs: &CrossSections) -> (usize, usize) {
         .sum();
     (contours, points)
 }
+
+/// What the constraint filters did, for the test output (nothing is dropped silently).
+pub fn filter_summary(c: &delone::ism::constraints::ConstraintSet) -> String {
+    format!(
+        "{} constraints from {} vertices: {} exact duplicates merged, crowding {} points in {} \
+         groups, min-spacing {} points in {} groups merged and {} margins dropped, {} margins \
+         not placed",
+        c.constraints.len(),
+        c.input_vertices,
+        c.duplicate_points,
+        c.crowding_points,
+        c.crowding_groups,
+        c.spacing_points,
+        c.spacing_groups,
+        c.spacing_dropped,
+        c.dropped_margins
+    )
+}
