@@ -333,8 +333,8 @@ pub fn solve_dense(cs: &[Constraint]) -> Result<Fit, IsmError> {
         for (k, w) in next.weights.iter_mut().enumerate() {
             *w += dx[(k, 0)];
         }
-        for k in 0..4 {
-            next.poly[k] += dx[(n + k, 0)];
+        for (k, p) in next.poly.iter_mut().enumerate() {
+            *p += dx[(n + k, 0)];
         }
         let (res2, r2) = system_residual(&next, &local, cs);
         if !(r2 < rmax) {
@@ -371,8 +371,8 @@ fn system_residual(rbf: &DenseRbf, local: &[[f64; 3]], cs: &[Constraint]) -> (Ma
     let mut bottom = [0.0f64; 4];
     for (k, b) in bottom.iter_mut().enumerate() {
         let (mut s, mut c) = (0.0f64, 0.0f64);
-        for j in 0..n {
-            let t = -rbf.weights[j] * if k == 0 { 1.0 } else { local[j][k - 1] };
+        for (w, p) in rbf.weights.iter().zip(local) {
+            let t = -w * if k == 0 { 1.0 } else { p[k - 1] };
             let u = s + t;
             let bp = u - s;
             c += (s - (u - bp)) + (t - bp);
