@@ -637,17 +637,17 @@ fn greedy_groups(
                     groups[g].push(k);
                 }
             }
-            (Some(g), Some(h)) if g != h => {
-                if groups[g]
-                    .iter()
-                    .all(|&a| groups[h].iter().all(|&b| fits(a, b)))
-                {
-                    let moved = std::mem::take(&mut groups[h]);
-                    for &m in &moved {
-                        group_of[m] = Some(g);
-                    }
-                    groups[g].extend(moved);
+            (Some(g), Some(h))
+                if g != h
+                    && groups[g]
+                        .iter()
+                        .all(|&a| groups[h].iter().all(|&b| fits(a, b))) =>
+            {
+                let moved = std::mem::take(&mut groups[h]);
+                for &m in &moved {
+                    group_of[m] = Some(g);
                 }
+                groups[g].extend(moved);
             }
             _ => {}
         }
