@@ -22,6 +22,6 @@ cargo fmt --all --check
 cargo clippy --all-targets --features cgal -- -D warnings
 cargo test --features cgal
 
-# The fuzz targets (fuzz/, cargo-fuzz, nightly) are not part of this command yet: their
-# instrumented build has not been completed and run on this project's machine. Run them with
-# fuzz/run-short.sh (see fuzz/README.md).
+# The fuzz targets (fuzz/, cargo-fuzz on nightly): builds them and runs each for FUZZ_SECONDS
+# (default 30 s) so that they keep compiling and keep passing; see fuzz/README.md.
+bash fuzz/run-short.sh

@@ -10,8 +10,12 @@
 //!   bare data set, as pydicom writes with `write_like_original`): the reader tries those
 //!   layouts in that order; a bare data set is read in explicit VR little endian when its
 //!   first element header carries a VR, in implicit VR little endian otherwise.
-//! * Element lengths are trusted by `dicom-parser` (it reserves what a length declares, with
-//!   `try_reserve`): a corrupted length can cost memory up to 4 GiB before the read fails.
+//! * Element lengths are trusted by `dicom-parser` (it reserves and zero-fills what a length
+//!   declares before reading): a corrupted length in a 12-byte file would cost 4 GiB. Before
+//!   any layout is handed to the parser, [`lengths`] walks its element headers the way the
+//!   parser does (file meta group, then the data set in its transfer syntax; sequences, items
+//!   and encapsulated pixel fragments) and refuses a defined length larger than the bytes left
+//!   with [`ReadErrorKind::CountTooLarge`] (the byte offset of the element is in the message).
 //! * A surface needs CLOSED_PLANAR contours: an ROI with any other geometric type (OPEN_PLANAR,
 //!   POINT, …) is refused with [`ReadErrorKind::NotClosedPlanar`], an ROI without contours with
 //!   [`ReadErrorKind::EmptyRoi`].
@@ -60,12 +64,14 @@ fn dicom_err(m: impl Into<String>) -> ReadError {
 pub fn open_bytes(bytes: &[u8]) -> Result<InMemDicomObject, ReadError> {
     let mut errors = Vec::new();
     if bytes.len() >= 132 && &bytes[128..132] == b"DICM" {
+        lengths::check_file(bytes, 128)?;
         match OpenFileOptions::new().from_reader(&bytes[128..]) {
             Ok(o) => return Ok(o.into_inner()),
             Err(e) => errors.push(format!("with preamble: {e}")),
         }
     }
     if bytes.len() >= 4 && &bytes[..4] == b"DICM" {
+        lengths::check_file(bytes, 0)?;
         match OpenFileOptions::new().from_reader(bytes) {
             Ok(o) => return Ok(o.into_inner()),
             Err(e) => errors.push(format!("with magic: {e}")),
@@ -85,6 +91,15 @@ pub fn open_bytes(bytes: &[u8]) -> Result<InMemDicomObject, ReadError> {
         IMPLICIT_VR_LITTLE_ENDIAN
     };
     let name = ts.name();
+    lengths::check_data_set(
+        bytes,
+        0,
+        if explicit {
+            lengths::Encoding::ExplicitLe
+        } else {
+            lengths::Encoding::ImplicitLe
+        },
+    )?;
     match InMemDicomObject::read_dataset_with_ts(bytes, &ts.erased()) {
         Ok(o)
             if o.element_opt(STRUCTURE_SET_ROI_SEQUENCE)
@@ -317,4 +332,213 @@ pub(crate) fn parse_for_surface(bytes: &[u8], roi: Option<&str>) -> Result<RawIn
         material: None,
         roi: Some(name),
     })
+}
+
+/// The length guard of the module docs: a walk over the element headers that mirrors
+/// `dicom-parser` (0.10) closely enough that every value it would allocate for has been seen,
+/// and checked against the bytes that remain. Where the walk cannot follow the stream (a
+/// header cut short, an item header where an element is due, an undefined meta length, a
+/// deflated data set) it stops without a verdict: the parser refuses the same bytes there.
+mod lengths {
+    use super::{ReadError, ReadErrorKind};
+    use dicom_core::dictionary::{DataDictionary, DataDictionaryEntry};
+    use dicom_core::{Tag, VR};
+    use dicom_dictionary_std::StandardDataDictionary;
+
+    const UNDEFINED: u32 = 0xFFFF_FFFF;
+    const PIXEL_DATA: Tag = Tag(0x7FE0, 0x0010);
+
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub(super) enum Encoding {
+        ExplicitLe,
+        ImplicitLe,
+        ExplicitBe,
+    }
+
+    enum Ctx {
+        /// A sequence: item headers are due; `pixel` for encapsulated pixel data, whose items
+        /// are opaque fragments.
+        Seq { end: Option<usize>, pixel: bool },
+        /// An item of a data set sequence: elements are due.
+        Item { end: Option<usize> },
+    }
+
+    impl Ctx {
+        fn end(&self) -> Option<usize> {
+            match *self {
+                Ctx::Seq { end, .. } | Ctx::Item { end } => end,
+            }
+        }
+    }
+
+    fn u16_at(b: &[u8], pos: usize, big: bool) -> Option<u16> {
+        let v: [u8; 2] = b.get(pos..pos.checked_add(2)?)?.try_into().ok()?;
+        Some(if big {
+            u16::from_be_bytes(v)
+        } else {
+            u16::from_le_bytes(v)
+        })
+    }
+
+    fn u32_at(b: &[u8], pos: usize, big: bool) -> Option<u32> {
+        let v: [u8; 4] = b.get(pos..pos.checked_add(4)?)?.try_into().ok()?;
+        Some(if big {
+            u32::from_be_bytes(v)
+        } else {
+            u32::from_le_bytes(v)
+        })
+    }
+
+    /// Refuses a defined `len` at `value` (the value's first byte) that runs past the end.
+    fn fits(b: &[u8], tag: Tag, header: usize, value: usize, len: u32) -> Result<usize, ReadError> {
+        let left = b.len().saturating_sub(value);
+        if len as usize > left {
+            return Err(ReadError::new(ReadErrorKind::CountTooLarge {
+                what: format!(
+                    "DICOM element {tag} at byte {header}: value length (bytes left in the file)"
+                ),
+                count: len as u64,
+                limit: left as u64,
+            }));
+        }
+        Ok(value + len as usize)
+    }
+
+    /// An element header at `pos`: (tag, VR, length, header size), or `None` when cut short.
+    fn header(b: &[u8], pos: usize, enc: Encoding) -> Option<(Tag, VR, u32, usize)> {
+        let big = enc == Encoding::ExplicitBe;
+        let tag = Tag(u16_at(b, pos, big)?, u16_at(b, pos + 2, big)?);
+        if tag.0 == 0xFFFE {
+            return Some((tag, VR::UN, u32_at(b, pos + 4, big)?, 8));
+        }
+        if enc == Encoding::ImplicitLe {
+            let len = u32_at(b, pos + 4, false)?;
+            let vr = if tag == PIXEL_DATA || (tag.0 >> 8 == 0x60 && tag.1 == 0x3000) {
+                VR::OW
+            } else {
+                StandardDataDictionary
+                    .by_tag(tag)
+                    .map(|e| e.vr().relaxed())
+                    .unwrap_or(VR::UN)
+            };
+            return Some((tag, vr, len, 8));
+        }
+        let chars: [u8; 2] = b.get(pos + 4..pos + 6)?.try_into().ok()?;
+        let vr = VR::from_binary(chars).unwrap_or(VR::UN);
+        use VR::*;
+        match vr {
+            AE | AS | AT | CS | DA | DS | DT | FL | FD | IS | LO | LT | PN | SH | SL | SS | ST
+            | TM | UI | UL | US => Some((tag, vr, u16_at(b, pos + 6, big)? as u32, 8)),
+            _ => Some((tag, vr, u32_at(b, pos + 8, big)?, 12)),
+        }
+    }
+
+    /// A file from its `DICM` magic at `magic`: the file meta group (explicit VR little
+    /// endian, as long as its group length says), then the data set in the transfer syntax
+    /// the meta group names.
+    pub(super) fn check_file(b: &[u8], magic: usize) -> Result<(), ReadError> {
+        let mut pos = magic + 4;
+        let Some((tag, _, len, h)) = header(b, pos, Encoding::ExplicitLe) else {
+            return Ok(());
+        };
+        if tag != Tag(0x0002, 0x0000) || len != 4 {
+            return Ok(());
+        }
+        let Some(group_length) = u32_at(b, pos + h, false) else {
+            return Ok(());
+        };
+        pos += h + 4;
+        let meta_start = pos;
+        let mut ts: Option<&[u8]> = None;
+        while pos - meta_start < group_length as usize {
+            let Some((tag, _, len, h)) = header(b, pos, Encoding::ExplicitLe) else {
+                return Ok(());
+            };
+            if len == UNDEFINED {
+                return Ok(());
+            }
+            let next = fits(b, tag, pos, pos + h, len)?;
+            if tag == Tag(0x0002, 0x0010) {
+                ts = b.get(pos + h..next);
+            }
+            pos = next;
+        }
+        let Some(ts) = ts else { return Ok(()) };
+        let uid = String::from_utf8_lossy(ts);
+        let enc = match uid.trim_end_matches(['\0', ' ']) {
+            "1.2.840.10008.1.2" => Encoding::ImplicitLe,
+            "1.2.840.10008.1.2.2" => Encoding::ExplicitBe,
+            // Deflated explicit VR little endian: not supported by this build of the parser.
+            "1.2.840.10008.1.2.1.99" => return Ok(()),
+            _ => Encoding::ExplicitLe,
+        };
+        check_data_set(b, pos, enc)
+    }
+
+    /// A data set from `start` to the end of `b`.
+    pub(super) fn check_data_set(b: &[u8], start: usize, enc: Encoding) -> Result<(), ReadError> {
+        let mut pos = start;
+        let mut stack: Vec<Ctx> = Vec::new();
+        loop {
+            while let Some(end) = stack.last().and_then(Ctx::end) {
+                if pos >= end {
+                    stack.pop();
+                } else {
+                    break;
+                }
+            }
+            if pos >= b.len() {
+                return Ok(());
+            }
+            let in_seq = matches!(stack.last(), Some(Ctx::Seq { .. }));
+            let pixel = matches!(stack.last(), Some(Ctx::Seq { pixel: true, .. }));
+            let Some((tag, vr, len, h)) = header(b, pos, enc) else {
+                return Ok(());
+            };
+            let value = pos + h;
+            if tag.0 == 0xFFFE {
+                match tag.1 {
+                    0xE000 if len == UNDEFINED => {
+                        if pixel {
+                            return Ok(());
+                        }
+                        stack.push(Ctx::Item { end: None });
+                        pos = value;
+                    }
+                    0xE000 => {
+                        let end = fits(b, tag, pos, value, len)?;
+                        if pixel {
+                            pos = end;
+                        } else {
+                            stack.push(Ctx::Item { end: Some(end) });
+                            pos = value;
+                        }
+                    }
+                    0xE00D | 0xE0DD => {
+                        stack.pop();
+                        pos = value;
+                    }
+                    _ => return Ok(()),
+                }
+                continue;
+            }
+            if in_seq {
+                return Ok(());
+            }
+            if vr == VR::SQ || len == UNDEFINED {
+                let end = if len == UNDEFINED {
+                    None
+                } else {
+                    Some(fits(b, tag, pos, value, len)?)
+                };
+                stack.push(Ctx::Seq {
+                    end,
+                    pixel: tag == PIXEL_DATA && len == UNDEFINED,
+                });
+                pos = value;
+            } else {
+                pos = fits(b, tag, pos, value, len)?;
+            }
+        }
+    }
 }

@@ -1,0 +1,95 @@
+//! Regression tests for defects found by the fuzz targets (`fuzz/`, issue 8). Each test names
+//! the target that found the input (or the known risk it guards), gives the minimised input
+//! inline, and asserts the typed result that the fixed code returns.
+
+use delone::io::ReadErrorKind;
+use delone::io::read::{Format, ReadOptions, read_contours_from_bytes};
+use delone::io::rtstruct::list_rois;
+
+/// Asserts that `bytes` read as an RT Structure Set are refused, before any large allocation,
+/// with a `CountTooLarge` naming a DICOM element's value length at most the bytes left.
+fn refused_length(bytes: &[u8], declared: u64) {
+    let e = list_rois(bytes).unwrap_err();
+    match &e.kind {
+        ReadErrorKind::CountTooLarge { what, count, limit } => {
+            assert!(what.contains("DICOM element"), "{e}");
+            assert_eq!(*count, declared, "{e}");
+            assert!(*limit < bytes.len() as u64, "{e}");
+        }
+        k => panic!("refused as {k:?}, not as a length too large: {e}"),
+    }
+    assert!(!e.to_string().contains('\n'));
+    let e2 = read_contours_from_bytes(
+        bytes,
+        Format::RtStruct,
+        &ReadOptions {
+            roi: Some("1".into()),
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e2.kind, ReadErrorKind::CountTooLarge { .. }),
+        "{e2}"
+    );
+}
+
+/// Known risk of issue 8 (read_rtstruct): a bare explicit VR data set whose first element,
+/// an OB, declares 0xFFFFFFF0 bytes. `dicom-parser` reserved and zero-filled 4 GiB for these
+/// 12 bytes before failing to read them.
+#[test]
+fn regression_rtstruct_bare_explicit_ob_length_4gib() {
+    let bytes = [
+        0x08, 0x00, 0x16, 0x00, b'O', b'B', 0x00, 0x00, 0xF0, 0xFF, 0xFF, 0xFF,
+    ];
+    refused_length(&bytes, 0xFFFF_FFF0);
+}
+
+/// The same in implicit VR: (0008,0016) is a UI by the dictionary, declared 0xFFFFFFF0 bytes.
+#[test]
+fn regression_rtstruct_bare_implicit_ui_length_4gib() {
+    let bytes = [0x08, 0x00, 0x16, 0x00, 0xF0, 0xFF, 0xFF, 0xFF];
+    refused_length(&bytes, 0xFFFF_FFF0);
+}
+
+/// After the `DICM` magic, a file meta element (0002,0002) written with the long-form VR OB
+/// and a length of 0xFFFFFF00 (the meta reader reserved that much for the UID string).
+#[test]
+fn regression_rtstruct_meta_element_length_4gib() {
+    let mut bytes = b"DICM".to_vec();
+    // (0002,0000) UL 4: group length 24.
+    bytes.extend_from_slice(&[0x02, 0x00, 0x00, 0x00, b'U', b'L', 0x04, 0x00, 24, 0, 0, 0]);
+    // (0002,0002) OB, reserved, length 0xFFFFFF00, then 8 bytes of value.
+    bytes.extend_from_slice(&[0x02, 0x00, 0x02, 0x00, b'O', b'B', 0x00, 0x00, 0x00, 0xFF]);
+    bytes.extend_from_slice(&[0xFF, 0xFF, b'1', b'.', b'2', 0, 0, 0, 0, 0]);
+    refused_length(&bytes, 0xFFFF_FF00);
+}
+
+/// The same defect inside an undefined-length sequence item: StructureSetROISequence
+/// (3006,0020) SQ of undefined length, an item of undefined length, then ROIName (3006,0026)
+/// written as UN (long form) declaring 0x7FFFFFF0 bytes.
+#[test]
+fn regression_rtstruct_nested_item_element_length_2gib() {
+    let bytes = [
+        0x06, 0x30, 0x20, 0x00, b'S', b'Q', 0x00, 0x00, 0xFF, 0xFF, 0xFF, 0xFF, // SQ
+        0xFE, 0xFF, 0x00, 0xE0, 0xFF, 0xFF, 0xFF, 0xFF, // item, undefined length
+        0x06, 0x30, 0x26, 0x00, b'U', b'N', 0x00, 0x00, 0xF0, 0xFF, 0xFF, 0x7F, // UN
+        b'B', b'o', b'd', b'y',
+    ];
+    refused_length(&bytes, 0x7FFF_FFF0);
+}
+
+/// read_contour (`fuzz/artifacts/read_contour/crash-b6589fc6…`, base64 `MA==`): the text
+/// `0`, a `.contour` file with zero planes, was accepted with material 0 although no
+/// material occurs in it (the list of materials was empty). A file without edges names no
+/// material: refused at its first line.
+#[test]
+fn regression_contour_zero_planes_names_no_material() {
+    for text in ["0", "1\n0 0 1 0\n0 0\n", "1\n0 0 1 0\n3 0\n0 0 0\n1 0 0\n0 1 0\n"] {
+        let e = read_contours_from_bytes(text.as_bytes(), Format::Contour, &ReadOptions::default())
+            .unwrap_err();
+        assert!(matches!(e.kind, ReadErrorKind::Syntax(_)), "{text:?}: {e}");
+        assert_eq!(e.line, Some(1), "{text:?}: {e}");
+        assert!(e.to_string().contains("no material"), "{e}");
+    }
+}
