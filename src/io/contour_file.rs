@@ -20,7 +20,8 @@
 //!   boundary does not pass exactly once (degree ≠ 2: a junction of curves, or an open end) is
 //!   refused with [`ReadErrorKind::Junction`]. Junctions of the full network (degree-3
 //!   vertices where three materials meet) are fine as long as the chosen material's boundary
-//!   passes through them once.
+//!   passes through them once. A file without any edge names no material and is refused
+//!   (a syntax error at its first line).
 
 use super::error::{ReadError, ReadErrorKind};
 use super::read::{LineTable, Raw, RawInput, Tokens, check_count};
@@ -100,6 +101,13 @@ pub(crate) fn parse(text: &str, material: Option<u32>) -> Result<RawInput, ReadE
         .collect();
     materials.sort_unstable();
     materials.dedup();
+    if materials.is_empty() {
+        // No edge at all: no material labels, so no material to read (and none to report).
+        return Err(ReadError::new(ReadErrorKind::Syntax(format!(
+            "no edges in {np} plane(s): no material boundary to read"
+        )))
+        .at_line(l as usize));
+    }
     let chosen = match material {
         Some(m) => {
             if !materials.contains(&m) {
@@ -114,7 +122,7 @@ pub(crate) fn parse(text: &str, material: Option<u32>) -> Result<RawInput, ReadE
             .copied()
             .find(|&m| m != 0)
             .or(materials.first().copied())
-            .unwrap_or(0),
+            .unwrap_or(0), // not reached: `materials` is not empty
     };
     let mut sections = Vec::new();
     let mut lines: LineTable = Vec::new();
