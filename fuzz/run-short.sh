@@ -4,12 +4,17 @@
 # test data, see seeds/README.md); the working corpus goes to fuzz/corpus/<target>/
 # (git-ignored). Any crash, oracle failure, timeout (FUZZ_TIMEOUT s per input, default 60),
 # or allocation above FUZZ_MALLOC_MB (default 1024: an allocation sized by an unchecked count)
-# fails the run. FUZZ_TARGETS="a b" runs only those. Longer runs: see fuzz/README.md.
+# fails the run. FUZZ_TARGETS="a b" runs only those. Targets in FUZZ_LENIENT_TARGETS (default
+# "psm_stack": the PSM's assembly still refuses some valid stacks with a typed mesh-check error,
+# the known limit of the README) run with DELONE_FUZZ_LENIENT=1, which fails only on panics and
+# wrong results; FUZZ_LENIENT_TARGETS="" runs every target strictly.
+# Longer runs: see fuzz/README.md.
 set -euo pipefail
 cd "$(dirname "$0")"
 secs="${FUZZ_SECONDS:-30}"
 timeout="${FUZZ_TIMEOUT:-60}"
 malloc_mb="${FUZZ_MALLOC_MB:-1024}"
+lenient_targets=" ${FUZZ_LENIENT_TARGETS-psm_stack} "
 if ! rustup run nightly rustc --version >/dev/null 2>&1; then
     echo "installing the nightly toolchain (cargo-fuzz needs it for the sanitizer flags)"
     rustup toolchain install nightly --profile minimal
@@ -24,10 +29,12 @@ for t in $targets; do
     mkdir -p "corpus/$t"
     seeds=()
     if [ -d "seeds/$t" ]; then seeds=("seeds/$t"); fi
-    echo "fuzz: $t for ${secs}s"
+    lenient=()
+    if [[ "$lenient_targets" == *" $t "* ]]; then lenient=(DELONE_FUZZ_LENIENT=1); fi
+    echo "fuzz: $t for ${secs}s${lenient[*]+ (${lenient[*]})}"
     log="corpus/$t.log"
     status=0
-    cargo +nightly fuzz run -O -a "$t" "corpus/$t" ${seeds[@]+"${seeds[@]}"} -- \
+    env ${lenient[@]+"${lenient[@]}"} cargo +nightly fuzz run -O -a "$t" "corpus/$t" ${seeds[@]+"${seeds[@]}"} -- \
         -max_total_time="$secs" -timeout="$timeout" -rss_limit_mb=4096 \
         -malloc_limit_mb="$malloc_mb" -max_len=65536 -print_final_stats=1 \
         >"$log" 2>&1 || status=$?

@@ -3,8 +3,9 @@
 //! (`CrossSections::prepare`, a typed `ContourError`), refused by the ISM with a typed
 //! `IsmError`, or reconstructed (`ism::reconstruct`, 16 lattice cells along the largest side)
 //! into a mesh that passes `mesh::check` (closed, manifold, oriented outward, no
-//! self-intersection). A validated stack of at least two parallel levels (no crossing plane)
-//! must not be refused, unless `DELONE_FUZZ_LENIENT=1` is set.
+//! self-intersection). A validated stack of contours on at least two distinct parallel planes
+//! (no crossing plane; levels at equal z count once) must not be refused, unless
+//! `DELONE_FUZZ_LENIENT=1` is set.
 #![no_main]
 
 #[path = "common/shapes.rs"]
@@ -80,7 +81,18 @@ fuzz_target!(|input: Input| {
     match reconstruct(&cs, &opts) {
         Err(e) => {
             let lenient = std::env::var_os("DELONE_FUZZ_LENIENT").is_some();
-            let parallel_stack = input.crossing.is_none() && stack.levels.len() >= 2;
+            // At least two distinct planes (levels at equal z are one plane: the ISM refuses
+            // constraints on a single plane, rightly).
+            let mut zs: Vec<u64> = cs
+                .sections
+                .iter()
+                .flat_map(|s| &s.contours)
+                .flat_map(|c| &c.points)
+                .map(|p| (p.z + 0.0).to_bits())
+                .collect();
+            zs.sort_unstable();
+            zs.dedup();
+            let parallel_stack = input.crossing.is_none() && zs.len() >= 2;
             assert!(
                 lenient || !parallel_stack,
                 "validated parallel stack refused: {e}"
