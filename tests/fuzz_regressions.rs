@@ -7,15 +7,14 @@ use delone::io::read::{Format, ReadOptions, read_contours_from_bytes};
 use delone::io::rtstruct::list_rois;
 
 /// Asserts that `bytes` read as an RT Structure Set are refused, before any large allocation,
-/// with a `CountTooLarge` naming a DICOM element's value length at most the bytes left.
+/// with a DICOM error naming the element's declared value length and the bytes left.
 fn refused_length(bytes: &[u8], declared: u64) {
     let e = list_rois(bytes).unwrap_err();
     match &e.kind {
-        ReadErrorKind::CountTooLarge { what, count, limit } => {
-            assert!(what.contains("DICOM element"), "{e}");
-            assert_eq!(*count, declared, "{e}");
-            assert!(*limit < bytes.len() as u64, "{e}");
-        }
+        ReadErrorKind::Dicom(m) => assert!(
+            m.contains(&format!("declares a value of {declared} bytes")) && m.contains("left"),
+            "{e}"
+        ),
         k => panic!("refused as {k:?}, not as a length too large: {e}"),
     }
     assert!(!e.to_string().contains('\n'));
@@ -28,10 +27,7 @@ fn refused_length(bytes: &[u8], declared: u64) {
         },
     )
     .unwrap_err();
-    assert!(
-        matches!(e2.kind, ReadErrorKind::CountTooLarge { .. }),
-        "{e2}"
-    );
+    assert_eq!(e2.kind, e.kind);
 }
 
 /// Known risk of issue 8 (read_rtstruct): a bare explicit VR data set whose first element,
@@ -85,11 +81,80 @@ fn regression_rtstruct_nested_item_element_length_2gib() {
 /// material: refused at its first line.
 #[test]
 fn regression_contour_zero_planes_names_no_material() {
-    for text in ["0", "1\n0 0 1 0\n0 0\n", "1\n0 0 1 0\n3 0\n0 0 0\n1 0 0\n0 1 0\n"] {
+    for text in [
+        "0",
+        "1\n0 0 1 0\n0 0\n",
+        "1\n0 0 1 0\n3 0\n0 0 0\n1 0 0\n0 1 0\n",
+    ] {
         let e = read_contours_from_bytes(text.as_bytes(), Format::Contour, &ReadOptions::default())
             .unwrap_err();
         assert!(matches!(e.kind, ReadErrorKind::Syntax(_)), "{text:?}: {e}");
         assert_eq!(e.line, Some(1), "{text:?}: {e}");
         assert!(e.to_string().contains("no material"), "{e}");
+    }
+}
+
+/// psm_stack (`fuzz/artifacts/psm_stack/crash-4456a778…`, found in the first minute): a
+/// 1×6 rectangle at z = 4 below a 2×5 rectangle and a small triangle at z = 7 (the fuzz
+/// spec's shapes, coordinates computed by hand from `fuzz/fuzz_targets/common/shapes.rs`).
+/// The stack validates; the PSM's union-of-tetrahedra assembly leaves a non-manifold vertex
+/// that its repairs do not resolve, so it returns `PsmError::Check` (the known limit of the
+/// README). What this test holds today: no panic, and never a mesh that fails the check or
+/// loses a contour vertex. Once the assembly is fixed, `Ok` is the only right answer (the
+/// fuzz target's strict oracle); then tighten the `Err` arm to a failure.
+#[test]
+fn regression_psm_rectangle_below_rectangle_and_triangle() {
+    use delone::contour::{Contour, ContourStack, Level, SourceRef, ValidationOptions};
+    use delone::predicates::Point2;
+    let contour = |i: usize, pts: &[(f64, f64)]| Contour {
+        points: pts.iter().map(|&(x, y)| Point2::new(x, y)).collect(),
+        source: SourceRef {
+            file: None,
+            line: None,
+            contour_index: i,
+        },
+    };
+    let mut stack = ContourStack {
+        levels: vec![
+            Level {
+                z: 4.0,
+                contours: vec![contour(
+                    0,
+                    &[(-15.0, -15.0), (-14.0, -15.0), (-14.0, -9.0), (-15.0, -9.0)],
+                )],
+            },
+            Level {
+                z: 7.0,
+                contours: vec![
+                    contour(1, &[(7.0, -5.0), (9.0, -5.0), (9.0, 0.0), (7.0, 0.0)]),
+                    contour(2, &[(-16.0, -13.0), (-17.5, -12.25), (-17.5, -13.75)]),
+                ],
+            },
+        ],
+    };
+    stack
+        .prepare(&ValidationOptions::default())
+        .expect("the stack is valid");
+    match delone::psm::reconstruct(&stack, None) {
+        Ok(rec) => {
+            let report = delone::mesh::check(&rec.mesh);
+            assert!(report.is_ok(), "PSM mesh fails the check: {report:?}");
+            for l in &stack.levels {
+                for p in l.contours.iter().flat_map(|c| &c.points) {
+                    assert!(
+                        rec.mesh
+                            .vertices
+                            .iter()
+                            .any(|v| v.x == p.x && v.y == p.y && v.z == l.z),
+                        "contour vertex {p:?} at z {} lost",
+                        l.z
+                    );
+                }
+            }
+        }
+        Err(e) => assert!(
+            matches!(e, delone::psm::PsmError::Check(_)),
+            "refused otherwise than by the mesh check: {e}"
+        ),
     }
 }

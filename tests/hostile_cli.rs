@@ -168,3 +168,111 @@ fn cli_check_off_count_1e12() {
     let l = fails(&["check".as_ref(), p.as_os_str()]);
     assert!(l.contains("huge.off:2"), "{l}");
 }
+
+/// The rest of the text-reader catalogue through `delone info`: each input (file name,
+/// bytes, the `file:line` the one stderr line must contain) ends with exit status 2 and one
+/// line naming the file and the line of the defect.
+#[test]
+fn cli_catalogue_text_inputs() {
+    let tri = "SLC 0\nS 2\nv 3 z 0\n{\n0 0\n4 0\n0 4\n}\n";
+    let second = |z: &str, pts: &str| format!("{tri}v 3 z {z}\n{{\n{pts}\n}}\n");
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("blank.slc", "\n\n  \n".into(), ":3"),
+        ("header.slc", "SLC 0\n".into(), ":1"),
+        (
+            "cut.slc",
+            "SLC 0\nS 1\nv 3 z 0\n{\n0 0\n1 0\n0".into(),
+            ":7",
+        ),
+        (
+            "vcount.slc",
+            "S 1\nv 1000000000000 z 0\n{ 0 0 }\n".into(),
+            ":2",
+        ),
+        ("u64.slc", "S 99999999999999999999999\n".into(), ":1"),
+        ("neg.slc", "S -1\n".into(), ":1"),
+        (
+            "more.slc",
+            "S 1\nv 3 z 0\n{ 0 0 4 0 0 4 4 4 }\n".into(),
+            ":3",
+        ),
+        ("fewer.slc", "S 1\nv 4 z 0\n{ 0 0 4 0 0 4 }\n".into(), ":3"),
+        ("mode2.slc", "SLC 2\nS 1\n".into(), ":1"),
+        ("badnum.slc", second("1", "0 0\n4 x\n0 4"), ":12"),
+        ("inf.slc", second("1", "0 0\ninf 0\n0 4"), ":12"),
+        ("minf.slc", second("1", "0 0\n-inf 0\n0 4"), ":12"),
+        ("big.slc", second("1", "0 0\n1e308 0\n0 4"), ":12"),
+        ("sub.slc", second("1", "0 0\n5e-324 0\n0 4"), ":12"),
+        // A NaN level z is reported by level (the second once sorted), without a line.
+        ("nanz.slc", second("nan", "0 0\n4 0\n0 4"), ": level 1"),
+        ("two.slc", "S 1\nv 2 z 0\n{\n0 0\n4 0\n}\n".into(), ":"),
+        (
+            "collinear.slc",
+            "S 1\nv 3 z 0\n{\n0 0\n1 0\n2 0\n}\n".into(),
+            ":",
+        ),
+        ("contour_empty.contour", String::new(), ":1"),
+        ("contour_planes.contour", "1000000000000\n".into(), ":1"),
+    ];
+    for (name, text, at) in cases {
+        let l = info(name, text.as_bytes());
+        assert!(l.contains(&format!("{name}{at}")), "{name}: {l}");
+    }
+}
+
+/// The RT Structure Set catalogue through `delone info --roi`: exit 2, one line naming the
+/// file and what is wrong.
+#[test]
+fn cli_catalogue_rtstruct_inputs() {
+    use dicom_core::VR;
+    let cases: Vec<(&str, Vec<Item>, &str)> = vec![
+        (
+            "point.dcm",
+            vec![Item::closed(&square(0.0)).with_type("POINT")],
+            "POINT",
+        ),
+        (
+            "declared.dcm",
+            vec![Item::closed(&square(0.0)).with_declared("5")],
+            "contour 0",
+        ),
+        (
+            "triples.dcm",
+            vec![Item::closed(&square(0.0)).with_data(VR::DS, "0\\0\\0\\4")],
+            "contour 0",
+        ),
+        (
+            "vr.dcm",
+            vec![Item::closed(&square(0.0)).with_data(VR::LO, "a\\b\\c")],
+            "contour 0",
+        ),
+        (
+            "zvary.dcm",
+            vec![Item::closed(&[
+                [0.0, 0.0, 0.0],
+                [4.0, 0.0, 0.0],
+                [4.0, 4.0, 1.0],
+            ])],
+            "contour 0",
+        ),
+        ("empty.dcm", vec![], "Body"),
+    ];
+    for (name, items, want) in cases {
+        let p = tmp(name, &rtstruct(&[roi(1, "Body", items)]));
+        let l = fails(&[
+            "info".as_ref(),
+            p.as_os_str(),
+            "--roi".as_ref(),
+            "Body".as_ref(),
+        ]);
+        assert!(l.contains(name) && l.contains(want), "{name}: {l}");
+    }
+    // A corrupted element length (fuzz regression): refused before allocating.
+    let l = info(
+        "length.dcm",
+        &[
+            0x08, 0x00, 0x16, 0x00, b'O', b'B', 0x00, 0x00, 0xF0, 0xFF, 0xFF, 0xFF,
+        ],
+    );
+    assert!(l.contains("4294967280"), "{l}");
+}

@@ -15,7 +15,7 @@
 //!   any layout is handed to the parser, [`lengths`] walks its element headers the way the
 //!   parser does (file meta group, then the data set in its transfer syntax; sequences, items
 //!   and encapsulated pixel fragments) and refuses a defined length larger than the bytes left
-//!   with [`ReadErrorKind::CountTooLarge`] (the byte offset of the element is in the message).
+//!   with a [`ReadErrorKind::Dicom`] error naming the element, its byte offset and both sizes.
 //! * A surface needs CLOSED_PLANAR contours: an ROI with any other geometric type (OPEN_PLANAR,
 //!   POINT, …) is refused with [`ReadErrorKind::NotClosedPlanar`], an ROI without contours with
 //!   [`ReadErrorKind::EmptyRoi`].
@@ -393,13 +393,10 @@ mod lengths {
     fn fits(b: &[u8], tag: Tag, header: usize, value: usize, len: u32) -> Result<usize, ReadError> {
         let left = b.len().saturating_sub(value);
         if len as usize > left {
-            return Err(ReadError::new(ReadErrorKind::CountTooLarge {
-                what: format!(
-                    "DICOM element {tag} at byte {header}: value length (bytes left in the file)"
-                ),
-                count: len as u64,
-                limit: left as u64,
-            }));
+            return Err(ReadError::new(ReadErrorKind::Dicom(format!(
+                "element {tag} at byte {header} declares a value of {len} bytes, \
+                 but only {left} bytes are left (corrupted length, refused before allocating)"
+            ))));
         }
         Ok(value + len as usize)
     }
