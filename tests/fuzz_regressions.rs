@@ -158,3 +158,58 @@ fn regression_psm_rectangle_below_rectangle_and_triangle() {
         ),
     }
 }
+
+/// ism_stack (`fuzz/artifacts/ism_stack/crash-4ce4e24d…`, base64
+/// `////ywH/Fcv4XwAAABUPjf//vv//`, after 549 s): a unit square at z = −1 with corner
+/// (−8, 23) and a unit square at z = 7 with corner (0, 0), polygonised with 16 cells along
+/// the largest side (cell 1.5, as the fuzz target does). `ism::reconstruct` returned `Ok` with
+/// an empty mesh (0 vertices, 0 faces), which fails `mesh::check`: an unchecked result. The
+/// ISM must refuse with a typed `IsmError` or return a mesh that passes the check. FAILS until
+/// the ISM (src/ism, not this helper's) is fixed.
+#[test]
+fn regression_ism_two_far_unit_squares_not_an_empty_ok() {
+    use delone::contour::{Contour, ContourStack, Level, SourceRef, ValidationOptions};
+    use delone::ism::polygonise::PolygoniseOptions;
+    use delone::ism::{IsmOptions, reconstruct};
+    use delone::predicates::Point2;
+    let square = |i: usize, x: f64, y: f64| Contour {
+        points: [(x, y), (x + 1.0, y), (x + 1.0, y + 1.0), (x, y + 1.0)]
+            .iter()
+            .map(|&(x, y)| Point2::new(x, y))
+            .collect(),
+        source: SourceRef {
+            file: None,
+            line: None,
+            contour_index: i,
+        },
+    };
+    let stack = ContourStack {
+        levels: vec![
+            Level {
+                z: -1.0,
+                contours: vec![square(0, -8.0, 23.0)],
+            },
+            Level {
+                z: 7.0,
+                contours: vec![square(1, 0.0, 0.0)],
+            },
+        ],
+    };
+    let mut cs = stack.to_sections();
+    cs.prepare(&ValidationOptions::default())
+        .expect("two unit squares on two planes are valid");
+    let opts = IsmOptions {
+        polygonise: PolygoniseOptions {
+            cell: Some(24.0 / 16.0),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    if let Ok(r) = reconstruct(&cs, &opts) {
+        let report = delone::mesh::check(&r.mesh);
+        assert!(
+            report.is_ok(),
+            "ism::reconstruct returned Ok with a mesh that fails the check: {report:?}"
+        );
+    }
+}
