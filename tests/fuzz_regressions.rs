@@ -213,3 +213,17 @@ fn regression_ism_two_far_unit_squares_not_an_empty_ok() {
         );
     }
 }
+
+/// read_rtstruct (`tests/data/fuzz/rtstruct_oom_cae3b761.dcm`, see the README there): a
+/// mutated implicit VR data set where `dicom-parser` reserves 1.85 GB inside a sequence; the
+/// length guard's walk diverges from the parser's before that point. FAILS until the guard
+/// follows the parser there (it must refuse with the guard's DICOM error).
+#[test]
+fn regression_rtstruct_guard_follows_parser_in_sequence() {
+    let bytes = include_bytes!("data/fuzz/rtstruct_oom_cae3b761.dcm");
+    let e = list_rois(bytes).unwrap_err();
+    assert!(
+        matches!(&e.kind, ReadErrorKind::Dicom(m) if m.contains("declares a value of")),
+        "{e}"
+    );
+}
