@@ -227,3 +227,63 @@ fn regression_rtstruct_guard_follows_parser_in_sequence() {
         "{e}"
     );
 }
+
+/// psm_stack with `DELONE_FUZZ_LENIENT=1` (`fuzz/artifacts/psm_stack/crash-79183868…`, base64
+/// `KwD/f39/f3//d3d3dwAAACB3d39/fwB/x38vMP9/x8dHg0dH`): a triangle at z = 0, a 1×16 rectangle
+/// and a small triangle at z = 7 (coordinates computed by hand from the fuzz spec). The PSM
+/// returned `Ok` with a mesh that lacks the contour vertex (24, 23) at z = 7: a contour vertex
+/// lost. FAILS until the PSM (src/psm, not this helper's) is fixed: `Ok` must keep every
+/// contour vertex and pass the check (or the PSM refuses with its typed check error).
+#[test]
+fn regression_psm_keeps_every_contour_vertex() {
+    use delone::contour::{Contour, ContourStack, Level, SourceRef, ValidationOptions};
+    use delone::predicates::Point2;
+    let contour = |i: usize, pts: &[(f64, f64)]| Contour {
+        points: pts.iter().map(|&(x, y)| Point2::new(x, y)).collect(),
+        source: SourceRef {
+            file: None,
+            line: None,
+            contour_index: i,
+        },
+    };
+    let mut stack = ContourStack {
+        levels: vec![
+            Level {
+                z: 0.0,
+                contours: vec![contour(0, &[(7.0, 23.0), (-1.5, 23.75), (-1.5, 22.25)])],
+            },
+            Level {
+                z: 7.0,
+                contours: vec![
+                    contour(1, &[(7.0, 23.0), (8.0, 23.0), (8.0, 39.0), (7.0, 39.0)]),
+                    contour(2, &[(24.0, 23.0), (22.5, 23.75), (22.5, 22.25)]),
+                ],
+            },
+        ],
+    };
+    stack
+        .prepare(&ValidationOptions::default())
+        .expect("the stack is valid");
+    match delone::psm::reconstruct(&stack, None) {
+        Ok(rec) => {
+            for l in &stack.levels {
+                for p in l.contours.iter().flat_map(|c| &c.points) {
+                    assert!(
+                        rec.mesh
+                            .vertices
+                            .iter()
+                            .any(|v| v.x == p.x && v.y == p.y && v.z == l.z),
+                        "contour vertex {p:?} at z {} lost",
+                        l.z
+                    );
+                }
+            }
+            let report = delone::mesh::check(&rec.mesh);
+            assert!(report.is_ok(), "PSM mesh fails the check: {report:?}");
+        }
+        Err(e) => assert!(
+            matches!(e, delone::psm::PsmError::Check(_)),
+            "refused otherwise than by the mesh check: {e}"
+        ),
+    }
+}
