@@ -1,0 +1,289 @@
+//! Regression tests for defects found by the fuzz targets (`fuzz/`, issue 8). Each test names
+//! the target that found the input (or the known risk it guards), gives the minimised input
+//! inline, and asserts the typed result that the fixed code returns.
+
+use delone::io::ReadErrorKind;
+use delone::io::read::{Format, ReadOptions, read_contours_from_bytes};
+use delone::io::rtstruct::list_rois;
+
+/// Asserts that `bytes` read as an RT Structure Set are refused, before any large allocation,
+/// with a DICOM error naming the element's declared value length and the bytes left.
+fn refused_length(bytes: &[u8], declared: u64) {
+    let e = list_rois(bytes).unwrap_err();
+    match &e.kind {
+        ReadErrorKind::Dicom(m) => assert!(
+            m.contains(&format!("declares a value of {declared} bytes")) && m.contains("left"),
+            "{e}"
+        ),
+        k => panic!("refused as {k:?}, not as a length too large: {e}"),
+    }
+    assert!(!e.to_string().contains('\n'));
+    let e2 = read_contours_from_bytes(
+        bytes,
+        Format::RtStruct,
+        &ReadOptions {
+            roi: Some("1".into()),
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    assert_eq!(e2.kind, e.kind);
+}
+
+/// Known risk of issue 8 (read_rtstruct): a bare explicit VR data set whose first element,
+/// an OB, declares 0xFFFFFFF0 bytes. `dicom-parser` reserved and zero-filled 4 GiB for these
+/// 12 bytes before failing to read them.
+#[test]
+fn regression_rtstruct_bare_explicit_ob_length_4gib() {
+    let bytes = [
+        0x08, 0x00, 0x16, 0x00, b'O', b'B', 0x00, 0x00, 0xF0, 0xFF, 0xFF, 0xFF,
+    ];
+    refused_length(&bytes, 0xFFFF_FFF0);
+}
+
+/// The same in implicit VR: (0008,0016) is a UI by the dictionary, declared 0xFFFFFFF0 bytes.
+#[test]
+fn regression_rtstruct_bare_implicit_ui_length_4gib() {
+    let bytes = [0x08, 0x00, 0x16, 0x00, 0xF0, 0xFF, 0xFF, 0xFF];
+    refused_length(&bytes, 0xFFFF_FFF0);
+}
+
+/// After the `DICM` magic, a file meta element (0002,0002) written with the long-form VR OB
+/// and a length of 0xFFFFFF00 (the meta reader reserved that much for the UID string).
+#[test]
+fn regression_rtstruct_meta_element_length_4gib() {
+    let mut bytes = b"DICM".to_vec();
+    // (0002,0000) UL 4: group length 24.
+    bytes.extend_from_slice(&[0x02, 0x00, 0x00, 0x00, b'U', b'L', 0x04, 0x00, 24, 0, 0, 0]);
+    // (0002,0002) OB, reserved, length 0xFFFFFF00, then 8 bytes of value.
+    bytes.extend_from_slice(&[0x02, 0x00, 0x02, 0x00, b'O', b'B', 0x00, 0x00, 0x00, 0xFF]);
+    bytes.extend_from_slice(&[0xFF, 0xFF, b'1', b'.', b'2', 0, 0, 0, 0, 0]);
+    refused_length(&bytes, 0xFFFF_FF00);
+}
+
+/// The same defect inside an undefined-length sequence item: StructureSetROISequence
+/// (3006,0020) SQ of undefined length, an item of undefined length, then ROIName (3006,0026)
+/// written as UN (long form) declaring 0x7FFFFFF0 bytes.
+#[test]
+fn regression_rtstruct_nested_item_element_length_2gib() {
+    let bytes = [
+        0x06, 0x30, 0x20, 0x00, b'S', b'Q', 0x00, 0x00, 0xFF, 0xFF, 0xFF, 0xFF, // SQ
+        0xFE, 0xFF, 0x00, 0xE0, 0xFF, 0xFF, 0xFF, 0xFF, // item, undefined length
+        0x06, 0x30, 0x26, 0x00, b'U', b'N', 0x00, 0x00, 0xF0, 0xFF, 0xFF, 0x7F, // UN
+        b'B', b'o', b'd', b'y',
+    ];
+    refused_length(&bytes, 0x7FFF_FFF0);
+}
+
+/// read_contour (`fuzz/artifacts/read_contour/crash-b6589fc6…`, base64 `MA==`): the text
+/// `0`, a `.contour` file with zero planes, was accepted with material 0 although no
+/// material occurs in it (the list of materials was empty). A file without edges names no
+/// material: refused at its first line.
+#[test]
+fn regression_contour_zero_planes_names_no_material() {
+    for text in [
+        "0",
+        "1\n0 0 1 0\n0 0\n",
+        "1\n0 0 1 0\n3 0\n0 0 0\n1 0 0\n0 1 0\n",
+    ] {
+        let e = read_contours_from_bytes(text.as_bytes(), Format::Contour, &ReadOptions::default())
+            .unwrap_err();
+        assert!(matches!(e.kind, ReadErrorKind::Syntax(_)), "{text:?}: {e}");
+        assert_eq!(e.line, Some(1), "{text:?}: {e}");
+        assert!(e.to_string().contains("no material"), "{e}");
+    }
+}
+
+/// psm_stack (`fuzz/artifacts/psm_stack/crash-4456a778…`, found in the first minute): a
+/// 1×6 rectangle at z = 4 below a 2×5 rectangle and a small triangle at z = 7 (the fuzz
+/// spec's shapes, coordinates computed by hand from `fuzz/fuzz_targets/common/shapes.rs`).
+/// The stack validates; the PSM's union-of-tetrahedra assembly leaves a non-manifold vertex
+/// that its repairs do not resolve, so it returns `PsmError::Check` (the known limit of the
+/// README). What this test holds today: no panic, and never a mesh that fails the check or
+/// loses a contour vertex. Once the assembly is fixed, `Ok` is the only right answer (the
+/// fuzz target's strict oracle); then tighten the `Err` arm to a failure.
+#[test]
+fn regression_psm_rectangle_below_rectangle_and_triangle() {
+    use delone::contour::{Contour, ContourStack, Level, SourceRef, ValidationOptions};
+    use delone::predicates::Point2;
+    let contour = |i: usize, pts: &[(f64, f64)]| Contour {
+        points: pts.iter().map(|&(x, y)| Point2::new(x, y)).collect(),
+        source: SourceRef {
+            file: None,
+            line: None,
+            contour_index: i,
+        },
+    };
+    let mut stack = ContourStack {
+        levels: vec![
+            Level {
+                z: 4.0,
+                contours: vec![contour(
+                    0,
+                    &[(-15.0, -15.0), (-14.0, -15.0), (-14.0, -9.0), (-15.0, -9.0)],
+                )],
+            },
+            Level {
+                z: 7.0,
+                contours: vec![
+                    contour(1, &[(7.0, -5.0), (9.0, -5.0), (9.0, 0.0), (7.0, 0.0)]),
+                    contour(2, &[(-16.0, -13.0), (-17.5, -12.25), (-17.5, -13.75)]),
+                ],
+            },
+        ],
+    };
+    stack
+        .prepare(&ValidationOptions::default())
+        .expect("the stack is valid");
+    match delone::psm::reconstruct(&stack, None) {
+        Ok(rec) => {
+            let report = delone::mesh::check(&rec.mesh);
+            assert!(report.is_ok(), "PSM mesh fails the check: {report:?}");
+            for l in &stack.levels {
+                for p in l.contours.iter().flat_map(|c| &c.points) {
+                    assert!(
+                        rec.mesh
+                            .vertices
+                            .iter()
+                            .any(|v| v.x == p.x && v.y == p.y && v.z == l.z),
+                        "contour vertex {p:?} at z {} lost",
+                        l.z
+                    );
+                }
+            }
+        }
+        Err(e) => assert!(
+            matches!(e, delone::psm::PsmError::Check(_)),
+            "refused otherwise than by the mesh check: {e}"
+        ),
+    }
+}
+
+/// ism_stack (`fuzz/artifacts/ism_stack/crash-4ce4e24d…`, base64
+/// `////ywH/Fcv4XwAAABUPjf//vv//`, after 549 s): a unit square at z = −1 with corner
+/// (−8, 23) and a unit square at z = 7 with corner (0, 0), polygonised with 16 cells along
+/// the largest side (cell 1.5, as the fuzz target does). `ism::reconstruct` returned `Ok` with
+/// an empty mesh (0 vertices, 0 faces), which fails `mesh::check`: an unchecked result. The
+/// ISM must refuse with a typed `IsmError` or return a mesh that passes the check. FAILS until
+/// the ISM (src/ism, not this helper's) is fixed.
+#[test]
+fn regression_ism_two_far_unit_squares_not_an_empty_ok() {
+    use delone::contour::{Contour, ContourStack, Level, SourceRef, ValidationOptions};
+    use delone::ism::polygonise::PolygoniseOptions;
+    use delone::ism::{IsmOptions, reconstruct};
+    use delone::predicates::Point2;
+    let square = |i: usize, x: f64, y: f64| Contour {
+        points: [(x, y), (x + 1.0, y), (x + 1.0, y + 1.0), (x, y + 1.0)]
+            .iter()
+            .map(|&(x, y)| Point2::new(x, y))
+            .collect(),
+        source: SourceRef {
+            file: None,
+            line: None,
+            contour_index: i,
+        },
+    };
+    let stack = ContourStack {
+        levels: vec![
+            Level {
+                z: -1.0,
+                contours: vec![square(0, -8.0, 23.0)],
+            },
+            Level {
+                z: 7.0,
+                contours: vec![square(1, 0.0, 0.0)],
+            },
+        ],
+    };
+    let mut cs = stack.to_sections();
+    cs.prepare(&ValidationOptions::default())
+        .expect("two unit squares on two planes are valid");
+    let opts = IsmOptions {
+        polygonise: PolygoniseOptions {
+            cell: Some(24.0 / 16.0),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    if let Ok(r) = reconstruct(&cs, &opts) {
+        let report = delone::mesh::check(&r.mesh);
+        assert!(
+            report.is_ok(),
+            "ism::reconstruct returned Ok with a mesh that fails the check: {report:?}"
+        );
+    }
+}
+
+/// read_rtstruct (`tests/data/fuzz/rtstruct_oom_cae3b761.dcm`, see the README there): a
+/// mutated implicit VR data set where `dicom-parser` reserves 1.85 GB inside a sequence; the
+/// length guard's walk diverges from the parser's before that point. FAILS until the guard
+/// follows the parser there (it must refuse with the guard's DICOM error).
+#[test]
+fn regression_rtstruct_guard_follows_parser_in_sequence() {
+    let bytes = include_bytes!("data/fuzz/rtstruct_oom_cae3b761.dcm");
+    let e = list_rois(bytes).unwrap_err();
+    assert!(
+        matches!(&e.kind, ReadErrorKind::Dicom(m) if m.contains("declares a value of")),
+        "{e}"
+    );
+}
+
+/// psm_stack with `DELONE_FUZZ_LENIENT=1` (`fuzz/artifacts/psm_stack/crash-79183868…`, base64
+/// `KwD/f39/f3//d3d3dwAAACB3d39/fwB/x38vMP9/x8dHg0dH`): a triangle at z = 0, a 1×16 rectangle
+/// and a small triangle at z = 7 (coordinates computed by hand from the fuzz spec). The PSM
+/// returned `Ok` with a mesh that lacks the contour vertex (24, 23) at z = 7: a contour vertex
+/// lost. FAILS until the PSM (src/psm, not this helper's) is fixed: `Ok` must keep every
+/// contour vertex and pass the check (or the PSM refuses with its typed check error).
+#[test]
+fn regression_psm_keeps_every_contour_vertex() {
+    use delone::contour::{Contour, ContourStack, Level, SourceRef, ValidationOptions};
+    use delone::predicates::Point2;
+    let contour = |i: usize, pts: &[(f64, f64)]| Contour {
+        points: pts.iter().map(|&(x, y)| Point2::new(x, y)).collect(),
+        source: SourceRef {
+            file: None,
+            line: None,
+            contour_index: i,
+        },
+    };
+    let mut stack = ContourStack {
+        levels: vec![
+            Level {
+                z: 0.0,
+                contours: vec![contour(0, &[(7.0, 23.0), (-1.5, 23.75), (-1.5, 22.25)])],
+            },
+            Level {
+                z: 7.0,
+                contours: vec![
+                    contour(1, &[(7.0, 23.0), (8.0, 23.0), (8.0, 39.0), (7.0, 39.0)]),
+                    contour(2, &[(24.0, 23.0), (22.5, 23.75), (22.5, 22.25)]),
+                ],
+            },
+        ],
+    };
+    stack
+        .prepare(&ValidationOptions::default())
+        .expect("the stack is valid");
+    match delone::psm::reconstruct(&stack, None) {
+        Ok(rec) => {
+            for l in &stack.levels {
+                for p in l.contours.iter().flat_map(|c| &c.points) {
+                    assert!(
+                        rec.mesh
+                            .vertices
+                            .iter()
+                            .any(|v| v.x == p.x && v.y == p.y && v.z == l.z),
+                        "contour vertex {p:?} at z {} lost",
+                        l.z
+                    );
+                }
+            }
+            let report = delone::mesh::check(&rec.mesh);
+            assert!(report.is_ok(), "PSM mesh fails the check: {report:?}");
+        }
+        Err(e) => assert!(
+            matches!(e, delone::psm::PsmError::Check(_)),
+            "refused otherwise than by the mesh check: {e}"
+        ),
+    }
+}
