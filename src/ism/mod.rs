@@ -24,8 +24,8 @@
 //!    contour vertices, bounded and closed on the contours' box plus a margin (§11.1).
 //! 4. [`slice`] — contours of the surface on given planes (§9.3.1).
 //!
-//! The library returns the mesh unchecked; callers that write it run `mesh::check` first
-//! (the CLI does).
+//! The library checks the mesh (`mesh::require_ok`) before it returns it: a surface that fails
+//! the check (for example none at all, when the lattice misses it) is an `IsmError::Check`.
 
 pub mod constraints;
 pub mod polygonise;
@@ -76,6 +76,8 @@ pub enum IsmError {
         solve::DENSE_MAX
     )]
     ScalableUnavailable { constraints: usize },
+    #[error("the polygonised surface fails the mesh check: {0}")]
+    Check(String),
 }
 
 /// All ISM options.
@@ -178,6 +180,8 @@ pub fn reconstruct_with_progress(
         .map(|c| c.location)
         .collect();
     let (mesh, pstats) = polygonise::polygonise(&mut fit.implicit, &seeds, &lattice)?;
+    // Every returned mesh is checked (an empty one too: no surface crossed the lattice).
+    crate::mesh::require_ok(&mesh).map_err(|e| IsmError::Check(e.to_string()))?;
     let t3 = Instant::now();
     Ok(IsmResult {
         mesh,

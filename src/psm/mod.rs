@@ -265,6 +265,28 @@ pub fn reconstruct(
             serde_json::to_string(&stats.repairs).unwrap_or_default()
         ))
     })?;
+    // Nothing dropped silently: every input contour vertex must be a surface vertex (a contour
+    // whose region got no kept tetrahedron on either side would vanish).
+    let on_mesh: std::collections::HashSet<[u64; 3]> = mesh
+        .vertices
+        .iter()
+        .map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
+        .collect();
+    for (li, l) in stack.levels.iter().enumerate() {
+        for (ci, c) in l.contours.iter().enumerate() {
+            if let Some((vi, p)) =
+                c.points.iter().enumerate().find(|(_, p)| {
+                    !on_mesh.contains(&[p.x.to_bits(), p.y.to_bits(), l.z.to_bits()])
+                })
+            {
+                return Err(PsmError::Check(format!(
+                    "level {li} (z = {}), contour {ci} (input contour {}): vertex {vi} ({}, {}) \
+                     is not on the surface (its region kept no tetrahedron)",
+                    l.z, c.source.contour_index, p.x, p.y
+                )));
+            }
+        }
+    }
     stats.shells = assembly::shells(&mesh);
     let t4 = Instant::now();
     stats.seconds.check = (t4 - t3).as_secs_f64();
