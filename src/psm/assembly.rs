@@ -42,7 +42,8 @@
 //! 4. *forced* — when the tiers above change nothing (or after 64 rounds), only fills: around an
 //!    edge every gap but the largest (or the one open to the outside of the complex), at a
 //!    vertex every empty wedge of its star not open to the outside but the largest, then the
-//!    rest. Only filling, so this phase ends (at worst with the whole star kept). The result
+//!    rest. Only filling, so this phase would end by itself (at worst with the whole star
+//!    kept); it is cut at 320 rounds in all, since each recomputes the boundary. The result
 //!    is manifold but there the surface no longer reproduces the input cross-sections and may
 //!    gain handles; counted in `forced_places` / `forced_fills`, and the CLI prints a note.
 //!
@@ -229,7 +230,9 @@ impl Complex {
         let mut vt = self.vertex_tets();
         // Once the exact repairs are stuck, only forced fills (monotone: this ends).
         let mut forced = false;
-        for _round in 0..100_000 {
+        // Each round recomputes the boundary (O(n)): bounded for large inputs; what remains
+        // is reported as unresolved and the mesh check refuses it.
+        for _round in 0..320 {
             counts.rounds += 1;
             let bnd = self.boundary();
             let (bad_edges, bad_vertices) = non_manifold(&bnd, self.positions.len());
