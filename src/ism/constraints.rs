@@ -47,7 +47,9 @@
 //! # Local spacing
 //! Every constraint carries the *spacing* of its contour: the median of the contour's edge
 //! lengths (the median, so that a tiny edge left by a cut passing near a mesh vertex does not
-//! count as the sampling size). The two rules below are relative to it, never absolute.
+//! count as the sampling size), but at most the margin offset β·D (on a coarse contour, a
+//! 4-vertex square, the median edge exceeds the offset and the minimum-spacing rule would
+//! otherwise drop every margin). The two rules below are relative to it, never absolute.
 //!
 //! # Crowding filter (§9.1)
 //! Where planes cross, hand-drawn contours put nearly coincident points of different planes.
@@ -453,7 +455,9 @@ fn section_constraints(
             .map(|i| norm(sub(pts[(i + 1) % n], pts[i])))
             .collect();
         edges.sort_by(f64::total_cmp);
-        let spacing = edges[n / 2];
+        // Never above the margin offset: on a coarse contour (a 4-vertex square) the median
+        // edge exceeds the offset, and the minimum-spacing rule would drop every margin.
+        let spacing = edges[n / 2].min(opts.margin_size_fraction * diag);
         for i in 0..n {
             let prev = pts[(i + n - 1) % n];
             let p = pts[i];
