@@ -380,32 +380,7 @@ impl Complex {
             let n = bnd.iter().filter(|f| f.contains(&sigma[1])).count();
             return n.saturating_sub(2);
         }
-        let mut by_other: HashMap<u32, Vec<usize>> = HashMap::new();
-        for (k, f) in bnd.iter().enumerate() {
-            for &x in f {
-                if x != w {
-                    by_other.entry(x).or_default().push(k);
-                }
-            }
-        }
-        let excess: usize = by_other.values().map(|l| l.len().saturating_sub(2)).sum();
-        let mut parent: Vec<usize> = (0..bnd.len()).collect();
-        fn find(p: &mut [usize], mut x: usize) -> usize {
-            while p[x] != x {
-                p[x] = p[p[x]];
-                x = p[x];
-            }
-            x
-        }
-        for l in by_other.values() {
-            for w2 in l.windows(2) {
-                let (a, b) = (find(&mut parent, w2[0]), find(&mut parent, w2[1]));
-                parent[a] = b;
-            }
-        }
-        let fans = (0..bnd.len())
-            .filter(|&k| find(&mut parent, k) == k)
-            .count();
+        let (excess, fans) = fans_at(w, &bnd);
         excess + fans.saturating_sub(1)
     }
 
@@ -925,6 +900,41 @@ impl Complex {
     }
 }
 
+/// Union–find root with path halving (the disjoint sets of the fan and component searches).
+fn find(p: &mut [usize], mut x: usize) -> usize {
+    while p[x] != x {
+        p[x] = p[p[x]];
+        x = p[x];
+    }
+    x
+}
+
+/// The fans at vertex `v` of `faces` (all containing `v`): faces are linked through their
+/// shared edges (v, x). Returns the excess faces over two summed over those edges, and the
+/// number of fans.
+fn fans_at(v: u32, faces: &[[u32; 3]]) -> (usize, usize) {
+    let mut by_other: HashMap<u32, Vec<usize>> = HashMap::new();
+    for (k, f) in faces.iter().enumerate() {
+        for &x in f {
+            if x != v {
+                by_other.entry(x).or_default().push(k);
+            }
+        }
+    }
+    let excess: usize = by_other.values().map(|l| l.len().saturating_sub(2)).sum();
+    let mut parent: Vec<usize> = (0..faces.len()).collect();
+    for l in by_other.values() {
+        for w in l.windows(2) {
+            let (a, b) = (find(&mut parent, w[0]), find(&mut parent, w[1]));
+            parent[a] = b;
+        }
+    }
+    let fans = (0..faces.len())
+        .filter(|&k| find(&mut parent, k) == k)
+        .count();
+    (excess, fans)
+}
+
 /// Face-connected components (through faces containing `v`) of the tetrahedra `set`.
 fn components(set: &[u32], v: u32, tets: &[CTet]) -> Vec<Vec<u32>> {
     let mut by_face: HashMap<[u32; 3], Vec<usize>> = HashMap::new();
@@ -936,13 +946,6 @@ fn components(set: &[u32], v: u32, tets: &[CTet]) -> Vec<Vec<u32>> {
         }
     }
     let mut parent: Vec<usize> = (0..set.len()).collect();
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
-        }
-        x
-    }
     for l in by_face.values() {
         if l.len() == 2 {
             let (a, b) = (find(&mut parent, l[0]), find(&mut parent, l[1]));
@@ -988,31 +991,8 @@ pub fn non_manifold(faces: &[[u32; 3]], nv: usize) -> (Vec<(u32, u32)>, Vec<u32>
             continue;
         }
         let v = v as u32;
-        // Union faces sharing an edge (v, x).
-        let mut by_other: HashMap<u32, Vec<usize>> = HashMap::new();
-        for (k, &fi) in fl.iter().enumerate() {
-            for &x in &faces[fi] {
-                if x != v {
-                    by_other.entry(x).or_default().push(k);
-                }
-            }
-        }
-        let mut parent: Vec<usize> = (0..fl.len()).collect();
-        fn find(p: &mut [usize], mut x: usize) -> usize {
-            while p[x] != x {
-                p[x] = p[p[x]];
-                x = p[x];
-            }
-            x
-        }
-        for l in by_other.values() {
-            for w in l.windows(2) {
-                let (a, b) = (find(&mut parent, w[0]), find(&mut parent, w[1]));
-                parent[a] = b;
-            }
-        }
-        let r0 = find(&mut parent, 0);
-        if (1..fl.len()).any(|k| find(&mut parent, k) != r0) {
+        let at: Vec<[u32; 3]> = fl.iter().map(|&fi| faces[fi]).collect();
+        if fans_at(v, &at).1 > 1 {
             bad_vertices.push(v);
         }
     }
@@ -1054,13 +1034,6 @@ pub struct ShellInfo {
 pub fn shells(mesh: &TriMesh) -> Vec<ShellInfo> {
     let nf = mesh.triangles.len();
     let mut parent: Vec<usize> = (0..nf).collect();
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
-        }
-        x
-    }
     let mut by_edge: HashMap<(u32, u32), usize> = HashMap::new();
     for (i, f) in mesh.triangles.iter().enumerate() {
         for k in 0..3 {
