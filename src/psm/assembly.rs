@@ -456,8 +456,7 @@ impl Complex {
                 cands.push((part, true));
             }
             for (star, partial) in cands {
-                if self.cone_candidate(sigma, &star, partial, base, z, zo, slab, vt, faces, counts)
-                {
+                if self.cone_candidate(sigma, &star, partial, base, z, zo, vt, faces, counts) {
                     return true;
                 }
             }
@@ -476,7 +475,6 @@ impl Complex {
         base: (f64, f64),
         z: f64,
         zo: f64,
-        _slab: u32,
         vt: &mut Vec<Vec<u32>>,
         faces: &mut HashMap<[u32; 3], [u32; 2]>,
         counts: &mut RepairCounts,
