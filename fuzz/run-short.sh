@@ -29,7 +29,12 @@ if ! cargo fuzz --version >/dev/null 2>&1; then
     cargo install cargo-fuzz --locked
 fi
 targets="${FUZZ_TARGETS:-$(cargo fuzz list)}"
-cargo +nightly fuzz build -O -a
+# 16 codegen units instead of cargo-fuzz's default of 1: the cold instrumented build of the
+# library and its dependencies (faer, nalgebra, dicom) is several times faster on 2 cores, at a
+# small cost in executions per second. `fuzz run` below gets the same flags, so it reuses this
+# build instead of starting another.
+build_flags=(-O -a --codegen-units 16)
+cargo +nightly fuzz build "${build_flags[@]}"
 skip_targets=" ${FUZZ_SKIP_TARGETS-read_rtstruct} "
 for t in $targets; do
     if [[ "$skip_targets" == *" $t "* ]]; then
@@ -46,7 +51,7 @@ for t in $targets; do
     echo "fuzz: $t for ${secs}s${lenient[*]+ (${lenient[*]})}"
     log="corpus/$t.log"
     status=0
-    env ${lenient[@]+"${lenient[@]}"} cargo +nightly fuzz run -O -a "$t" "corpus/$t" ${seeds[@]+"${seeds[@]}"} -- \
+    env ${lenient[@]+"${lenient[@]}"} cargo +nightly fuzz run "${build_flags[@]}" "$t" "corpus/$t" ${seeds[@]+"${seeds[@]}"} -- \
         -max_total_time="$secs" -timeout="$timeout" -rss_limit_mb=4096 \
         -malloc_limit_mb="$mb" -max_len=65536 -print_final_stats=1 \
         >"$log" 2>&1 || status=$?

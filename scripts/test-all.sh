@@ -18,6 +18,9 @@ if ((${#need[@]})); then
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${need[@]}"
 fi
 
+# A CI build is cold: incremental artefacts would only cost disk (several GB) and time.
+export CARGO_INCREMENTAL=0
+
 cargo fmt --all --check
 cargo clippy --all-targets --features cgal -- -D warnings
 cargo test --features cgal
