@@ -8,12 +8,7 @@
 # "psm_stack": the PSM's assembly still refuses some valid stacks with a typed mesh-check error,
 # the known limit of the README) run with DELONE_FUZZ_LENIENT=1, which fails only on panics and
 # wrong results; FUZZ_LENIENT_TARGETS="" runs every target strictly.
-# OPEN FINDING, so read_rtstruct is left out of the default short run (FUZZ_SKIP_TARGETS,
-# default "read_rtstruct"; FUZZ_SKIP_TARGETS="" runs it): a mutated 2.5 KB implicit-VR data set
-# (tests/data/fuzz/rtstruct_oom_cae3b761.dcm) makes dicom-parser allocate and touch > 4 GB
-# inside a sequence that the reader's length guard does not follow yet; libFuzzer finds such an
-# input within seconds (fuzz/README.md). When it runs, read_rtstruct gets a 4096 MB malloc limit
-# (FUZZ_RTSTRUCT_MALLOC_MB). Longer runs: see fuzz/README.md.
+# FUZZ_SKIP_TARGETS="a b" leaves targets out (default: none). Longer runs: see fuzz/README.md.
 set -euo pipefail
 cd "$(dirname "$0")"
 secs="${FUZZ_SECONDS:-30}"
@@ -35,10 +30,10 @@ targets="${FUZZ_TARGETS:-$(cargo fuzz list)}"
 # build instead of starting another.
 build_flags=(-O -a --codegen-units 16)
 cargo +nightly fuzz build "${build_flags[@]}"
-skip_targets=" ${FUZZ_SKIP_TARGETS-read_rtstruct} "
+skip_targets=" ${FUZZ_SKIP_TARGETS-} "
 for t in $targets; do
     if [[ "$skip_targets" == *" $t "* ]]; then
-        echo "fuzz: $t SKIPPED (open finding, see the comment at the top of this script)"
+        echo "fuzz: $t SKIPPED (FUZZ_SKIP_TARGETS)"
         continue
     fi
     mkdir -p "corpus/$t"
@@ -47,7 +42,6 @@ for t in $targets; do
     lenient=()
     if [[ "$lenient_targets" == *" $t "* ]]; then lenient=(DELONE_FUZZ_LENIENT=1); fi
     mb="$malloc_mb"
-    if [ "$t" = read_rtstruct ]; then mb="${FUZZ_RTSTRUCT_MALLOC_MB:-4096}"; fi
     echo "fuzz: $t for ${secs}s${lenient[*]+ (${lenient[*]})}"
     log="corpus/$t.log"
     status=0

@@ -336,9 +336,13 @@ pub(crate) fn parse_for_surface(bytes: &[u8], roi: Option<&str>) -> Result<RawIn
 
 /// The length guard of the module docs: a walk over the element headers that mirrors
 /// `dicom-parser` (0.10) closely enough that every value it would allocate for has been seen,
-/// and checked against the bytes that remain. Where the walk cannot follow the stream (a
-/// header cut short, an item header where an element is due, an undefined meta length, a
-/// deflated data set) it stops without a verdict: the parser refuses the same bytes there.
+/// and checked against the bytes that remain. Where the walk stops (a header cut short, an
+/// element where an item header is due, an element overrunning its sequence, an undefined
+/// meta length, a deflated data set) it gives no verdict: the parser refuses the same bytes
+/// there without reading further. The first version of this walk treated every (FFFE,xxxx)
+/// tag as an item tag, while the parser reads one that is not the item delimiter, where an
+/// element is due, as an ordinary element: a mutated file made it reserve 1.85 GB
+/// (`tests/rtstruct_alloc.rs`).
 mod lengths {
     use super::{ReadError, ReadErrorKind};
     use dicom_core::dictionary::{DataDictionary, DataDictionaryEntry};
@@ -355,20 +359,13 @@ mod lengths {
         ExplicitBe,
     }
 
-    enum Ctx {
-        /// A sequence: item headers are due; `pixel` for encapsulated pixel data, whose items
-        /// are opaque fragments.
-        Seq { end: Option<usize>, pixel: bool },
-        /// An item of a data set sequence: elements are due.
-        Item { end: Option<usize> },
-    }
-
-    impl Ctx {
-        fn end(&self) -> Option<usize> {
-            match *self {
-                Ctx::Seq { end, .. } | Ctx::Item { end } => end,
-            }
-        }
+    /// One entry of the parser's delimiter stack (`seq_delimiters` of dicom-parser's
+    /// `DataSetReader`): a sequence or an item, its end when its length is defined, and
+    /// whether it belongs to encapsulated pixel data (whose items are opaque fragments).
+    struct Tok {
+        item: bool,
+        end: Option<usize>,
+        pixel: bool,
     }
 
     fn u16_at(b: &[u8], pos: usize, big: bool) -> Option<u16> {
@@ -472,70 +469,135 @@ mod lengths {
         check_data_set(b, pos, enc)
     }
 
-    /// A data set from `start` to the end of `b`.
+    /// A data set from `start` to the end of `b`, walked as dicom-parser's `DataSetReader`
+    /// (0.10) tokenises it: the same delimiter stack, the same `in_sequence` state (an item
+    /// header is due, not an element), the same end checks of defined lengths. Where the
+    /// parser stops with an error the walk stops without a verdict.
     pub(super) fn check_data_set(b: &[u8], start: usize, enc: Encoding) -> Result<(), ReadError> {
         let mut pos = start;
-        let mut stack: Vec<Ctx> = Vec::new();
+        let mut stack: Vec<Tok> = Vec::new();
+        let mut in_sequence = false;
+        // The parser checks defined ends only after some tokens (values, delimiters, empty
+        // items and sequences); elsewhere a position past an end is not noticed at once.
+        let mut check_end = false;
+        // Encapsulated pixel data just started: its first item header comes next.
+        let mut pixel_start = false;
         loop {
-            while let Some(end) = stack.last().and_then(Ctx::end) {
-                if pos >= end {
-                    stack.pop();
-                } else {
-                    break;
+            while check_end {
+                match stack.last() {
+                    Some(&Tok {
+                        item,
+                        end: Some(end),
+                        ..
+                    }) if end == pos => {
+                        in_sequence = item;
+                        stack.pop();
+                    }
+                    // The parser refuses an element that overruns its sequence or item.
+                    Some(&Tok { end: Some(end), .. }) if end < pos => return Ok(()),
+                    _ => check_end = false,
                 }
             }
-            if pos >= b.len() {
-                return Ok(());
-            }
-            let in_seq = matches!(stack.last(), Some(Ctx::Seq { .. }));
-            let pixel = matches!(stack.last(), Some(Ctx::Seq { pixel: true, .. }));
             let Some((tag, vr, len, h)) = header(b, pos, enc) else {
+                // Cut short: the parser ends (at a tag) or fails; it allocates nothing more.
                 return Ok(());
             };
             let value = pos + h;
-            if tag.0 == 0xFFFE {
+            if in_sequence || pixel_start {
+                // An item header is due; anything but the three item tags is an error.
+                if tag.0 != 0xFFFE {
+                    return Ok(());
+                }
                 match tag.1 {
-                    0xE000 if len == UNDEFINED => {
-                        if pixel {
-                            return Ok(());
-                        }
-                        stack.push(Ctx::Item { end: None });
-                        pos = value;
-                    }
                     0xE000 => {
-                        let end = fits(b, tag, pos, value, len)?;
-                        if pixel {
-                            pos = end;
+                        let Some(pixel) = stack.last().map(|t| t.pixel) else {
+                            return Ok(());
+                        };
+                        let end = if len == UNDEFINED {
+                            None
                         } else {
-                            stack.push(Ctx::Item { end: Some(end) });
-                            pos = value;
-                        }
+                            Some(fits(b, tag, pos, value, len)?)
+                        };
+                        in_sequence = false;
+                        check_end = len == 0;
+                        stack.push(Tok {
+                            item: true,
+                            end,
+                            pixel: pixel || pixel_start,
+                        });
                     }
-                    0xE00D | 0xE0DD => {
+                    0xE00D if !pixel_start => {
                         stack.pop();
-                        pos = value;
+                        in_sequence = true;
+                        check_end = true;
+                    }
+                    0xE0DD => {
+                        stack.pop();
+                        in_sequence = false;
+                        // (empty encapsulated pixel data is not followed by an end check)
+                        check_end = !pixel_start;
                     }
                     _ => return Ok(()),
                 }
+                pixel_start = false;
+                pos = value;
                 continue;
             }
-            if in_seq {
-                return Ok(());
+            if let Some(&Tok {
+                item: true,
+                pixel: true,
+                end,
+                ..
+            }) = stack.last()
+            {
+                // A pixel fragment: the whole item is one value (checked when it opened).
+                let Some(end) = end else { return Ok(()) };
+                pos = end;
+                check_end = true;
+                continue;
             }
-            if vr == VR::SQ || len == UNDEFINED {
+            if vr == VR::SQ {
                 let end = if len == UNDEFINED {
                     None
                 } else {
                     Some(fits(b, tag, pos, value, len)?)
                 };
-                stack.push(Ctx::Seq {
+                in_sequence = true;
+                check_end = len == 0;
+                stack.push(Tok {
+                    item: false,
                     end,
-                    pixel: tag == PIXEL_DATA && len == UNDEFINED,
+                    pixel: false,
                 });
-                pos = value;
+            } else if tag == Tag(0xFFFE, 0xE00D) {
+                // An item delimiter: ignored outside any sequence, else it closes the item.
+                if stack.pop().is_some() {
+                    in_sequence = true;
+                    check_end = true;
+                }
+            } else if tag == PIXEL_DATA && len == UNDEFINED {
+                stack.push(Tok {
+                    item: false,
+                    end: None,
+                    pixel: true,
+                });
+                pixel_start = true;
+            } else if len == UNDEFINED {
+                // Any other element of undefined length is read as a data set sequence (any
+                // tag, item tags other than the delimiter included).
+                in_sequence = true;
+                stack.push(Tok {
+                    item: false,
+                    end: None,
+                    pixel: false,
+                });
             } else {
+                // A value, read (and allocated) whole: this is the check that matters.
                 pos = fits(b, tag, pos, value, len)?;
+                check_end = true;
+                continue;
             }
+            pos = value;
         }
     }
 }
