@@ -1,10 +1,11 @@
 //! ISM benchmark, one measured run per case (the large cases take seconds to minutes, too long
 //! for criterion's repeated sampling): solve + evaluation for n = 1k, 4k, 10k constraints
-//! (dense LBLᵀ) and 1e5 (scalable, ferreus_rbf), and the polygonisation of the bunny cut by
-//! 3 × 4 planes at the default resolution.
+//! (dense LBLᵀ), 10k and 1e5 (scalable: partition of unity, `ism::pou`), and the
+//! polygonisation of the bunny cut by 3 × 4 planes at the default resolution.
 //!
-//! `cargo bench --bench ism` runs the dense cases and the bunny; `ISM_BENCH=1k,4k` selects
-//! cases (1k, 4k, 10k dense; 10k-scalable, 100k with `--features scalable`; bunny). Each line
+//! `cargo bench --bench ism` runs every case but the FMM ones; `ISM_BENCH=1k,4k` selects cases
+//! (1k, 4k, 10k dense; 10k-scalable, 100k, 100k-surface; 10k-fmm and 100k-fmm with
+//! `--features ferreus`; bunny). Each line
 //! gives wall seconds and the process's CPU seconds (user + system, from /proc/self/stat) for
 //! the stage: the machine is shared, CPU time is the steadier figure. Results:
 //! `benches/README.md`.
@@ -128,6 +129,34 @@ fn read_obj(path: &str) -> TriMesh {
     m
 }
 
+/// The whole method at n ≈ 1e5 on the scalable path: sphere sections (60 planes × 555 points),
+/// constraints, fit, polygonisation at the default resolution, and the mesh check.
+fn bench_surface_100k() {
+    let cs = sphere_sections(60, 555);
+    let (t0, c0) = (Instant::now(), cpu_seconds());
+    let r = match reconstruct(&cs, &IsmOptions::default()) {
+        Ok(r) => r,
+        Err(e) => {
+            println!("100k-surface: {e}");
+            return;
+        }
+    };
+    let total = t0.elapsed().as_secs_f64();
+    let total_cpu = cpu_seconds() - c0;
+    println!(
+        "100k-surface  n = {:>6}  {} ({:?}): constraints {:.2} s, fit {:.2} s, polygonise {:.2} s ({} evaluations, {} triangles, checked), total {total:.2} s ({total_cpu:.1} CPU-s), residual {:.2e}",
+        r.constraints.constraints.len(),
+        r.fit.implicit.solver().name(),
+        r.fit.pou,
+        r.timings.constraints,
+        r.timings.solve,
+        r.timings.polygonise,
+        r.polygonise.evaluations,
+        r.mesh.triangles.len(),
+        r.fit.residual
+    );
+}
+
 fn bench_bunny() {
     let m = read_obj(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -187,7 +216,8 @@ fn bench_bunny() {
 }
 
 fn main() {
-    let sel = std::env::var("ISM_BENCH").unwrap_or_else(|_| "1k,4k,10k,bunny".into());
+    let sel = std::env::var("ISM_BENCH")
+        .unwrap_or_else(|_| "1k,4k,10k,10k-scalable,100k,100k-surface,bunny".into());
     // `cargo bench` passes --bench; nothing else is parsed.
     for case in sel.split(',') {
         match case.trim() {
@@ -196,6 +226,9 @@ fn main() {
             "10k" => bench_solve("10k", 10_000, Solver::Dense),
             "10k-scalable" => bench_solve("10k", 10_000, Solver::Scalable),
             "100k" => bench_solve("100k", 100_000, Solver::Scalable),
+            "100k-surface" => bench_surface_100k(),
+            "10k-fmm" => bench_solve("10k", 10_000, Solver::Fmm),
+            "100k-fmm" => bench_solve("100k", 100_000, Solver::Fmm),
             "bunny" => bench_bunny(),
             other => eprintln!("unknown case {other}"),
         }

@@ -30,6 +30,7 @@ mod ism_common;
 use delone::contour::CrossSections;
 use delone::ism::polygonise::PolygoniseOptions;
 use delone::ism::slice::slice_mesh;
+use delone::ism::solve::Solver;
 use delone::ism::{IsmOptions, reconstruct};
 use delone::mesh::TriMesh;
 use delone::predicates::Point3;
@@ -58,9 +59,26 @@ const QUARTERS: &[f64] = &[0.2, 0.4, 0.6, 0.8];
 /// Rebuilds the shape from its cuts, checks the mesh, reports and returns the Hausdorff
 /// distance relative to the original's bounding-box diagonal, and the re-slice distance.
 fn rebuild(name: &str, original: &TriMesh, cs: &CrossSections, cells: f64) -> (f64, f64, f64) {
+    rebuild_with(name, original, cs, cells, Solver::Auto)
+}
+
+fn rebuild_with(
+    name: &str,
+    original: &TriMesh,
+    cs: &CrossSections,
+    cells: f64,
+    solver: Solver,
+) -> (f64, f64, f64) {
     let ext = extent(cs);
     let (contours, points) = count_points(cs);
-    let r = reconstruct(cs, &opts(cells, ext)).unwrap();
+    let mut o = opts(cells, ext);
+    o.solver = solver;
+    let r = reconstruct(cs, &o).unwrap();
+    if solver == Solver::Scalable {
+        let stats = r.fit.pou.expect("the scalable path reports its pieces");
+        println!("{name}: {stats:?}");
+        assert!(stats.pieces > 1, "{name}: one piece is the dense path");
+    }
     let rep = assert_checked(&r.mesh, name);
     // Residual relative to the data's extent (the criterion); absolute value printed.
     assert!(
@@ -119,6 +137,23 @@ fn bunny_cut_by_3x4_planes() {
         ab <= 1.0 / 3.0,
         "ISM → original {ab} of the diagonal: leak to the box"
     );
+    assert!(reslice <= 0.02, "re-slice {reslice} of the diagonal");
+}
+
+/// The scalable path (partition of unity, `ism::pou`) on the same cuts, with the same bounds
+/// as the dense path: the blend of local fits must find every part and not leak.
+#[test]
+fn sphere_and_bunny_on_the_scalable_path() {
+    let m = read_mesh(&shared("sphere966.off"));
+    let cs = cut(&m, &axis_planes(&m, [QUARTERS, QUARTERS, QUARTERS]));
+    let (ab, ba, reslice) = rebuild_with("sphere966 3x4 pou", &m, &cs, 40.0, Solver::Scalable);
+    assert!(ab.max(ba) <= 0.05, "Hausdorff {ab} / {ba} of the diagonal");
+    assert!(reslice <= 0.02, "re-slice {reslice} of the diagonal");
+    let m = read_mesh(&shared("bunny.obj"));
+    let cs = cut(&m, &axis_planes(&m, [QUARTERS, QUARTERS, QUARTERS]));
+    let (ab, ba, reslice) = rebuild_with("bunny 3x4 pou", &m, &cs, 40.0, Solver::Scalable);
+    assert!(ba <= 0.15, "original → ISM {ba}: a part is missing");
+    assert!(ab <= 1.0 / 3.0, "ISM → original {ab}: leak to the box");
     assert!(reslice <= 0.02, "re-slice {reslice} of the diagonal");
 }
 

@@ -291,57 +291,126 @@ fn bad_contours_are_named() {
     ));
 }
 
-#[cfg(feature = "scalable")]
-/// Both paths on the same constraints: dense within 1e-8, scalable within 1e-5; the two
-/// functions agree away from the constraints.
+/// The scalable path (partition of unity of local dense fits) on the constraints of nine cuts
+/// of a sphere: several pieces, residual at every constraint within 1e-8 of the data's ±1
+/// (the issue asks ≤ 1e-5 of the scalable path), and the blended function has the dense
+/// interpolant's sign wherever that one is clearly away from zero.
 #[test]
-fn dense_and_scalable_residuals() {
+fn scalable_path_interpolates_and_agrees_with_dense() {
     let balls = [(Point3::new(0.0, 0.0, 0.0), 1.0)];
     let cuts: Vec<(usize, f64)> = (0..9).map(|i| (2, -0.8 + 0.2 * i as f64)).collect();
     let cs = sphere_sections(&balls, &cuts, 170);
     let set = build_constraints(&cs, &ConstraintOptions::default()).unwrap();
     let n = set.constraints.len();
     let mut dense = fit_constraints(&set.constraints, Solver::Dense).unwrap();
-    let mut scal = fit_constraints(&set.constraints, Solver::Scalable).unwrap();
+    let mut pou = fit_constraints(&set.constraints, Solver::Scalable).unwrap();
+    let stats = pou.pou.expect("piece statistics of the scalable path");
     println!(
-        "n = {n}: dense residual {:.3e}, scalable residual {:.3e}",
-        dense.residual, scal.residual
+        "n = {n}: dense residual {:.3e}, scalable residual {:.3e}, {stats:?}",
+        dense.residual, pou.residual
+    );
+    assert!(matches!(pou.implicit, Implicit::Pou(_)));
+    assert!(stats.pieces > 1, "{stats:?}");
+    assert!(
+        stats.largest_piece <= delone::ism::pou::LEAF_MAX.max(n / 2),
+        "{stats:?}"
     );
     assert!(dense.residual <= 1e-8);
-    assert!(scal.residual <= 1e-5);
-    assert!(matches!(scal.implicit, Implicit::Scalable(_)));
+    assert!(pou.residual <= 1e-8, "residual {}", pou.residual);
+    // Probes on a lattice through the ball and around it.
+    let probes: Vec<Point3> = (0..11 * 11 * 11)
+        .map(|i| {
+            let c = |k: usize| -1.25 + 0.25 * k as f64;
+            Point3::new(c(i % 11), c(i / 11 % 11), c(i / 121))
+        })
+        .collect();
+    let a = dense.implicit.eval_many(&probes);
+    let b = pou.implicit.eval_many(&probes);
+    let mut compared = 0;
+    for ((p, x), y) in probes.iter().zip(&a).zip(&b) {
+        assert!(y.is_finite(), "f({p:?}) = {y}");
+        if x.abs() > 0.25 {
+            compared += 1;
+            assert_eq!(x.signum(), y.signum(), "at {p:?}: dense {x}, scalable {y}");
+        }
+    }
+    assert!(compared > 500, "{compared} probes compared");
+}
+
+/// The whole method on the scalable path: two balls still give two closed shells near the
+/// unit ball's volume, as on the dense path (`two_balls_give_two_shells`).
+#[test]
+fn scalable_path_end_to_end_two_balls() {
+    let balls = [
+        (Point3::new(-2.0, 0.0, 0.0), 1.0),
+        (Point3::new(2.0, 0.0, 0.0), 1.0),
+    ];
+    let cuts = [(2, -0.6), (2, 0.0), (2, 0.6), (0, -2.0), (0, 2.0), (1, 0.0)];
+    let cs = sphere_sections(&balls, &cuts, 160);
+    let mut o = opts(48.0, 4.0);
+    o.solver = Solver::Scalable;
+    let r = reconstruct(&cs, &o).unwrap();
+    report("two balls, scalable", &r, 4.0);
+    let stats = r.fit.pou.expect("scalable path");
+    assert!(stats.pieces > 1, "{stats:?}");
+    assert!(r.fit.residual <= 1e-8, "residual {}", r.fit.residual);
+    let t = assert_checked(&r.mesh, "two balls, scalable");
+    assert_eq!(t.components.len(), 2, "volumes {:?}", volumes(&t));
+    for v in &volumes(&t) {
+        assert!(*v > 3.0 && *v < 5.5, "ball volume {v}");
+    }
+}
+
+#[cfg(feature = "ferreus")]
+/// The FMM path (ferreus_rbf) on the same constraints as the dense one: within 1e-5, and the
+/// two global interpolants agree away from the constraints.
+#[test]
+fn dense_and_fmm_residuals() {
+    let balls = [(Point3::new(0.0, 0.0, 0.0), 1.0)];
+    let cuts: Vec<(usize, f64)> = (0..9).map(|i| (2, -0.8 + 0.2 * i as f64)).collect();
+    let cs = sphere_sections(&balls, &cuts, 170);
+    let set = build_constraints(&cs, &ConstraintOptions::default()).unwrap();
+    let n = set.constraints.len();
+    let mut dense = fit_constraints(&set.constraints, Solver::Dense).unwrap();
+    let mut fmm = fit_constraints(&set.constraints, Solver::Fmm).unwrap();
+    println!(
+        "n = {n}: dense residual {:.3e}, fmm residual {:.3e}",
+        dense.residual, fmm.residual
+    );
+    assert!(dense.residual <= 1e-8);
+    assert!(fmm.residual <= 1e-5);
+    assert!(matches!(fmm.implicit, Implicit::Fmm(_)));
     let probes: Vec<Point3> = (0..50)
         .map(|i| {
             let t = i as f64 * 0.37;
             Point3::new(0.5 * t.cos(), 0.5 * t.sin(), -0.7 + 0.028 * i as f64)
         })
         .collect();
-    scal.implicit
+    fmm.implicit
         .prepare(Point3::new(-1.2, -1.2, -1.2), Point3::new(1.2, 1.2, 1.2));
     let a = dense.implicit.eval_many(&probes);
-    let b = scal.implicit.eval_many(&probes);
+    let b = fmm.implicit.eval_many(&probes);
     let diff = a
         .iter()
         .zip(&b)
         .map(|(x, y)| (x - y).abs())
         .fold(0.0, f64::max);
     let scale = a.iter().map(|x| x.abs()).fold(0.0, f64::max);
-    println!("dense vs scalable at probes: max diff {diff:.3e} (max |f| {scale:.3e})");
+    println!("dense vs fmm at probes: max diff {diff:.3e} (max |f| {scale:.3e})");
     assert!(diff <= 1e-3 * scale.max(1.0), "diff {diff}");
 }
 
-#[cfg(not(feature = "scalable"))]
-/// Without the `scalable` feature, asking for that path is a typed error naming the size, and
-/// `Auto` stays on the dense path beyond `DENSE_LIMIT`.
+#[cfg(not(feature = "ferreus"))]
+/// Without the `ferreus` feature, asking for the FMM path is a typed error, and `Auto` picks
+/// the dense path below `DENSE_LIMIT`.
 #[test]
-fn scalable_path_absent_is_an_error() {
+fn fmm_path_absent_is_an_error() {
     let balls = [(Point3::new(0.0, 0.0, 0.0), 1.0)];
     let cs = sphere_sections(&balls, &[(2, -0.5), (2, 0.0), (2, 0.5)], 12);
     let set = build_constraints(&cs, &ConstraintOptions::default()).unwrap();
-    let n = set.constraints.len();
     assert_eq!(
-        fit_constraints(&set.constraints, Solver::Scalable).unwrap_err(),
-        IsmError::ScalableUnavailable { constraints: n }
+        fit_constraints(&set.constraints, Solver::Fmm).unwrap_err(),
+        IsmError::FmmUnavailable
     );
     let fit = fit_constraints(&set.constraints, Solver::Auto).unwrap();
     assert!(matches!(fit.implicit, Implicit::Dense(_)));

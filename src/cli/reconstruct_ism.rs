@@ -132,6 +132,8 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             },
             "solver": result.fit.implicit.solver().name(),
             "residual": result.fit.residual,
+            // The scalable path's pieces (null on the dense path).
+            "partition_of_unity": result.fit.pou,
             "lattice": {
                 "cell": result.polygonise.cell,
                 "dims": result.polygonise.dims,

@@ -16,10 +16,11 @@
 //!    [`constraints::ConstraintSet`] (and in the CLI's `--stats`).
 //! 2. [`solve`] / [`scalable`] — the r³ interpolant with a degree-one polynomial, system (8.4):
 //!    dense LBLᵀ (faer) with iterative refinement on compensated residuals up to
-//!    [`solve::DENSE_LIMIT`] constraints; beyond, the FMM-accelerated iterative solve of
-//!    `ferreus_rbf` when the crate is built with the (non-default) cargo feature `scalable`,
-//!    else the dense path is used anyway (memory permitting: n = 10k needs ≈ 1.6 GB). Both
-//!    report max |f(c_i) − h_i|.
+//!    [`solve::DENSE_LIMIT`] constraints; beyond, [`pou`]: a partition of unity of local
+//!    dense fits over an octree cover, which keeps interpolation at every constraint
+//!    (`ferreus_rbf`'s FMM-accelerated global solve is there for comparison with the
+//!    non-default cargo feature `ferreus`). Every path reports max |f(c_i) − h_i|, measured
+//!    on the function the polygoniser evaluates.
 //! 3. [`polygonise`] — continuation marching tetrahedra on a cubic lattice, seeded at the
 //!    contour vertices, bounded and closed on the contours' box plus a margin (§11.1).
 //! 4. [`slice`] — contours of the surface on given planes (§9.3.1).
@@ -29,6 +30,7 @@
 
 pub mod constraints;
 pub mod polygonise;
+pub mod pou;
 pub mod scalable;
 pub mod slice;
 pub mod solve;
@@ -71,11 +73,17 @@ pub enum IsmError {
     #[error("the implicit function is not finite at ({}, {}, {})", .0.x, .0.y, .0.z)]
     NonFiniteValue(Point3),
     #[error(
-        "{constraints} constraints: the scalable solver is not built in (cargo feature \
-         `scalable`), and the dense path takes at most {} constraints",
+        "{constraints} constraints: the dense path takes at most {} (use the scalable path)",
         solve::DENSE_MAX
     )]
-    ScalableUnavailable { constraints: usize },
+    TooManyForDense { constraints: usize },
+    #[error(
+        "scalable path: no well-posed neighbourhood of at most {constraints} constraints around \
+         ({}, {}, {}) (all nearer constraints coplanar or of one value)", at.x, at.y, at.z
+    )]
+    NoLocalFit { at: Point3, constraints: usize },
+    #[error("the FMM solver (ferreus_rbf) is not built in: cargo feature `ferreus`")]
+    FmmUnavailable,
     #[error("the polygonised surface fails the mesh check: {0}")]
     Check(String),
 }
@@ -134,21 +142,18 @@ pub fn fit(
 
 /// Fits constraints with the chosen solver.
 pub fn fit_constraints(cs: &[constraints::Constraint], solver: Solver) -> Result<Fit, IsmError> {
-    let dense = match solver {
-        Solver::Dense => true,
-        Solver::Scalable => false,
-        // Without the scalable path, the dense one goes on up to its memory limit.
-        Solver::Auto => cs.len() <= solve::DENSE_LIMIT || !scalable::AVAILABLE,
+    let solver = match solver {
+        Solver::Auto if cs.len() <= solve::DENSE_LIMIT => Solver::Dense,
+        Solver::Auto => Solver::Scalable,
+        s => s,
     };
-    if dense && cs.len() > solve::DENSE_MAX {
-        return Err(IsmError::ScalableUnavailable {
+    match solver {
+        Solver::Dense if cs.len() > solve::DENSE_MAX => Err(IsmError::TooManyForDense {
             constraints: cs.len(),
-        });
-    }
-    if dense {
-        solve::solve_dense(cs)
-    } else {
-        scalable::solve_scalable(cs)
+        }),
+        Solver::Scalable => pou::solve_pou(cs),
+        Solver::Fmm => scalable::solve_scalable(cs),
+        _ => solve::solve_dense(cs),
     }
 }
 

@@ -1,25 +1,23 @@
-//! Scalable fit and evaluation of the r³ interpolant (thesis §12.3; SPEC.md §5.2 "push this
-//! limit") through the `ferreus_rbf` crate (MIT): a domain-decomposition preconditioner inside
+//! The global r³ interpolant fitted and evaluated by the `ferreus_rbf` crate (MIT), kept beside
+//! our own scalable path ([`super::pou`]) for comparison ([`super::solve::Solver::Fmm`]): a domain-decomposition preconditioner inside
 //! flexible GMRES, with matrix–vector products and evaluation by a black-box fast multipole
 //! method (Chebyshev interpolation) for the cubic kernel φ(r) = r³ with linear drift — the
 //! same function space as the dense path (8.4).
 //!
-//! Why this crate rather than our own solver (numbers measured on this 2-core machine, see
-//! `benches/README.md`): the dense LBLᵀ path extrapolates to hours and ~160 GB at n = 1e5;
-//! compactly supported or partition-of-unity bases would change the interpolant (§12.3 notes
-//! the polygoniser may then misbehave), and a hand-written FMM-accelerated GMRES is what this
-//! crate already is. It reaches the 1e-5 residual the issue asks for.
+//! It computes the same function as the dense path (8.4), which the partition of unity does
+//! not; but on this 2-core machine it fitted 10k constraints in 163 s (`benches/README.md`),
+//! an order of magnitude over the dense path there, so it is not the default scalable path.
 //!
 //! Its API panics on points outside the evaluator's extents and on non-3-column input: the
 //! wrapper only passes finite 3-column data and builds the evaluator over the polygoniser's
 //! box (grown slightly) before evaluating, and refuses targets outside with a −1 ("outside")
 //! value never reached in practice (the polygoniser only evaluates inside its box).
 //!
-//! Behind the cargo feature `scalable` (not a default: see `benches/README.md` for the
-//! measurements behind that choice; enable it with `cargo build --release --features
-//! scalable`). Without it [`solve_scalable`] returns [`IsmError::ScalableUnavailable`].
+//! Behind the cargo feature `ferreus` (not a default: ≈ 30 % of a cold build; enable it with
+//! `cargo build --release --features ferreus`). Without it [`solve_scalable`] returns
+//! [`IsmError::FmmUnavailable`].
 
-#[cfg(feature = "scalable")]
+#[cfg(feature = "ferreus")]
 mod imp {
     use super::super::IsmError;
     use super::super::constraints::Constraint;
@@ -121,7 +119,7 @@ mod imp {
         let rbf = RBFInterpolator::builder(pts, vals, settings)
             .params(params)
             .build();
-        let mut implicit = Implicit::Scalable(FmmRbf {
+        let mut implicit = Implicit::Fmm(FmmRbf {
             rbf,
             n,
             extents: None,
@@ -134,15 +132,16 @@ mod imp {
             implicit,
             residual,
             iterations: 0,
+            pou: None,
         })
     }
 }
-#[cfg(feature = "scalable")]
+#[cfg(feature = "ferreus")]
 pub use imp::{FmmRbf, SCALABLE_TOLERANCE, solve_scalable};
 /// Whether the scalable path is built in (cargo feature `scalable`).
-pub const AVAILABLE: bool = cfg!(feature = "scalable");
+pub const AVAILABLE: bool = cfg!(feature = "ferreus");
 
-#[cfg(not(feature = "scalable"))]
+#[cfg(not(feature = "ferreus"))]
 mod imp {
     use super::super::IsmError;
     use super::super::constraints::Constraint;
@@ -152,7 +151,7 @@ mod imp {
     /// Absolute residual the iterative solver is asked for (h values are ±1, 0).
     pub const SCALABLE_TOLERANCE: f64 = 1e-7;
 
-    /// Placeholder: the crate was built without the `scalable` feature; never constructed.
+    /// Placeholder: the crate was built without the `ferreus` feature; never constructed.
     pub struct FmmRbf(());
 
     impl FmmRbf {
@@ -168,12 +167,10 @@ mod imp {
         }
     }
 
-    /// Without the `scalable` feature there is no scalable path.
-    pub fn solve_scalable(cs: &[Constraint]) -> Result<Fit, IsmError> {
-        Err(IsmError::ScalableUnavailable {
-            constraints: cs.len(),
-        })
+    /// Without the `ferreus` feature there is no FMM path.
+    pub fn solve_scalable(_cs: &[Constraint]) -> Result<Fit, IsmError> {
+        Err(IsmError::FmmUnavailable)
     }
 }
-#[cfg(not(feature = "scalable"))]
+#[cfg(not(feature = "ferreus"))]
 pub use imp::{FmmRbf, SCALABLE_TOLERANCE, solve_scalable};

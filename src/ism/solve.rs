@@ -19,8 +19,13 @@
 //!   (multithreaded through faer's global `Par`), followed by iterative refinement steps
 //!   while they reduce the residual. O(n²) memory, O(n³) time: the default up to
 //!   [`DENSE_LIMIT`] constraints (n = 10k: ~0.8 GB for the matrix and as much for the factor).
-//! * [`Solver::Scalable`]: see [`super::scalable`] (the `ferreus_rbf` crate: domain-
-//!   decomposition-preconditioned FGMRES with a black-box fast multipole method for r³).
+//! * [`Solver::Scalable`]: see [`super::pou`] — a partition of unity of local dense r³ fits
+//!   over an octree cover (ours; interpolation at every constraint kept). The default
+//!   beyond [`DENSE_LIMIT`].
+//! * [`Solver::Fmm`]: see [`super::scalable`] (the `ferreus_rbf` crate: domain-
+//!   decomposition-preconditioned FGMRES with a black-box fast multipole method for r³, the
+//!   global interpolant), only with the cargo feature `ferreus`; kept for comparison
+//!   (`benches/README.md`: slower than [`Solver::Scalable`] at every n measured).
 //!
 //! Both report the achieved residual max_i |f(c_i) − h_i| evaluated with the same evaluator the
 //! polygoniser uses.
@@ -34,8 +39,7 @@ use crate::predicates::{Point3, Sign, orient2d, orient3d};
 use faer::{Mat, Side, linalg::solvers::Solve};
 use rayon::prelude::*;
 
-/// Above this many constraints [`Solver::Auto`] uses the scalable path when it is built in
-/// (cargo feature `scalable`).
+/// Above this many constraints [`Solver::Auto`] uses the scalable path.
 pub const DENSE_LIMIT: usize = 10_000;
 /// The dense path refuses more constraints than this (memory: 16·n² bytes for the matrix and
 /// as much for its factor, ≈ 13 GB at 20k).
@@ -44,12 +48,14 @@ pub const DENSE_MAX: usize = 20_000;
 /// Which linear solver fits the weights.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Solver {
-    /// Dense up to [`DENSE_LIMIT`] constraints, scalable beyond if built in (else dense up to
-    /// [`DENSE_MAX`]).
+    /// Dense up to [`DENSE_LIMIT`] constraints, scalable beyond.
     #[default]
     Auto,
     Dense,
+    /// Partition of unity of local dense fits ([`super::pou`]).
     Scalable,
+    /// `ferreus_rbf`'s FMM-accelerated global solve (cargo feature `ferreus`).
+    Fmm,
 }
 
 impl Solver {
@@ -57,7 +63,8 @@ impl Solver {
         match self {
             Solver::Auto => "auto",
             Solver::Dense => "dense-lblt",
-            Solver::Scalable => "scalable-ferreus-fmm",
+            Solver::Scalable => "scalable-pou",
+            Solver::Fmm => "fmm-ferreus",
         }
     }
 }
@@ -185,14 +192,21 @@ impl DenseRbf {
 #[allow(clippy::large_enum_variant)]
 pub enum Implicit {
     Dense(DenseRbf),
-    Scalable(super::scalable::FmmRbf),
+    Pou(super::pou::PouRbf),
+    Fmm(super::scalable::FmmRbf),
 }
 
 impl std::fmt::Debug for Implicit {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Implicit::Dense(d) => write!(f, "Implicit::Dense({} centres)", d.len()),
-            Implicit::Scalable(s) => write!(f, "Implicit::Scalable({} centres)", s.len()),
+            Implicit::Pou(s) => write!(
+                f,
+                "Implicit::Pou({} centres, {} pieces)",
+                s.len(),
+                s.pieces()
+            ),
+            Implicit::Fmm(s) => write!(f, "Implicit::Fmm({} centres)", s.len()),
         }
     }
 }
@@ -206,19 +220,21 @@ impl Implicit {
                 .with_min_len(64)
                 .map(|&p| d.eval_local(d.frame.to_local(p)))
                 .collect(),
-            Implicit::Scalable(s) => s.eval_many(pts),
+            Implicit::Pou(s) => s.eval_many(pts),
+            Implicit::Fmm(s) => s.eval_many(pts),
         }
     }
     /// Prepares the fast evaluator for targets inside `[lo, hi]` (no-op for the dense path).
     pub fn prepare(&mut self, lo: Point3, hi: Point3) {
-        if let Implicit::Scalable(s) = self {
+        if let Implicit::Fmm(s) = self {
             s.prepare(lo, hi);
         }
     }
     pub fn solver(&self) -> Solver {
         match self {
             Implicit::Dense(_) => Solver::Dense,
-            Implicit::Scalable(_) => Solver::Scalable,
+            Implicit::Pou(_) => Solver::Scalable,
+            Implicit::Fmm(_) => Solver::Fmm,
         }
     }
 }
@@ -229,8 +245,10 @@ pub struct Fit {
     pub implicit: Implicit,
     /// max_i |f(c_i) − h_i|.
     pub residual: f64,
-    /// Refinement steps (dense) or solver iterations (scalable) reported.
+    /// Refinement steps (dense; 0 for the other paths).
     pub iterations: usize,
+    /// The partition of unity's pieces (scalable path only).
+    pub pou: Option<super::pou::PouStats>,
 }
 
 /// Refuses constraint sets that make (8.4) singular: all locations coplanar, or a single value.
@@ -354,6 +372,7 @@ pub fn solve_dense(cs: &[Constraint]) -> Result<Fit, IsmError> {
         implicit,
         residual,
         iterations: steps,
+        pou: None,
     })
 }
 
