@@ -38,7 +38,17 @@ fn check_run(input: &str, extra: &[&str]) -> serde_json::Value {
     let mesh = read_mesh(&out);
     let rep = assert_checked(&mesh, input);
     assert_eq!(json["method"], "ism");
-    assert_eq!(json["solver"], "dense-lblt");
+    let scalable = extra.windows(2).any(|w| w == ["--solver", "scalable"]);
+    assert_eq!(
+        json["solver"],
+        if scalable {
+            "scalable-pou"
+        } else {
+            "dense-lblt"
+        }
+    );
+    // The partition of unity's pieces are reported on the scalable path only.
+    assert_eq!(json["partition_of_unity"].is_null(), !scalable);
     let residual = json["residual"].as_f64().unwrap();
     assert!(residual <= 1e-8, "{input}: residual {residual}");
     assert_eq!(
@@ -78,6 +88,12 @@ fn ringc_contour() {
     assert_eq!(j["contours"], 4);
     let n = j["input_vertices"].as_u64().unwrap();
     assert!(n > 0 && n < 280, "{n}");
+}
+
+#[test]
+fn ringc_contour_on_the_scalable_path() {
+    let j = check_run("ringc.contour", &["--solver", "scalable"]);
+    assert!(j["partition_of_unity"]["pieces"].as_u64().unwrap() >= 1);
 }
 
 #[test]

@@ -54,6 +54,19 @@ pub enum Method {
     Ism,
 }
 
+/// The ISM's linear solver (`ism::solve::Solver`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SolverArg {
+    /// Dense up to 10k constraints, scalable beyond.
+    Auto,
+    /// The global interpolant by a dense LBLᵀ solve (at most 20k constraints).
+    Dense,
+    /// Partition of unity of local dense fits (any size).
+    Scalable,
+    /// The global interpolant by ferreus_rbf's FMM (cargo feature `ferreus`).
+    Fmm,
+}
+
 #[derive(Args, Debug)]
 pub struct ReconstructArgs {
     /// Input contours: .slc, .cnt, .contour or .dcm (RT Structure Set). Omit for the bundled
@@ -73,6 +86,9 @@ pub struct ReconstructArgs {
     /// ISM: polygoniser cell size (default: derived from the data's extent).
     #[arg(long)]
     pub cell: Option<f64>,
+    /// ISM: linear solver.
+    #[arg(long, value_enum, default_value_t = SolverArg::Auto)]
+    pub solver: SolverArg,
     /// Render the result to this PNG after writing it.
     #[arg(long)]
     pub preview: Option<PathBuf>,

@@ -1,4 +1,4 @@
-//! `delone reconstruct INPUT --method ism [--cell SIZE] [-o OUT] [--stats FILE] [--quiet]`
+//! `delone reconstruct INPUT --method ism [--cell SIZE] [--solver auto|dense|scalable|fmm] [-o OUT] [--stats FILE] [--quiet]`
 //! (SPEC.md §5; thesis chapter 9).
 //!
 //! Stages: read → validate (`contour::CrossSections::validate`, repairs reported on stderr) →
@@ -17,11 +17,12 @@
 //!   (`.ply .obj .stl .off .brep`, by extension). The reader validates and orients the contours
 //!   (SPEC.md §1); its repairs and accepted deviations are printed as notes.
 
-use super::{CliResult, ReconstructArgs};
+use super::{CliResult, ReconstructArgs, SolverArg};
 use crate::io::mesh_formats::write_mesh;
 use crate::io::read::{ReadOptions, read_contours};
 use crate::ism::constraints::ConstraintKind;
 use crate::ism::polygonise::PolygoniseOptions;
+use crate::ism::solve::Solver;
 use crate::ism::{IsmOptions, Stage, reconstruct_with_progress};
 use crate::mesh::check::require_ok;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -78,6 +79,12 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         polygonise: PolygoniseOptions {
             cell: args.cell,
             ..PolygoniseOptions::default()
+        },
+        solver: match args.solver {
+            SolverArg::Auto => Solver::Auto,
+            SolverArg::Dense => Solver::Dense,
+            SolverArg::Scalable => Solver::Scalable,
+            SolverArg::Fmm => Solver::Fmm,
         },
         ..IsmOptions::default()
     };
