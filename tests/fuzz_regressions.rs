@@ -164,8 +164,8 @@ fn regression_psm_rectangle_below_rectangle_and_triangle() {
 /// (−8, 23) and a unit square at z = 7 with corner (0, 0), polygonised with 16 cells along
 /// the largest side (cell 1.5, as the fuzz target does). `ism::reconstruct` returned `Ok` with
 /// an empty mesh (0 vertices, 0 faces), which fails `mesh::check`: an unchecked result. The
-/// ISM must refuse with a typed `IsmError` or return a mesh that passes the check. FAILS until
-/// the ISM (src/ism, not this helper's) is fixed.
+/// ISM must refuse with a typed `IsmError` or return a mesh that passes the check (fixed: the
+/// library checks every mesh it returns).
 #[test]
 fn regression_ism_two_far_unit_squares_not_an_empty_ok() {
     use delone::contour::{Contour, ContourStack, Level, SourceRef, ValidationOptions};
@@ -212,6 +212,69 @@ fn regression_ism_two_far_unit_squares_not_an_empty_ok() {
             "ism::reconstruct returned Ok with a mesh that fails the check: {report:?}"
         );
     }
+}
+
+/// ism_stack, strict (`fuzz/artifacts/ism_stack/crash-79c659f4…`, base64
+/// `uTD/fbm5G365AEIAAP///xW5Ibmh`, decoded by `cargo fuzz fmt`): two triangles of radius 1,
+/// centred at (−23, 0) on z = 0 and at (0, 0) on z = −1, polygonised with 16 cells along the
+/// largest side (cell ≈ 1.5, larger than either triangle). No lattice edge crossed the two
+/// small blobs, and the ISM refused with "mesh check failed: no faces": typed, but it did not
+/// say which part was lost nor what to do. Now the contour the lattice misses is named, with
+/// a cell size that resolves it, and that cell size gives a checked mesh.
+#[test]
+fn regression_ism_contour_smaller_than_a_cell_is_named() {
+    use delone::contour::{CrossSections, PlanarContour, Plane, Section, SourceRef};
+    use delone::ism::polygonise::PolygoniseOptions;
+    use delone::ism::{IsmError, IsmOptions, reconstruct};
+    use delone::predicates::Point3;
+    let q = |v: f64| (v * 4.0).round() / 4.0;
+    let triangle = |i: usize, cx: f64, z: f64| {
+        let plane = Plane {
+            origin: Point3::new(0.0, 0.0, z),
+            normal: Point3::new(0.0, 0.0, 1.0),
+        };
+        let points = (0..3)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 3.0;
+                Point3::new(q(cx + a.cos()), q(a.sin()), z)
+            })
+            .collect();
+        Section {
+            plane,
+            contours: vec![PlanarContour {
+                plane,
+                points,
+                source: SourceRef {
+                    file: None,
+                    line: None,
+                    contour_index: i,
+                },
+            }],
+        }
+    };
+    let mut cs = CrossSections {
+        sections: vec![triangle(0, 0.0, -1.0), triangle(1, -23.0, 0.0)],
+    };
+    cs.prepare(&delone::contour::ValidationOptions::default())
+        .expect("two triangles on two planes are valid");
+    let with_cell = |cell: f64| IsmOptions {
+        polygonise: PolygoniseOptions {
+            cell: Some(cell),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let suggested = match reconstruct(&cs, &with_cell(24.5 / 16.0)) {
+        Err(e @ IsmError::MissedContour { size, cell, .. }) => {
+            let msg = e.to_string();
+            assert!(msg.contains("use a cell size below"), "{msg}");
+            assert!(size < 2.0 && cell > size / 4.0, "{msg}");
+            size / 4.0
+        }
+        other => panic!("expected the missed contour to be named, got {other:?}"),
+    };
+    let r = reconstruct(&cs, &with_cell(suggested)).expect("the suggested cell resolves it");
+    assert!(delone::mesh::check(&r.mesh).is_ok());
 }
 
 /// psm_stack with `DELONE_FUZZ_LENIENT=1` (`fuzz/artifacts/psm_stack/crash-79183868…`, base64

@@ -4,7 +4,8 @@
 //! `src/io/rtstruct.rs` walks the element headers first and refuses a length larger than the
 //! bytes left. This binary replaces the global allocator with one that records, per thread,
 //! the largest single allocation, and checks that bound on the input the fuzz target
-//! `read_rtstruct` found (an (FFFE,610D) element of 1.85 GB inside an item) and on systematic
+//! `read_rtstruct` found (an (FFFE,610D) element of 1.85 GB inside an item; a UL value of 42
+//! bytes, of which the parser reads 40, putting the next header 2 bytes early) and on systematic
 //! mutations of the two bundled RT files: a large length, an undefined length or an item tag
 //! written at each position in turn.
 
@@ -93,6 +94,24 @@ fn regression_rtstruct_oom_cae3b761_item_tag_as_element() {
     );
 }
 
+#[test]
+fn regression_rtstruct_oom_bb7270e3_numeric_value_of_odd_length() {
+    let bytes = data("fuzz/rtstruct_oom_bb7270e3.dcm");
+    let e = list_rois(&bytes).unwrap_err();
+    match &e.kind {
+        ReadErrorKind::Dicom(m) => assert!(
+            m.contains("(0032,3006)") && m.contains("declares a value of 4294901778 bytes"),
+            "{e}"
+        ),
+        k => panic!("refused as {k:?}, not as a length too large: {e}"),
+    }
+    let largest = largest_allocation(&bytes);
+    assert!(
+        largest <= bound(bytes.len()),
+        "largest allocation {largest} bytes"
+    );
+}
+
 /// Writes `patch` at every position of `bytes` in turn (stride `step`) and checks the bound.
 fn mutations(bytes: &[u8], patch: &[u8], step: usize, limit: usize) {
     let mut m = bytes.to_vec();
@@ -110,13 +129,15 @@ fn mutations(bytes: &[u8], patch: &[u8], step: usize, limit: usize) {
 const LARGE_LENGTH: [u8; 4] = 0x7FFF_FFF0u32.to_le_bytes();
 const UNDEFINED_LENGTH: [u8; 4] = [0xFF; 4];
 const ITEM_TAG: [u8; 2] = [0xFE, 0xFF];
+/// A small odd length: a numeric value then leaves the stream behind the parser's counter.
+const ODD_LENGTH: [u8; 4] = 3u32.to_le_bytes();
 
 #[test]
 fn bare_implicit_data_set_mutated_everywhere() {
     let bytes = data("rtstruct/pydicom_rtstruct.dcm");
     // The unmutated file is read: the bound is not met by refusing everything.
     assert!(!list_rois(&bytes).unwrap().is_empty());
-    for patch in [&LARGE_LENGTH[..], &UNDEFINED_LENGTH, &ITEM_TAG] {
+    for patch in [&LARGE_LENGTH[..], &UNDEFINED_LENGTH, &ITEM_TAG, &ODD_LENGTH] {
         mutations(&bytes, patch, 1, usize::MAX);
     }
 }

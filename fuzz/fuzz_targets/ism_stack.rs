@@ -5,7 +5,9 @@
 //! into a mesh that passes `mesh::check` (closed, manifold, oriented outward, no
 //! self-intersection). A validated stack of contours on at least two distinct parallel planes
 //! (no crossing plane; levels at equal z count once) must not be refused, unless
-//! `DELONE_FUZZ_LENIENT=1` is set.
+//! `DELONE_FUZZ_LENIENT=1` is set — but for `IsmError::MissedContour`: the lattice here has
+//! 16 cells along the largest side, and a contour smaller than a cell is rightly refused
+//! (named, with the cell size that resolves it) rather than dropped.
 #![no_main]
 
 #[path = "common/shapes.rs"]
@@ -93,8 +95,9 @@ fuzz_target!(|input: Input| {
             zs.sort_unstable();
             zs.dedup();
             let parallel_stack = input.crossing.is_none() && zs.len() >= 2;
+            let too_coarse = matches!(e, delone::ism::IsmError::MissedContour { .. });
             assert!(
-                lenient || !parallel_stack,
+                lenient || !parallel_stack || too_coarse,
                 "validated parallel stack refused: {e}"
             );
         }

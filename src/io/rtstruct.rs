@@ -474,7 +474,14 @@ mod lengths {
     /// header is due, not an element), the same end checks of defined lengths. Where the
     /// parser stops with an error the walk stops without a verdict.
     pub(super) fn check_data_set(b: &[u8], start: usize, enc: Encoding) -> Result<(), ReadError> {
+        // `pos` is where the stream is; the parser's position counter, against which it
+        // checks the ends of defined lengths, is `pos + drift`: for a numeric value whose
+        // length is not a multiple of its unit, the parser reads whole units only but counts
+        // the declared length (a length of 42 for an UL reads 40 bytes), and the next header
+        // is then read from the stream, 2 bytes earlier than the counter says. The first
+        // version of this walk missed that drift (fuzz input `oom-bb7270e3`).
         let mut pos = start;
+        let mut drift = 0usize;
         let mut stack: Vec<Tok> = Vec::new();
         let mut in_sequence = false;
         // The parser checks defined ends only after some tokens (values, delimiters, empty
@@ -489,12 +496,12 @@ mod lengths {
                         item,
                         end: Some(end),
                         ..
-                    }) if end == pos => {
+                    }) if end == pos + drift => {
                         in_sequence = item;
                         stack.pop();
                     }
                     // The parser refuses an element that overruns its sequence or item.
-                    Some(&Tok { end: Some(end), .. }) if end < pos => return Ok(()),
+                    Some(&Tok { end: Some(end), .. }) if end < pos + drift => return Ok(()),
                     _ => check_end = false,
                 }
             }
@@ -516,7 +523,7 @@ mod lengths {
                         let end = if len == UNDEFINED {
                             None
                         } else {
-                            Some(fits(b, tag, pos, value, len)?)
+                            Some(fits(b, tag, pos, value, len)? + drift)
                         };
                         in_sequence = false;
                         check_end = len == 0;
@@ -552,7 +559,7 @@ mod lengths {
             {
                 // A pixel fragment: the whole item is one value (checked when it opened).
                 let Some(end) = end else { return Ok(()) };
-                pos = end;
+                pos = end - drift;
                 check_end = true;
                 continue;
             }
@@ -560,7 +567,7 @@ mod lengths {
                 let end = if len == UNDEFINED {
                     None
                 } else {
-                    Some(fits(b, tag, pos, value, len)?)
+                    Some(fits(b, tag, pos, value, len)? + drift)
                 };
                 in_sequence = true;
                 check_end = len == 0;
@@ -592,8 +599,18 @@ mod lengths {
                     pixel: false,
                 });
             } else {
-                // A value, read (and allocated) whole: this is the check that matters.
-                pos = fits(b, tag, pos, value, len)?;
+                // A value, allocated as declared: this is the check that matters. The stream
+                // then moves by whole units of the VR (see `drift` above).
+                fits(b, tag, pos, value, len)?;
+                let unit = match vr {
+                    VR::US | VR::OW | VR::SS => 2,
+                    VR::AT | VR::UL | VR::OL | VR::SL | VR::FL | VR::OF => 4,
+                    VR::FD | VR::OD | VR::SV | VR::UV | VR::OV => 8,
+                    _ => 1,
+                };
+                let read = len as usize - len as usize % unit;
+                drift += len as usize - read;
+                pos = value + read;
                 check_end = true;
                 continue;
             }

@@ -26,7 +26,10 @@
 //! 4. [`slice`] — contours of the surface on given planes (§9.3.1).
 //!
 //! The library checks the mesh (`mesh::require_ok`) before it returns it: a surface that fails
-//! the check (for example none at all, when the lattice misses it) is an `IsmError::Check`.
+//! the check is an `IsmError::Check`; before that, a contour that the lattice did not resolve
+//! (no surface near any of its vertices: smaller than a cell, typically) is an
+//! `IsmError::MissedContour` naming it and the cell size that would resolve it, rather than a
+//! part silently missing from the output.
 
 pub mod constraints;
 pub mod polygonise;
@@ -86,6 +89,18 @@ pub enum IsmError {
     FmmUnavailable,
     #[error("the polygonised surface fails the mesh check: {0}")]
     Check(String),
+    #[error(
+        "section {section}, contour {contour}: the lattice (cell {cell}) does not resolve its \
+         surface (no crossing within two cells of any of its vertices, the contour spans \
+         {size}); use a cell size below {}",
+        size / 4.0
+    )]
+    MissedContour {
+        section: usize,
+        contour: usize,
+        cell: f64,
+        size: f64,
+    },
 }
 
 /// All ISM options.
@@ -157,6 +172,47 @@ pub fn fit_constraints(cs: &[constraints::Constraint], solver: Solver) -> Result
     }
 }
 
+/// Refuses a surface that misses a contour: the zero set passes through every contour vertex
+/// (they are interpolated), so a contour none of whose vertices has a mesh vertex within two
+/// lattice cells was not resolved by the lattice (a contour smaller than a cell, typically) —
+/// its part of the object would otherwise be dropped without a word.
+fn require_every_contour(
+    sections: &CrossSections,
+    mesh: &TriMesh,
+    lattice: &Lattice,
+) -> Result<(), IsmError> {
+    let near: std::collections::HashSet<[usize; 3]> =
+        mesh.vertices.iter().map(|&v| lattice.cell_of(v)).collect();
+    let hit = |p: Point3| {
+        let c = lattice.cell_of(p);
+        (-2i64..=2).any(|dz| {
+            (-2i64..=2).any(|dy| {
+                (-2i64..=2).any(|dx| {
+                    let n = [c[0] as i64 + dx, c[1] as i64 + dy, c[2] as i64 + dz];
+                    n.iter().all(|&k| k >= 0)
+                        && near.contains(&[n[0] as usize, n[1] as usize, n[2] as usize])
+                })
+            })
+        })
+    };
+    for (si, s) in sections.sections.iter().enumerate() {
+        for (ci, c) in s.contours.iter().enumerate() {
+            if c.points.is_empty() || c.points.iter().any(|&p| hit(p)) {
+                continue;
+            }
+            let (lo, hi) = constraints::bbox(c.points.iter().copied()).unwrap_or_default();
+            let size = (hi.x - lo.x).max(hi.y - lo.y).max(hi.z - lo.z);
+            return Err(IsmError::MissedContour {
+                section: si,
+                contour: ci,
+                cell: lattice.cell,
+                size,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// The whole method: contours → closed mesh (unchecked; see the module doc).
 pub fn reconstruct(sections: &CrossSections, opts: &IsmOptions) -> Result<IsmResult, IsmError> {
     reconstruct_with_progress(sections, opts, &mut |_| {})
@@ -185,6 +241,7 @@ pub fn reconstruct_with_progress(
         .map(|c| c.location)
         .collect();
     let (mesh, pstats) = polygonise::polygonise(&mut fit.implicit, &seeds, &lattice)?;
+    require_every_contour(sections, &mesh, &lattice)?;
     // Every returned mesh is checked (an empty one too: no surface crossed the lattice).
     crate::mesh::require_ok(&mesh).map_err(|e| IsmError::Check(e.to_string()))?;
     let t3 = Instant::now();

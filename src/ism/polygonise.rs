@@ -149,7 +149,8 @@ impl Lattice {
         )
     }
     /// The cell containing `p` (clamped into the lattice).
-    fn cell_of(&self, p: Point3) -> [usize; 3] {
+    /// The cell holding `p` (clamped to the lattice).
+    pub fn cell_of(&self, p: Point3) -> [usize; 3] {
         let c = |v: f64, o: f64, n: usize| {
             let t = ((v - o) / self.cell).floor();
             if t.is_nan() || t < 0.0 {
