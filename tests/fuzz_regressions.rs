@@ -336,3 +336,33 @@ fn regression_psm_keeps_every_contour_vertex() {
         ),
     }
 }
+
+/// read_rtstruct (`tests/data/fuzz/rtstruct_newline_8837d2ae.dcm`, see the README there): a
+/// geometric type with a newline in it (`CLOSED_PLA\nAR`) made a two-line error message; text
+/// from the file is now escaped, so the refusal is one line that still names the type.
+#[test]
+fn regression_rtstruct_error_with_newline_in_the_file_is_one_line() {
+    use delone::io::rtstruct::read_roi;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/fuzz/rtstruct_newline_8837d2ae.dcm"
+    );
+    let bytes = std::fs::read(path).unwrap();
+    let rois = list_rois(&bytes).expect("the ROI list is readable");
+    let mut refused = 0;
+    for roi in &rois {
+        for key in [roi.name.clone(), roi.number.to_string()] {
+            if let Err(e) = read_roi(&bytes, &key) {
+                let msg = e.to_string();
+                assert!(!msg.contains('\n'), "two lines: {msg:?}");
+                if let ReadErrorKind::NotClosedPlanar { geometric_type, .. } = &e.kind
+                    && geometric_type.contains('\n')
+                {
+                    assert!(msg.contains("CLOSED_PLA\\nAR"), "{msg}");
+                    refused += 1;
+                }
+            }
+        }
+    }
+    assert!(refused > 0, "the ROI with the mangled type is refused");
+}

@@ -8,7 +8,10 @@ fn main() -> ExitCode {
     match delone::cli::run(cli) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("delone: error: {e}");
+            // One line whatever the message holds (a file name or a string from the file
+            // with a line break in it): line breaks are shown escaped.
+            let msg = e.to_string().replace('\r', "\\r").replace('\n', "\\n");
+            eprintln!("delone: error: {msg}");
             ExitCode::from(2)
         }
     }

@@ -97,13 +97,31 @@ impl ReadError {
     }
 }
 
+/// Text from a file (a DICOM string, a token) inside a message: control characters escaped,
+/// so that every error stays one line (the CLI prints one line per error).
+fn one_line(s: &str) -> std::borrow::Cow<'_, str> {
+    if !s.chars().any(char::is_control) {
+        return s.into();
+    }
+    s.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect::<String>()
+        .into()
+}
+
 impl fmt::Display for ReadErrorKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         use ReadErrorKind::*;
         match self {
-            Io(m) => write!(f, "cannot read: {m}"),
+            Io(m) => write!(f, "cannot read: {}", one_line(m)),
             UnexpectedEof { expected } => write!(f, "unexpected end of file: expected {expected}"),
-            Syntax(m) => write!(f, "syntax error: {m}"),
+            Syntax(m) => write!(f, "syntax error: {}", one_line(m)),
             BadNumber { token } => write!(f, "not a number: {token:?}"),
             CountMismatch {
                 what,
@@ -120,17 +138,17 @@ impl fmt::Display for ReadErrorKind {
                 crate::predicates::EXACT_RANGE.min_abs,
                 crate::predicates::EXACT_RANGE.max_abs
             ),
-            InvalidContour(m) => write!(f, "invalid contour: {m}"),
-            Dicom(m) => write!(f, "DICOM: {m}"),
+            InvalidContour(m) => write!(f, "invalid contour: {}", one_line(m)),
+            Dicom(m) => write!(f, "DICOM: {}", one_line(m)),
             NoSuchRoi {
                 requested,
                 available,
             } => write!(
                 f,
                 "no ROI {requested:?}; available: {}",
-                available.join(", ")
+                one_line(&available.join(", "))
             ),
-            Unsupported(m) => write!(f, "unsupported: {m}"),
+            Unsupported(m) => write!(f, "unsupported: {}", one_line(m)),
             Contour { level, defect } => write!(f, "level {level}: {defect}"),
             Junction {
                 plane,
@@ -145,7 +163,8 @@ impl fmt::Display for ReadErrorKind {
                 geometric_type,
             } => write!(
                 f,
-                "ROI {roi:?} has {geometric_type} contours, which cannot bound a surface"
+                "ROI {roi:?} has {} contours, which cannot bound a surface",
+                one_line(geometric_type)
             ),
             EmptyRoi { roi } => write!(f, "ROI {roi:?} has no contours"),
         }
