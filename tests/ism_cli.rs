@@ -10,7 +10,11 @@ use std::process::Command;
 fn run(input: &str, extra: &[&str]) -> (std::path::PathBuf, serde_json::Value) {
     let dir = std::env::temp_dir().join(format!("delone-ism-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let stem = input.replace('.', "_");
+    let name = std::path::Path::new(input)
+        .file_name()
+        .unwrap()
+        .to_string_lossy();
+    let stem = name.replace('.', "_");
     let out = dir.join(format!("{stem}.off"));
     let stats = dir.join(format!("{stem}.json"));
     let st = Command::new(env!("CARGO_BIN_EXE_delone"))
@@ -88,6 +92,17 @@ fn ringc_contour() {
     assert_eq!(j["contours"], 4);
     let n = j["input_vertices"].as_u64().unwrap();
     assert!(n > 0 && n < 280, "{n}");
+}
+
+/// The shared SLC 1 file (`tests/data/slc`, provenance there): two triangles on z = 0 and
+/// z = 0.5, one of them going on to z = 1 and z = 2, so two separate objects.
+#[test]
+fn blibli_non_parallele_slc1() {
+    let j = check_run("../slc/blibli_non_parallele.slc", &[]);
+    assert_eq!(j["sections"], 4);
+    assert_eq!(j["contours"], 6);
+    assert_eq!(j["input_vertices"], 20);
+    assert_eq!(j["output_size"]["components"], 2);
 }
 
 #[test]
