@@ -80,7 +80,16 @@ fn nondegenerate(t: &[V; 3]) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(4000))]
+    // Degenerate (collinear) integer triangles are rejected by `prop_assume!`: on the 7 × 7
+    // grid of `planar_tri` a triangle is degenerate with probability 0.102, a pair 0.194:
+    // ≈ 965 rejections expected for 4,000 accepted cases, against proptest's default limit of
+    // 1,024 — the coplanar test failed at random with "too many global rejects" (a clean-clone
+    // suite run of session 3). The limit is raised well above that.
+    #![proptest_config(ProptestConfig {
+        cases: 4000,
+        max_global_rejects: 40_000,
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn agrees_with_sat(t in tri(), u in tri()) {
