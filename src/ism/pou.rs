@@ -39,7 +39,7 @@
 
 use super::IsmError;
 use super::constraints::Constraint;
-use super::solve::{DenseRbf, Fit, Implicit, check_solvable, residual_of, solve_dense};
+use super::solve::{DenseRbf, Fit, Implicit, check_solvable, solve_dense};
 use crate::predicates::Point3;
 use rayon::prelude::*;
 
@@ -349,17 +349,7 @@ pub fn solve_pou(cs: &[Constraint]) -> Result<Fit, IsmError> {
         worst_local_residual: worst,
     };
     let pou = bin_pieces(pieces, cs.len());
-    let mut implicit = Implicit::Pou(pou);
-    let residual = residual_of(&mut implicit, cs);
-    if !residual.is_finite() {
-        return Err(IsmError::Singular);
-    }
-    Ok(Fit {
-        implicit,
-        residual,
-        iterations: 0,
-        pou: Some(stats),
-    })
+    Fit::measured(Implicit::Pou(pou), cs, 0, Some(stats))
 }
 
 /// Builds the bins of [`PouRbf`] over the pieces' balls.

@@ -21,7 +21,7 @@
 mod imp {
     use super::super::IsmError;
     use super::super::constraints::Constraint;
-    use super::super::solve::{Fit, Implicit, check_solvable, residual_of};
+    use super::super::solve::{Fit, Implicit, check_solvable};
     use crate::predicates::Point3;
     use faer023::Mat;
     use ferreus_rbf::RBFInterpolator;
@@ -119,21 +119,12 @@ mod imp {
         let rbf = RBFInterpolator::builder(pts, vals, settings)
             .params(params)
             .build();
-        let mut implicit = Implicit::Fmm(FmmRbf {
+        let implicit = Implicit::Fmm(FmmRbf {
             rbf,
             n,
             extents: None,
         });
-        let residual = residual_of(&mut implicit, cs);
-        if !residual.is_finite() {
-            return Err(IsmError::Singular);
-        }
-        Ok(Fit {
-            implicit,
-            residual,
-            iterations: 0,
-            pou: None,
-        })
+        Fit::measured(implicit, cs, 0, None)
     }
 }
 #[cfg(feature = "ferreus")]

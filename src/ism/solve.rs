@@ -251,6 +251,28 @@ pub struct Fit {
     pub pou: Option<super::pou::PouStats>,
 }
 
+impl Fit {
+    /// A fitted function with its residual max_i |f(c_i) − h_i| measured by its own
+    /// evaluator; a non-finite residual means the solve failed ([`IsmError::Singular`]).
+    pub(super) fn measured(
+        mut implicit: Implicit,
+        cs: &[Constraint],
+        iterations: usize,
+        pou: Option<super::pou::PouStats>,
+    ) -> Result<Fit, IsmError> {
+        let residual = residual_of(&mut implicit, cs);
+        if !residual.is_finite() {
+            return Err(IsmError::Singular);
+        }
+        Ok(Fit {
+            implicit,
+            residual,
+            iterations,
+            pou,
+        })
+    }
+}
+
 /// Refuses constraint sets that make (8.4) singular: all locations coplanar, or a single value.
 pub fn check_solvable(cs: &[Constraint]) -> Result<(), IsmError> {
     let Some(first) = cs.first() else {
@@ -363,17 +385,7 @@ pub fn solve_dense(cs: &[Constraint]) -> Result<Fit, IsmError> {
         rmax = r2;
         steps += 1;
     }
-    let mut implicit = Implicit::Dense(rbf);
-    let residual = residual_of(&mut implicit, cs);
-    if !residual.is_finite() {
-        return Err(IsmError::Singular);
-    }
-    Ok(Fit {
-        implicit,
-        residual,
-        iterations: steps,
-        pou: None,
-    })
+    Fit::measured(Implicit::Dense(rbf), cs, steps, None)
 }
 
 /// The residual of (8.4), `b − A·x`, from the fitted function: `h_i − f(c_i)` for the
