@@ -510,6 +510,15 @@ mod lengths {
                 return Ok(());
             };
             let value = pos + h;
+            // The end of a sequence or item of defined length on the parser's counter, once
+            // its length is checked against the bytes left; `None` for an undefined length.
+            let defined_end = || -> Result<Option<usize>, ReadError> {
+                if len == UNDEFINED {
+                    Ok(None)
+                } else {
+                    Ok(Some(fits(b, tag, pos, value, len)? + drift))
+                }
+            };
             if in_sequence || pixel_start {
                 // An item header is due; anything but the three item tags is an error.
                 if tag.0 != 0xFFFE {
@@ -520,11 +529,7 @@ mod lengths {
                         let Some(pixel) = stack.last().map(|t| t.pixel) else {
                             return Ok(());
                         };
-                        let end = if len == UNDEFINED {
-                            None
-                        } else {
-                            Some(fits(b, tag, pos, value, len)? + drift)
-                        };
+                        let end = defined_end()?;
                         in_sequence = false;
                         check_end = len == 0;
                         stack.push(Tok {
@@ -564,11 +569,7 @@ mod lengths {
                 continue;
             }
             if vr == VR::SQ {
-                let end = if len == UNDEFINED {
-                    None
-                } else {
-                    Some(fits(b, tag, pos, value, len)? + drift)
-                };
+                let end = defined_end()?;
                 in_sequence = true;
                 check_end = len == 0;
                 stack.push(Tok {
