@@ -6,6 +6,21 @@ use delone::io::ReadErrorKind;
 use delone::io::read::{Format, ReadOptions, read_contours_from_bytes};
 use delone::io::rtstruct::list_rois;
 
+/// A contour of the fuzz targets' stacks: points in order, numbered `i` in the stack.
+fn contour(i: usize, pts: &[(f64, f64)]) -> delone::contour::Contour {
+    delone::contour::Contour {
+        points: pts
+            .iter()
+            .map(|&(x, y)| delone::predicates::Point2::new(x, y))
+            .collect(),
+        source: delone::contour::SourceRef {
+            file: None,
+            line: None,
+            contour_index: i,
+        },
+    }
+}
+
 /// Asserts that `bytes` read as an RT Structure Set are refused, before any large allocation,
 /// with a DICOM error naming the element's declared value length and the bytes left.
 fn refused_length(bytes: &[u8], declared: u64) {
@@ -104,16 +119,7 @@ fn regression_contour_zero_planes_names_no_material() {
 /// fuzz target's strict oracle); then tighten the `Err` arm to a failure.
 #[test]
 fn regression_psm_rectangle_below_rectangle_and_triangle() {
-    use delone::contour::{Contour, ContourStack, Level, SourceRef, ValidationOptions};
-    use delone::predicates::Point2;
-    let contour = |i: usize, pts: &[(f64, f64)]| Contour {
-        points: pts.iter().map(|&(x, y)| Point2::new(x, y)).collect(),
-        source: SourceRef {
-            file: None,
-            line: None,
-            contour_index: i,
-        },
-    };
+    use delone::contour::{ContourStack, Level, ValidationOptions};
     let mut stack = ContourStack {
         levels: vec![
             Level {
@@ -168,20 +174,11 @@ fn regression_psm_rectangle_below_rectangle_and_triangle() {
 /// library checks every mesh it returns).
 #[test]
 fn regression_ism_two_far_unit_squares_not_an_empty_ok() {
-    use delone::contour::{Contour, ContourStack, Level, SourceRef, ValidationOptions};
+    use delone::contour::{ContourStack, Level, ValidationOptions};
     use delone::ism::polygonise::PolygoniseOptions;
     use delone::ism::{IsmOptions, reconstruct};
-    use delone::predicates::Point2;
-    let square = |i: usize, x: f64, y: f64| Contour {
-        points: [(x, y), (x + 1.0, y), (x + 1.0, y + 1.0), (x, y + 1.0)]
-            .iter()
-            .map(|&(x, y)| Point2::new(x, y))
-            .collect(),
-        source: SourceRef {
-            file: None,
-            line: None,
-            contour_index: i,
-        },
+    let square = |i: usize, x: f64, y: f64| {
+        contour(i, &[(x, y), (x + 1.0, y), (x + 1.0, y + 1.0), (x, y + 1.0)])
     };
     let stack = ContourStack {
         levels: vec![
@@ -281,20 +278,11 @@ fn regression_ism_contour_smaller_than_a_cell_is_named() {
 /// `KwD/f39/f3//d3d3dwAAACB3d39/fwB/x38vMP9/x8dHg0dH`): a triangle at z = 0, a 1×16 rectangle
 /// and a small triangle at z = 7 (coordinates computed by hand from the fuzz spec). The PSM
 /// returned `Ok` with a mesh that lacks the contour vertex (24, 23) at z = 7: a contour vertex
-/// lost. FAILS until the PSM (src/psm, not this helper's) is fixed: `Ok` must keep every
-/// contour vertex and pass the check (or the PSM refuses with its typed check error).
+/// lost. Fixed: `psm::reconstruct` now refuses such a result with its typed check error; `Ok`
+/// must keep every contour vertex and pass the check.
 #[test]
 fn regression_psm_keeps_every_contour_vertex() {
-    use delone::contour::{Contour, ContourStack, Level, SourceRef, ValidationOptions};
-    use delone::predicates::Point2;
-    let contour = |i: usize, pts: &[(f64, f64)]| Contour {
-        points: pts.iter().map(|&(x, y)| Point2::new(x, y)).collect(),
-        source: SourceRef {
-            file: None,
-            line: None,
-            contour_index: i,
-        },
-    };
+    use delone::contour::{ContourStack, Level, ValidationOptions};
     let mut stack = ContourStack {
         levels: vec![
             Level {

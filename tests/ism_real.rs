@@ -113,22 +113,15 @@ fn rebuild_with(
     (ab / diag, ba / diag, reslice / diag)
 }
 
-#[test]
-fn sphere_cut_by_3x4_planes() {
-    let m = read_mesh(&shared("sphere966.off"));
-    let cs = cut(&m, &axis_planes(&m, [QUARTERS, QUARTERS, QUARTERS]));
-    assert_eq!(cs.sections.len(), 12);
-    let (ab, ba, reslice) = rebuild("sphere966 3x4", &m, &cs, 40.0);
+/// The bounds of the module doc for the sphere and the femur-head-like set: Hausdorff ≤ 5 %, re-slice ≤ 2 % of the diagonal.
+fn assert_sphere_bounds((ab, ba, reslice): (f64, f64, f64)) {
     assert!(ab.max(ba) <= 0.05, "Hausdorff {ab} / {ba} of the diagonal");
     assert!(reslice <= 0.02, "re-slice {reslice} of the diagonal");
 }
 
-#[test]
-fn bunny_cut_by_3x4_planes() {
-    let m = read_mesh(&shared("bunny.obj"));
-    let cs = cut(&m, &axis_planes(&m, [QUARTERS, QUARTERS, QUARTERS]));
-    assert_eq!(cs.sections.len(), 12);
-    let (ab, ba, reslice) = rebuild("bunny 3x4", &m, &cs, 40.0);
+/// The bunny's bounds of the module doc: original → ISM ≤ 15 %, ISM → original ≤ 1/3,
+/// re-slice ≤ 2 % of the diagonal.
+fn assert_bunny_bounds((ab, ba, reslice): (f64, f64, f64)) {
     assert!(
         ba <= 0.15,
         "original → ISM {ba} of the diagonal: a part is missing"
@@ -140,21 +133,44 @@ fn bunny_cut_by_3x4_planes() {
     assert!(reslice <= 0.02, "re-slice {reslice} of the diagonal");
 }
 
+#[test]
+fn sphere_cut_by_3x4_planes() {
+    let m = read_mesh(&shared("sphere966.off"));
+    let cs = cut(&m, &axis_planes(&m, [QUARTERS, QUARTERS, QUARTERS]));
+    assert_eq!(cs.sections.len(), 12);
+    assert_sphere_bounds(rebuild("sphere966 3x4", &m, &cs, 40.0));
+}
+
+#[test]
+fn bunny_cut_by_3x4_planes() {
+    let m = read_mesh(&shared("bunny.obj"));
+    let cs = cut(&m, &axis_planes(&m, [QUARTERS, QUARTERS, QUARTERS]));
+    assert_eq!(cs.sections.len(), 12);
+    assert_bunny_bounds(rebuild("bunny 3x4", &m, &cs, 40.0));
+}
+
 /// The scalable path (partition of unity, `ism::pou`) on the same cuts, with the same bounds
 /// as the dense path: the blend of local fits must find every part and not leak.
 #[test]
 fn sphere_and_bunny_on_the_scalable_path() {
     let m = read_mesh(&shared("sphere966.off"));
     let cs = cut(&m, &axis_planes(&m, [QUARTERS, QUARTERS, QUARTERS]));
-    let (ab, ba, reslice) = rebuild_with("sphere966 3x4 pou", &m, &cs, 40.0, Solver::Scalable);
-    assert!(ab.max(ba) <= 0.05, "Hausdorff {ab} / {ba} of the diagonal");
-    assert!(reslice <= 0.02, "re-slice {reslice} of the diagonal");
+    assert_sphere_bounds(rebuild_with(
+        "sphere966 3x4 pou",
+        &m,
+        &cs,
+        40.0,
+        Solver::Scalable,
+    ));
     let m = read_mesh(&shared("bunny.obj"));
     let cs = cut(&m, &axis_planes(&m, [QUARTERS, QUARTERS, QUARTERS]));
-    let (ab, ba, reslice) = rebuild_with("bunny 3x4 pou", &m, &cs, 40.0, Solver::Scalable);
-    assert!(ba <= 0.15, "original → ISM {ba}: a part is missing");
-    assert!(ab <= 1.0 / 3.0, "ISM → original {ab}: leak to the box");
-    assert!(reslice <= 0.02, "re-slice {reslice} of the diagonal");
+    assert_bunny_bounds(rebuild_with(
+        "bunny 3x4 pou",
+        &m,
+        &cs,
+        40.0,
+        Solver::Scalable,
+    ));
 }
 
 #[test]
@@ -170,7 +186,5 @@ fn femur_head_like_11_contours() {
     );
     let cs = cut(&m, &planes);
     assert_eq!(count_points(&cs).0, 11);
-    let (ab, ba, reslice) = rebuild("femur-head-like", &m, &cs, 40.0);
-    assert!(ab.max(ba) <= 0.05, "Hausdorff {ab} / {ba} of the diagonal");
-    assert!(reslice <= 0.02, "re-slice {reslice} of the diagonal");
+    assert_sphere_bounds(rebuild("femur-head-like", &m, &cs, 40.0));
 }

@@ -291,16 +291,22 @@ fn bad_contours_are_named() {
     ));
 }
 
+/// The constraints of nine z-cuts of the unit sphere, 170 points each (≈ 4,700 constraints),
+/// on which the solver paths are compared.
+fn nine_cuts_of_the_unit_sphere() -> delone::ism::constraints::ConstraintSet {
+    let balls = [(Point3::new(0.0, 0.0, 0.0), 1.0)];
+    let cuts: Vec<(usize, f64)> = (0..9).map(|i| (2, -0.8 + 0.2 * i as f64)).collect();
+    let cs = sphere_sections(&balls, &cuts, 170);
+    build_constraints(&cs, &ConstraintOptions::default()).unwrap()
+}
+
 /// The scalable path (partition of unity of local dense fits) on the constraints of nine cuts
 /// of a sphere: several pieces, residual at every constraint within 1e-8 of the data's ±1
 /// (the issue asks ≤ 1e-5 of the scalable path), and the blended function has the dense
 /// interpolant's sign wherever that one is clearly away from zero.
 #[test]
 fn scalable_path_interpolates_and_agrees_with_dense() {
-    let balls = [(Point3::new(0.0, 0.0, 0.0), 1.0)];
-    let cuts: Vec<(usize, f64)> = (0..9).map(|i| (2, -0.8 + 0.2 * i as f64)).collect();
-    let cs = sphere_sections(&balls, &cuts, 170);
-    let set = build_constraints(&cs, &ConstraintOptions::default()).unwrap();
+    let set = nine_cuts_of_the_unit_sphere();
     let n = set.constraints.len();
     let mut dense = fit_constraints(&set.constraints, Solver::Dense).unwrap();
     let mut pou = fit_constraints(&set.constraints, Solver::Scalable).unwrap();
@@ -366,10 +372,7 @@ fn scalable_path_end_to_end_two_balls() {
 /// two global interpolants agree away from the constraints.
 #[test]
 fn dense_and_fmm_residuals() {
-    let balls = [(Point3::new(0.0, 0.0, 0.0), 1.0)];
-    let cuts: Vec<(usize, f64)> = (0..9).map(|i| (2, -0.8 + 0.2 * i as f64)).collect();
-    let cs = sphere_sections(&balls, &cuts, 170);
-    let set = build_constraints(&cs, &ConstraintOptions::default()).unwrap();
+    let set = nine_cuts_of_the_unit_sphere();
     let n = set.constraints.len();
     let mut dense = fit_constraints(&set.constraints, Solver::Dense).unwrap();
     let mut fmm = fit_constraints(&set.constraints, Solver::Fmm).unwrap();

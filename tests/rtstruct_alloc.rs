@@ -74,17 +74,13 @@ fn data(name: &str) -> Vec<u8> {
     std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
-#[test]
-fn regression_rtstruct_oom_cae3b761_item_tag_as_element() {
-    let bytes = data("fuzz/rtstruct_oom_cae3b761.dcm");
+/// Reads the fuzz input `name`: refused as a DICOM length too large, with a message holding
+/// every one of `parts`, and no allocation above the bound on the way.
+fn refused_before_allocating(name: &str, parts: &[&str]) {
+    let bytes = data(name);
     let e = list_rois(&bytes).unwrap_err();
     match &e.kind {
-        ReadErrorKind::Dicom(m) => assert!(
-            m.contains("(FFFE,610D)")
-                && m.contains("at byte 1868")
-                && m.contains("declares a value of 1852139892 bytes"),
-            "{e}"
-        ),
+        ReadErrorKind::Dicom(m) => assert!(parts.iter().all(|p| m.contains(p)), "{e}"),
         k => panic!("refused as {k:?}, not as a length too large: {e}"),
     }
     let largest = largest_allocation(&bytes);
@@ -95,20 +91,22 @@ fn regression_rtstruct_oom_cae3b761_item_tag_as_element() {
 }
 
 #[test]
+fn regression_rtstruct_oom_cae3b761_item_tag_as_element() {
+    refused_before_allocating(
+        "fuzz/rtstruct_oom_cae3b761.dcm",
+        &[
+            "(FFFE,610D)",
+            "at byte 1868",
+            "declares a value of 1852139892 bytes",
+        ],
+    );
+}
+
+#[test]
 fn regression_rtstruct_oom_bb7270e3_numeric_value_of_odd_length() {
-    let bytes = data("fuzz/rtstruct_oom_bb7270e3.dcm");
-    let e = list_rois(&bytes).unwrap_err();
-    match &e.kind {
-        ReadErrorKind::Dicom(m) => assert!(
-            m.contains("(0032,3006)") && m.contains("declares a value of 4294901778 bytes"),
-            "{e}"
-        ),
-        k => panic!("refused as {k:?}, not as a length too large: {e}"),
-    }
-    let largest = largest_allocation(&bytes);
-    assert!(
-        largest <= bound(bytes.len()),
-        "largest allocation {largest} bytes"
+    refused_before_allocating(
+        "fuzz/rtstruct_oom_bb7270e3.dcm",
+        &["(0032,3006)", "declares a value of 4294901778 bytes"],
     );
 }
 
