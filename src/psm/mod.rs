@@ -237,6 +237,7 @@ pub fn reconstruct(
                 fate: f,
                 slab: i as u32,
                 kept: f == Fate::Kept,
+                repaired: false,
             });
         }
     }
@@ -267,17 +268,15 @@ pub fn reconstruct(
     })?;
     // Nothing dropped silently: every input contour vertex must be a surface vertex (a contour
     // whose region got no kept tetrahedron on either side would vanish).
-    let on_mesh: std::collections::HashSet<[u64; 3]> = mesh
-        .vertices
-        .iter()
-        .map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
-        .collect();
+    let on_mesh: std::collections::HashSet<[u64; 3]> =
+        mesh.vertices.iter().map(|p| bits3(p.x, p.y, p.z)).collect();
     for (li, l) in stack.levels.iter().enumerate() {
         for (ci, c) in l.contours.iter().enumerate() {
-            if let Some((vi, p)) =
-                c.points.iter().enumerate().find(|(_, p)| {
-                    !on_mesh.contains(&[p.x.to_bits(), p.y.to_bits(), l.z.to_bits()])
-                })
+            if let Some((vi, p)) = c
+                .points
+                .iter()
+                .enumerate()
+                .find(|(_, p)| !on_mesh.contains(&bits3(p.x, p.y, l.z)))
             {
                 return Err(PsmError::Check(format!(
                     "level {li} (z = {}), contour {ci} (input contour {}): vertex {vi} ({}, {}) \
@@ -296,6 +295,16 @@ pub fn reconstruct(
         stats,
         levels,
     })
+}
+
+/// The bit patterns of a point with −0 read as +0 (the same point; a reader may keep the
+/// sign of a zero that the refinement does not).
+fn bits3(x: f64, y: f64, z: f64) -> [u64; 3] {
+    [
+        (x + 0.0).to_bits(),
+        (y + 0.0).to_bits(),
+        (z + 0.0).to_bits(),
+    ]
 }
 
 /// Signed volume (f64, for output only).

@@ -8,8 +8,13 @@ use delone::psm::Reconstruction;
 use delone::psm::level::point_in_polygon;
 use std::collections::{HashMap, HashSet};
 
+/// Bit patterns with −0 read as +0 (the same point).
 fn key(p: Point3) -> (u64, u64, u64) {
-    (p.x.to_bits(), p.y.to_bits(), p.z.to_bits())
+    (
+        (p.x + 0.0).to_bits(),
+        (p.y + 0.0).to_bits(),
+        (p.z + 0.0).to_bits(),
+    )
 }
 
 /// The shells' genera, sorted, are `want` (sorted).
