@@ -112,11 +112,11 @@ fn regression_contour_zero_planes_names_no_material() {
 /// psm_stack (`fuzz/artifacts/psm_stack/crash-4456a778…`, found in the first minute): a
 /// 1×6 rectangle at z = 4 below a 2×5 rectangle and a small triangle at z = 7 (the fuzz
 /// spec's shapes, coordinates computed by hand from `fuzz/fuzz_targets/common/shapes.rs`).
-/// The stack validates; the PSM's union-of-tetrahedra assembly leaves a non-manifold vertex
-/// that its repairs do not resolve, so it returns `PsmError::Check` (the known limit of the
-/// README). What this test holds today: no panic, and never a mesh that fails the check or
-/// loses a contour vertex. Once the assembly is fixed, `Ok` is the only right answer (the
-/// fuzz target's strict oracle); then tighten the `Err` arm to a failure.
+/// The stack validates; the PSM's union-of-tetrahedra assembly left a non-manifold vertex that
+/// its repairs did not resolve, so it returned `PsmError::Check`. Since session 4 (forced fills
+/// that would bury a contour vertex are passed over, forced removal at a pinched vertex) it is
+/// resolved: `Ok` is the only right answer (the fuzz target's strict oracle), with a mesh that
+/// passes the check and keeps every contour vertex.
 #[test]
 fn regression_psm_rectangle_below_rectangle_and_triangle() {
     use delone::contour::{ContourStack, Level, ValidationOptions};
@@ -158,10 +158,7 @@ fn regression_psm_rectangle_below_rectangle_and_triangle() {
                 }
             }
         }
-        Err(e) => assert!(
-            matches!(e, delone::psm::PsmError::Check(_)),
-            "refused otherwise than by the mesh check: {e}"
-        ),
+        Err(e) => panic!("validated stack refused: {e}"),
     }
 }
 
@@ -278,8 +275,9 @@ fn regression_ism_contour_smaller_than_a_cell_is_named() {
 /// `KwD/f39/f3//d3d3dwAAACB3d39/fwB/x38vMP9/x8dHg0dH`): a triangle at z = 0, a 1×16 rectangle
 /// and a small triangle at z = 7 (coordinates computed by hand from the fuzz spec). The PSM
 /// returned `Ok` with a mesh that lacks the contour vertex (24, 23) at z = 7: a contour vertex
-/// lost. Fixed: `psm::reconstruct` now refuses such a result with its typed check error; `Ok`
-/// must keep every contour vertex and pass the check.
+/// lost. First fixed by refusing such a result with the typed check error; since session 4 the
+/// repairs keep the vertex, and `Ok` (every contour vertex kept, the check passed) is the only
+/// right answer.
 #[test]
 fn regression_psm_keeps_every_contour_vertex() {
     use delone::contour::{ContourStack, Level, ValidationOptions};
@@ -318,10 +316,7 @@ fn regression_psm_keeps_every_contour_vertex() {
             let report = delone::mesh::check(&rec.mesh);
             assert!(report.is_ok(), "PSM mesh fails the check: {report:?}");
         }
-        Err(e) => assert!(
-            matches!(e, delone::psm::PsmError::Check(_)),
-            "refused otherwise than by the mesh check: {e}"
-        ),
+        Err(e) => panic!("validated stack refused: {e}"),
     }
 }
 

@@ -1,12 +1,11 @@
-//! PSM end to end on real stacks (issue 6): the pelvis (1 → 4 branching), ROIs of an RT
-//! Structure Set, and the shared meshes sliced at 40–60 planes and compared with the original.
-//! "BODY" (45 s in the dev build) and the sliced bunny are not in the suite (they pass the mesh
-//! check only through many forced repairs, with a wrong genus); "Lt Lung" needs a few forced
-//! repairs, so its test asserts what holds there: a checked mesh that keeps every input vertex
-//! (README "Known limits").
+//! PSM end to end on real stacks (issue 6): the pelvis (1 → 4 branching), ROIs of the two RT
+//! Structure Sets, and the shared meshes sliced at 40–60 planes and compared with the original.
+//! "BODY" is not in the suite (refused: non-manifold vertices left after the repairs, ≈ 100 s
+//! release). "Lt Lung" and the bunny need forced repairs, so their tests assert what holds
+//! there: a checked mesh that keeps every input vertex (README "Known limits").
 //! Test data provenance: `../shared/data/README.md` (pelvis1_2_3.slc is also bundled in
-//! `examples/data/`, dicompyler_rtss.dcm and the meshes are read from the shared data folder
-//! via `tests/data` copies where present).
+//! `examples/data/`; the RT files and meshes are copied in `tests/data`, provenance in the
+//! READMEs there).
 
 mod support;
 
@@ -63,11 +62,7 @@ fn pelvis_branching_one_to_four() {
 #[test]
 fn rt_heart() {
     let stack = read_stack("rtstruct/dicompyler_rtss.dcm", Some("Heart"));
-    // Not `run`: one refined contour edge of "Heart" is not a mesh edge yet (README "Known
-    // limits"); the mesh is checked and keeps every input vertex.
-    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
-    support::common::check_input_vertices(&stack, &r);
-    cgal_agrees(&r.mesh);
+    let r = run(&stack);
     eprintln!("Heart: {}", serde_json::to_string(&r.stats).unwrap());
     assert_exact_repairs(&r);
     // Contours on a scanner's grid are degenerate: the JVD's special case "Voronoi vertex on a
@@ -87,6 +82,67 @@ fn rt_lt_lung_forced_repairs_reported() {
     let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
     eprintln!("Lt Lung: {}", serde_json::to_string(&r.stats).unwrap());
     // `reconstruct` returns only checked meshes; every input vertex is kept.
+    support::common::check_input_vertices(&stack, &r);
+    cgal_agrees(&r.mesh);
+    assert!(signed_volume(&r.mesh) > 0.0);
+    assert_eq!(r.stats.repairs.unresolved, 0);
+}
+
+/// pydicom's test RT Structure Set, ROI "patient": a 400 × 300 box over z = −200 … −180 whose
+/// two upper rectangles carry a fifth, collinear vertex (200, −0) — a zero with its sign, which
+/// the input check once failed to match against the mesh's +0 and refused as lost. Read with
+/// `fix_repeated` (each contour repeats its first vertex at the end, reported by the reader).
+/// The volume of a box is known: 400 × 300 × 20.
+#[test]
+fn rt_pydicom_box_with_a_collinear_vertex() {
+    let opts = ReadOptions {
+        roi: Some("patient".into()),
+        fix_repeated: true,
+        ..ReadOptions::default()
+    };
+    let p = data("rtstruct/pydicom_rtstruct.dcm");
+    let input = read_contours(&p, &opts).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    let stack = input.stack_or_err().expect("parallel stack").clone();
+    let r = run(&stack);
+    assert_exact_repairs(&r);
+    let g: Vec<i64> = r.stats.shells.iter().map(|s| s.genus).collect();
+    assert_eq!(g, [0]);
+    let v = signed_volume(&r.mesh);
+    assert!((v - 400.0 * 300.0 * 20.0).abs() <= 1e-9 * v, "volume {v}");
+}
+
+/// The smaller ROIs of the dicompyler RT Structure Set reconstruct with exact repairs only:
+/// checked, cross-sections reproduced, CGAL's checks agree, one genus-0 shell each ("Breast"
+/// needed a forced fill until the exact removals stopped letting a T1 and the T2 on the same
+/// triangle justify each other's removal).
+#[test]
+fn rt_small_rois_exact() {
+    for roi in [
+        "Borders",
+        "Breast",
+        "Nodes",
+        "Scar",
+        "Tumor Bed",
+        "Tumor Bed Block",
+    ] {
+        let stack = read_stack("rtstruct/dicompyler_rtss.dcm", Some(roi));
+        let r = run(&stack);
+        assert_exact_repairs(&r);
+        assert!(signed_volume(&r.mesh) > 0.0, "{roi}");
+        let g: Vec<i64> = r.stats.shells.iter().map(|s| s.genus).collect();
+        assert_eq!(g, [0], "{roi}");
+    }
+}
+
+/// The bunny sliced at 40 planes: refused (lost contour vertices, unresolved non-manifold
+/// places) until this session's repairs; now a checked mesh that keeps every input vertex,
+/// through forced repairs (reported), with a wrong genus — the README's known limit, so the
+/// genus and the distance to the original are not asserted.
+#[test]
+fn bunny_sliced_40_is_checked_and_keeps_every_vertex() {
+    let orig = read_mesh(data("meshes/bunny.obj")).expect("bunny");
+    let (stack, _) = sliced(&orig, 40);
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
     support::common::check_input_vertices(&stack, &r);
     cgal_agrees(&r.mesh);
     assert!(signed_volume(&r.mesh) > 0.0);
@@ -178,4 +234,9 @@ fn sphere966_sliced_40() {
 #[test]
 fn knot_sliced_60() {
     compare("meshes/knot1.off", 60, &[1]);
+}
+
+#[test]
+fn knot_sliced_40() {
+    compare("meshes/knot1.off", 40, &[1]);
 }

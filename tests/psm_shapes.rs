@@ -53,12 +53,14 @@ proptest::proptest! {
     /// closed genus-0 shell (checked by the library) that keeps every input contour vertex.
     ///
     /// Not asserted here: the cross-section property of `run` (every contour edge a mesh
-    /// edge). Random blobs break it often enough — session 3: coef = [(0.198…, 3.077…),
+    /// edge, no mesh edge on a plane outside the contours). Random blobs break it rarely but
+    /// often enough for the suite to fail at random — session 3: coef = [(0.198…, 3.077…),
     /// (−0.259…, 0.919…)], m = 4, n = 39 and coef = [(0.0986…, 4.619…), (0.263…, 3.850…)],
-    /// m = 5, n = 35 — that the suite would fail at random: the known PSM limit of the README
-    /// (the elimination leaves non-manifold edges, 48 on the first blob, and the repairs that
-    /// resolve them can remove the tetrahedra along a contour edge). The fixed shapes above
-    /// assert it.
+    /// m = 5, n = 35 (both pass since session 4's repair changes); session 4, about one in a
+    /// few thousand: coef = [(0.2385…, 1.7204…)], m = 4, n = 40 (a mesh edge outside the
+    /// contours) — the known PSM limit of the README (the elimination leaves non-manifold
+    /// edges and the repairs that resolve them decide the shape there). The fixed shapes
+    /// above assert it.
     #[test]
     fn random_star_blob(
         coef in proptest::collection::vec((-0.3f64..0.3, 0.0f64..6.3), 1..4),

@@ -89,10 +89,10 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     if rp.forced_places > 0 || rp.t12_bridges > 0 {
         // Not silent: these repairs change the surface away from the input cross-sections.
         eprintln!(
-            "delone: note: {} place(s) made manifold by forced fills ({} tetrahedra) and {} T12 \
-             bridge(s); there the surface does not reproduce the input contours exactly \
-             (see --stats, \"repairs\")",
-            rp.forced_places, rp.forced_fills, rp.t12_bridges
+            "delone: note: {} place(s) made manifold by forced repairs ({} tetrahedra filled, {} \
+             removed) and {} T12 bridge(s); there the surface does not reproduce the input \
+             contours exactly (see --stats, \"repairs\")",
+            rp.forced_places, rp.forced_fills, rp.forced_removals, rp.t12_bridges
         );
     }
     if !args.quiet {

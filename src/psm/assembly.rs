@@ -15,16 +15,23 @@
 //! still be non-manifold: an edge with four or more boundary faces (two solid wedges touching
 //! along an edge, "one edge mapped to more than one edge") or a vertex whose boundary faces form
 //! more than one fan (two solids, or two empty regions, touching at a point). They are resolved
-//! in the complex, never by moving or duplicating an input vertex, in tiers tried in this order
-//! each round (the boundary is recomputed every round):
+//! in the complex, never by moving or duplicating an input vertex. First, once: a contour
+//! vertex in no kept tetrahedron (a thin part of a contour whose Ti groups found no T12 on
+//! either side) gets back the Ti of one slab eliminated there for a non-solid connection —
+//! "keep the bases" (§6.4) made solid; their bases are internal, so the cross-section stays.
+//! Then tiers tried in this order each round (the boundary is recomputed every round):
 //! 1. *exact* — around a non-manifold edge the tetrahedra are ordered into a cycle (or a path on
 //!    the complex's hull) of kept and eliminated runs; every eliminated run but one is *filled*
 //!    if all its tetrahedra are fillable (Ti eliminated for a non-solid connection: internal
 //!    base, so the level cross-sections do not change), otherwise every kept run but the
 //!    largest is *removed* if all its tetrahedra are removable (T12, or a Ti whose base is
-//!    covered by a kept tetrahedron on the other side of its level). At a non-manifold vertex
-//!    the kept fans of its star but the largest are removed if removable, else the fillable
-//!    tetrahedra of the star are filled.
+//!    covered by a kept tetrahedron on the other side of its level that is not removed with it
+//!    — a T1 and the T2 on the same triangle must not justify each other's removal, which
+//!    would open the cross-section) and no contour vertex is left in no kept tetrahedron. At a
+//!    non-manifold vertex the kept fans of its star but the largest are removed if removable,
+//!    else the fillable tetrahedra of the star are filled. A tetrahedron changed by an exact
+//!    repair is not changed back by one (`CTet::repaired`): two places could otherwise undo
+//!    each other round after round.
 //! 2. *Steiner cones* — for a non-manifold level vertex or level edge σ, its star in one
 //!    adjacent slab is replaced by the cone from a new point q straight above (below) σ's
 //!    barycentre, at ½, ¼, … of the slab's height (rounded once to f64); each new tetrahedron
@@ -39,13 +46,19 @@
 //! 3. *T12 bridges* — an eliminated T12 may fill a gap around a non-manifold edge: no level's
 //!    cross-section area changes, but the T12's other Delone edge becomes a zero-width contact
 //!    with its level (`t12_bridges`).
-//! 4. *forced* — when the tiers above change nothing (or after 64 rounds), only fills: around an
-//!    edge every gap but the largest (or the one open to the outside of the complex), at a
+//! 4. *forced* — when the tiers above change nothing (or after 64 rounds): around an edge every
+//!    gap but the largest (or the one open to the outside of the complex) is filled, at a
 //!    vertex every empty wedge of its star not open to the outside but the largest, then the
-//!    rest. Only filling, so this phase would end by itself (at worst with the whole star
-//!    kept); it is cut at 320 rounds in all, since each recomputes the boundary. The result
-//!    is manifold but there the surface no longer reproduces the input cross-sections and may
-//!    gain handles; counted in `forced_places` / `forced_fills`, and the CLI prints a note.
+//!    rest. A fill that would *bury* a contour vertex (every tetrahedron around it kept, none
+//!    on the hull: the vertex would leave the surface) is passed over; at a vertex pinched
+//!    between kept fans around one closed empty wedge the fans but the largest are removed
+//!    instead, once per vertex, if no contour vertex is left in no kept tetrahedron
+//!    (`forced_removals`). When nothing is left to do that way, a last stage allows the
+//!    burying fills and repeats the fan removals; a vertex buried there makes the run fail with
+//!    the typed error naming the lost contour vertex. Cut at 320 rounds in all, since each
+//!    recomputes the boundary. The result is manifold but there the surface no longer
+//!    reproduces the input cross-sections and may gain handles; counted in `forced_places`,
+//!    `forced_fills`, `forced_removals`, and the CLI prints a note.
 //!
 //! What remains is reported (`repairs.unresolved`) and the mesh check then fails with its own
 //! message.
@@ -88,8 +101,11 @@ enum EdgeMode {
     Exact,
     /// Also fill eliminated T12 (a zero-width contact with a level).
     Bridge,
-    /// Fill whatever closes the gaps (last resort, counted as forced).
+    /// Fill whatever closes the gaps without burying a contour vertex (last resort, counted
+    /// as forced).
     Force,
+    /// Fill whatever closes the gaps.
+    ForceAny,
 }
 
 /// One tetrahedron of the stack complex (global vertex ids).
@@ -101,6 +117,9 @@ pub struct CTet {
     /// Index of the slab (between levels `slab` and `slab + 1`).
     pub slab: u32,
     pub kept: bool,
+    /// Changed once by an exact repair (filled or removed): the exact tier does not change it
+    /// back, which would let two places undo each other's repair round after round.
+    pub repaired: bool,
 }
 
 /// Counters of the repairs and the lifting.
@@ -118,6 +137,9 @@ pub struct RepairCounts {
     /// places (`forced_places`) the other repairs left non-manifold; there the surface no longer
     /// reproduces the input cross-sections exactly.
     pub forced_fills: usize,
+    /// Kept tetrahedra eliminated at a pinched contour vertex where filling would have buried
+    /// the vertex inside the solid.
+    pub forced_removals: usize,
     pub forced_places: usize,
     pub rounds: usize,
     pub unresolved: usize,
@@ -181,9 +203,8 @@ impl Complex {
         out
     }
 
-    /// Whether the base of Ti tetrahedron `i` is covered by a kept tetrahedron of the adjacent
-    /// slab (so removing `i` keeps the level's cross-section).
-    fn base_covered_elsewhere(&self, i: usize, faces: &HashMap<[u32; 3], [u32; 2]>) -> bool {
+    /// The kept tetrahedron of the adjacent slab on the base of Ti tetrahedron `i`, if any.
+    fn covering_tet(&self, i: usize, faces: &HashMap<[u32; 3], [u32; 2]>) -> Option<u32> {
         let t = &self.tets[i];
         let lv = |v: u32| self.vertex_level[v as usize];
         let base: Vec<u32> = {
@@ -197,18 +218,19 @@ impl Complex {
             out
         };
         if base.len() != 3 {
-            return false;
+            return None;
         }
         let k = sorted([base[0], base[1], base[2]]);
-        faces.get(&k).is_some_and(|p| {
+        faces.get(&k).and_then(|p| {
             p.iter()
-                .any(|&o| o != u32::MAX && o as usize != i && self.tets[o as usize].kept)
+                .copied()
+                .find(|&o| o != u32::MAX && o as usize != i && self.tets[o as usize].kept)
         })
     }
 
     fn fillable(&self, i: usize) -> bool {
         let t = &self.tets[i];
-        !t.kept && t.fate == Fate::NonSolidConnection
+        !t.kept && t.fate == Fate::NonSolidConnection && !t.repaired
     }
 
     /// An eliminated T12 that may bridge a gap around a non-manifold edge: filling it changes
@@ -219,9 +241,29 @@ impl Complex {
         !t.kept && t.kind == TetKind::T12
     }
 
-    fn removable(&self, i: usize, faces: &HashMap<[u32; 3], [u32; 2]>) -> bool {
-        let t = &self.tets[i];
-        t.kept && (t.kind == TetKind::T12 || self.base_covered_elsewhere(i, faces))
+    /// Whether the tetrahedra `drop` may all be removed together: each is removable, and a Ti
+    /// among them is covered across its level by a kept tetrahedron that is not removed with
+    /// it (a T1 and the T2 on the same triangle must not justify each other's removal, which
+    /// would open a hole in the level's cross-section).
+    fn removable_all(
+        &self,
+        drop: &[u32],
+        vt: &[Vec<u32>],
+        faces: &HashMap<[u32; 3], [u32; 2]>,
+    ) -> bool {
+        let gone: HashSet<u32> = drop.iter().copied().collect();
+        !self.orphans_contour_vertex(&gone, vt)
+            && drop.iter().all(|&t| {
+                let tt = &self.tets[t as usize];
+                if !tt.kept || tt.repaired {
+                    return false;
+                }
+                if tt.kind == TetKind::T12 {
+                    return true;
+                }
+                self.covering_tet(t as usize, faces)
+                    .is_some_and(|o| !gone.contains(&o))
+            })
     }
 
     /// Resolves non-manifold edges and vertices of the boundary (module docs).
@@ -230,6 +272,11 @@ impl Complex {
         let mut vt = self.vertex_tets();
         // Once the exact repairs are stuck, only forced fills (monotone: this ends).
         let mut forced = false;
+        // Vertices where fans were removed by force once: the next time only fills (so the
+        // forced phase still ends).
+        let mut removed_at: HashSet<u32> = HashSet::new();
+        let mut bury = false;
+        self.keep_orphan_bases(&vt, counts);
         // Each round recomputes the boundary (O(n)): bounded for large inputs; what remains
         // is reported as unresolved and the mesh check refuses it.
         for _round in 0..320 {
@@ -244,16 +291,26 @@ impl Complex {
             let mut changed = false;
             if forced || counts.rounds > 64 {
                 forced = true;
+                let mode = if bury {
+                    EdgeMode::ForceAny
+                } else {
+                    EdgeMode::Force
+                };
                 for &(u, v) in &bad_edges {
-                    changed |= self.repair_edge(u, v, &vt, &faces, counts, EdgeMode::Force);
+                    changed |= self.repair_edge(u, v, &vt, &faces, counts, mode);
                 }
                 if bad_edges.is_empty() {
                     for &v in &bad_vertices {
-                        changed |= self.force_vertex(v, &vt, &faces, counts);
+                        changed |= self.force_vertex(v, &vt, &faces, &mut removed_at, bury, counts);
                     }
                 }
                 if !changed {
-                    break;
+                    if bury {
+                        break;
+                    }
+                    // The last resort of the last resort: fills that bury a contour vertex;
+                    // the reconstruction then refuses the lost vertex by name.
+                    bury = true;
                 }
                 continue;
             }
@@ -300,6 +357,8 @@ impl Complex {
         v: u32,
         vt: &[Vec<u32>],
         faces: &HashMap<[u32; 3], [u32; 2]>,
+        removed_at: &mut HashSet<u32>,
+        bury: bool,
         counts: &mut RepairCounts,
     ) -> bool {
         let star = &vt[v as usize];
@@ -321,41 +380,151 @@ impl Complex {
         comps.sort_by_key(|c| std::cmp::Reverse(c.len()));
         open.sort_by_key(|c| std::cmp::Reverse(c.len()));
         let skip = usize::from(!on_hull);
-        if comps.len() > skip {
-            counts.forced_places += 1;
-            for c in &comps[skip..] {
-                for &t in c {
-                    self.tets[t as usize].kept = true;
-                    counts.forced_fills += 1;
-                }
-            }
+        // Candidate fills in order of preference; one that would bury a contour vertex inside
+        // the solid (every tetrahedron around it kept) is passed over.
+        let fill_first: Vec<u32> = comps.iter().skip(skip).flatten().copied().collect();
+        if comps.len() > skip && self.force_fill(&fill_first, vt, faces, bury, counts) {
             return true;
         }
-        // Pinched between solids: the last closed empty wedge goes too, then the wedges open to
-        // the outside but the largest, then that one (monotone, so this ends).
-        let last = if let Some(c) = comps.first() {
-            Some(c)
-        } else if open.len() > 1 {
-            counts.forced_places += 1;
-            for c in &open[1..] {
-                for &t in c {
-                    self.tets[t as usize].kept = true;
-                    counts.forced_fills += 1;
-                }
-            }
+        // Pinched between solids around one closed empty wedge: filling it would bury the
+        // vertex, so the kept fans but the largest go instead (once per vertex), unless that
+        // leaves a contour vertex with no kept tetrahedron. Otherwise the last closed empty
+        // wedge is filled, then the wedges open to the outside but the largest, then that one.
+        if (bury || !comps.is_empty() && removed_at.insert(v))
+            && self.force_remove_fans(v, vt, counts)
+        {
             return true;
-        } else {
-            open.first()
-        };
-        if let Some(c) = last {
-            counts.forced_places += 1;
-            for &t in c {
+        }
+        let rest_open: Vec<u32> = open.iter().skip(1).flatten().copied().collect();
+        let tries: [&[u32]; 3] = [
+            comps.first().map_or(&[], |c| c.as_slice()),
+            &rest_open,
+            open.first().map_or(&[], |c| c.as_slice()),
+        ];
+        tries
+            .iter()
+            .any(|f| !f.is_empty() && self.force_fill(f, vt, faces, bury, counts))
+    }
+
+    /// A forced fill of `fill` unless it buries a contour vertex (see `buries_contour_vertex`).
+    fn force_fill(
+        &mut self,
+        fill: &[u32],
+        vt: &[Vec<u32>],
+        faces: &HashMap<[u32; 3], [u32; 2]>,
+        bury: bool,
+        counts: &mut RepairCounts,
+    ) -> bool {
+        let set: HashSet<u32> = fill.iter().copied().collect();
+        if !bury && self.buries_contour_vertex(&set, vt, faces) {
+            return false;
+        }
+        counts.forced_places += 1;
+        for &t in fill {
+            self.tets[t as usize].kept = true;
+            counts.forced_fills += 1;
+        }
+        true
+    }
+
+    /// Whether keeping the tetrahedra `fill` too would leave a contour vertex of theirs with
+    /// every tetrahedron around it kept and no face on the hull of the complex: inside the
+    /// solid, off the surface.
+    fn buries_contour_vertex(
+        &self,
+        fill: &HashSet<u32>,
+        vt: &[Vec<u32>],
+        faces: &HashMap<[u32; 3], [u32; 2]>,
+    ) -> bool {
+        fill.iter().any(|&t| {
+            self.tets[t as usize].v.iter().any(|&w| {
+                self.is_contour_vertex(w)
+                    && vt[w as usize].iter().all(|&o| {
+                        (self.tets[o as usize].kept || fill.contains(&o))
+                            && !tet_faces(self.tets[o as usize].v).into_iter().any(|f| {
+                                f.contains(&w)
+                                    && faces.get(&sorted(f)).is_some_and(|e| e[1] == u32::MAX)
+                            })
+                    })
+            })
+        })
+    }
+
+    /// Whether vertex `w` is a contour vertex of a level (not an internal point, not a Steiner
+    /// point): it must stay on the surface.
+    fn is_contour_vertex(&self, w: u32) -> bool {
+        (self.vertex_level[w as usize] as usize) < self.level_z.len()
+            && !self.vertex_internal[w as usize]
+    }
+
+    /// A contour vertex in no kept tetrahedron whose star holds Ti tetrahedra eliminated for a
+    /// non-solid connection (a thin part of a contour whose groups found no T12 on either
+    /// side) would vanish from the surface: those Ti of the slab holding more of them are kept
+    /// again ("keep the bases", §6.4, made solid). Their bases are internal, so the level's
+    /// cross-section is unchanged; counted in `tetrahedra_filled`.
+    fn keep_orphan_bases(&mut self, vt: &[Vec<u32>], counts: &mut RepairCounts) {
+        for (w, star) in vt.iter().enumerate() {
+            if !self.is_contour_vertex(w as u32) || star.iter().any(|&t| self.tets[t as usize].kept)
+            {
+                continue;
+            }
+            let fill: Vec<u32> = star
+                .iter()
+                .copied()
+                .filter(|&t| self.fillable(t as usize))
+                .collect();
+            let Some(&first) = fill.first() else {
+                continue;
+            };
+            let slab_a = self.tets[first as usize].slab;
+            let (a, b): (Vec<u32>, Vec<u32>) = fill
+                .into_iter()
+                .partition(|&t| self.tets[t as usize].slab == slab_a);
+            for t in if a.len() >= b.len() { a } else { b } {
                 self.tets[t as usize].kept = true;
-                counts.forced_fills += 1;
+                self.tets[t as usize].repaired = true;
+                counts.tetrahedra_filled += 1;
             }
-            return true;
         }
-        false
+    }
+
+    /// Whether removing the tetrahedra `drop` would leave a contour vertex of theirs in no
+    /// kept tetrahedron (so off the surface: its contour would lose it).
+    fn orphans_contour_vertex(&self, drop: &HashSet<u32>, vt: &[Vec<u32>]) -> bool {
+        drop.iter().any(|&t| {
+            self.tets[t as usize].v.iter().any(|&w| {
+                self.is_contour_vertex(w)
+                    && !vt[w as usize]
+                        .iter()
+                        .any(|&o| self.tets[o as usize].kept && !drop.contains(&o))
+            })
+        })
+    }
+
+    /// Forced removal at a pinched vertex `v`: every kept fan of its star but the largest is
+    /// eliminated, provided each contour vertex of those tetrahedra keeps a kept tetrahedron
+    /// outside them (so it stays on the surface). Counted as a forced place.
+    fn force_remove_fans(&mut self, v: u32, vt: &[Vec<u32>], counts: &mut RepairCounts) -> bool {
+        let kept: Vec<u32> = vt[v as usize]
+            .iter()
+            .copied()
+            .filter(|&t| self.tets[t as usize].kept)
+            .collect();
+        let mut fans = components(&kept, v, &self.tets);
+        if fans.len() < 2 {
+            return false;
+        }
+        fans.sort_by_key(|c| std::cmp::Reverse(c.len()));
+        let drop: HashSet<u32> = fans[1..].iter().flatten().copied().collect();
+        if self.orphans_contour_vertex(&drop, vt) {
+            return false;
+        }
+        counts.forced_places += 1;
+        for &t in &drop {
+            self.tets[t as usize].kept = false;
+            counts.forced_removals += 1;
+        }
+        true
     }
 
     /// How far the boundary of the kept tetrahedra is from manifold at the simplex `sigma` (a
@@ -754,7 +923,7 @@ impl Complex {
         let ok = |t: u32| match mode {
             EdgeMode::Exact => self.fillable(t as usize),
             EdgeMode::Bridge => self.fillable(t as usize) || self.bridgeable(t as usize),
-            EdgeMode::Force => true,
+            EdgeMode::Force | EdgeMode::ForceAny => true,
         };
         let mut fill_ok: Vec<&Vec<u32>> = gaps
             .iter()
@@ -767,16 +936,15 @@ impl Complex {
                 .iter()
                 .flat_map(|g| g.iter().copied())
                 .collect();
-            if mode == EdgeMode::Force {
-                counts.forced_places += 1;
+            if mode == EdgeMode::Force || mode == EdgeMode::ForceAny {
+                return self.force_fill(&fill, vt, faces, mode == EdgeMode::ForceAny, counts);
             }
             for t in fill {
-                if mode == EdgeMode::Force {
-                    counts.forced_fills += 1;
-                } else if !self.fillable(t as usize) {
+                if !self.fillable(t as usize) {
                     counts.t12_bridges += 1;
                 }
                 self.tets[t as usize].kept = true;
+                self.tets[t as usize].repaired = true;
                 counts.tetrahedra_filled += 1;
             }
             return true;
@@ -785,9 +953,10 @@ impl Complex {
             let mut s: Vec<&Vec<u32>> = solids.clone();
             s.sort_by_key(|r| std::cmp::Reverse(r.len()));
             let drop: Vec<u32> = s[1..].iter().flat_map(|r| r.iter().copied()).collect();
-            if drop.iter().all(|&t| self.removable(t as usize, faces)) {
+            if self.removable_all(&drop, vt, faces) {
                 for t in drop {
                     self.tets[t as usize].kept = false;
+                    self.tets[t as usize].repaired = true;
                     counts.tetrahedra_removed += 1;
                 }
                 return true;
@@ -814,9 +983,10 @@ impl Complex {
             let mut c = comps.clone();
             c.sort_by_key(|r| std::cmp::Reverse(r.len()));
             let drop: Vec<u32> = c[1..].iter().flat_map(|r| r.iter().copied()).collect();
-            if drop.iter().all(|&t| self.removable(t as usize, faces)) {
+            if self.removable_all(&drop, vt, faces) {
                 for t in drop {
                     self.tets[t as usize].kept = false;
+                    self.tets[t as usize].repaired = true;
                     counts.tetrahedra_removed += 1;
                 }
                 return true;
@@ -830,6 +1000,7 @@ impl Complex {
         if !fill.is_empty() {
             for t in fill {
                 self.tets[t as usize].kept = true;
+                self.tets[t as usize].repaired = true;
                 counts.tetrahedra_filled += 1;
             }
             return true;
