@@ -349,3 +349,32 @@ fn regression_rtstruct_error_with_newline_in_the_file_is_one_line() {
     }
     assert!(refused > 0, "the ROI with the mangled type is refused");
 }
+
+/// read_slc (`tests/data/fuzz/slc_negative_zero_9b1776a7.slc`, see the README there): an SLC 1
+/// file of four parallel planes whose last contour has a vertex (−0, 2) on its straight side
+/// x = 0. The stack was accepted with that contour's orientation undecided (the lexicographic
+/// minimum put −0 before +0, at a collinear vertex). Every accepted contour has the
+/// orientation of its nesting depth: here all are outer walls, counter-clockwise.
+#[test]
+fn regression_slc_negative_zero_orientation() {
+    use delone::contour::forest::contour_orientation;
+    use delone::predicates::Sign;
+    let bytes = std::fs::read(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/fuzz/slc_negative_zero_9b1776a7.slc"),
+    )
+    .expect("fuzz input");
+    let input = read_contours_from_bytes(&bytes, Format::Slc, &ReadOptions::default())
+        .expect("a valid SLC file");
+    let stack = input.stack_or_err().expect("parallel planes");
+    assert_eq!(stack.levels.len(), 4);
+    for (li, l) in stack.levels.iter().enumerate() {
+        for (ci, c) in l.contours.iter().enumerate() {
+            assert_eq!(
+                contour_orientation(&c.points),
+                Sign::Positive,
+                "level {li}, contour {ci}"
+            );
+        }
+    }
+}

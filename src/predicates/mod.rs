@@ -347,18 +347,26 @@ pub fn check_point3(p: Point3) -> Result<(), PredicateError> {
 }
 
 /// Lexicographic (x, then y) comparison of exact f64 values: a total order on admissible points,
-/// used for deterministic tie-breaking (no arithmetic, hence exact).
+/// used for deterministic tie-breaking (exact: adding +0 changes only the sign of a zero).
+/// −0 and +0 are the same coordinate: `total_cmp` alone puts −0 first, which made the
+/// lexicographic minimum of a contour a non-extreme vertex (fuzz read_slc, session 4).
 #[inline]
 pub fn lex_cmp2(a: Point2, b: Point2) -> std::cmp::Ordering {
-    a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y))
+    coord_cmp(a.x, b.x).then(coord_cmp(a.y, b.y))
 }
 
-/// Lexicographic (x, y, z) comparison.
+/// Lexicographic (x, y, z) comparison (−0 equal to +0, as in [`lex_cmp2`]).
 #[inline]
 pub fn lex_cmp3(a: Point3, b: Point3) -> std::cmp::Ordering {
-    a.x.total_cmp(&b.x)
-        .then(a.y.total_cmp(&b.y))
-        .then(a.z.total_cmp(&b.z))
+    coord_cmp(a.x, b.x)
+        .then(coord_cmp(a.y, b.y))
+        .then(coord_cmp(a.z, b.z))
+}
+
+/// Total order of one coordinate with −0 read as +0.
+#[inline]
+fn coord_cmp(a: f64, b: f64) -> std::cmp::Ordering {
+    (a + 0.0).total_cmp(&(b + 0.0))
 }
 
 /// Whether `p` lies in the closed segment `[a, b]`, decided exactly: collinear by
