@@ -1,8 +1,8 @@
 //! PSM end to end on real stacks (issue 6): the pelvis (1 → 4 branching), ROIs of the two RT
 //! Structure Sets, and the shared meshes sliced at 40–60 planes and compared with the original.
-//! "BODY" is not in the suite (refused: non-manifold vertices left after the repairs, ≈ 100 s
-//! release). "Lt Lung" and the bunny need forced repairs, so their tests assert what holds
-//! there: a checked mesh that keeps every input vertex (README "Known limits").
+//! "BODY" is not in the suite (refused: a contour vertex the forced repairs would bury, 17 s
+//! release). "Lt Lung" needs a forced repair, so its test asserts what holds there: a checked
+//! mesh that keeps every input vertex (README "Known limits").
 //! Test data provenance: `../shared/data/README.md` (pelvis1_2_3.slc is also bundled in
 //! `examples/data/`; the RT files and meshes are copied in `tests/data`, provenance in the
 //! READMEs there).
@@ -134,19 +134,18 @@ fn rt_small_rois_exact() {
     }
 }
 
-/// The bunny sliced at 40 planes: refused (lost contour vertices, unresolved non-manifold
-/// places) until this session's repairs; now a checked mesh that keeps every input vertex,
-/// through forced repairs (reported), with a wrong genus — the README's known limit, so the
-/// genus and the distance to the original are not asserted.
+/// The bunny sliced at 40 and 60 planes: refused until session 4 (lost contour vertices,
+/// unresolved non-manifold places), then checked only through forced repairs with genus 3–5;
+/// since the fan rule of the elimination (rule 2b) one genus-0 shell with no repair, within one
+/// spacing of the original and 5 % of its volume.
 #[test]
-fn bunny_sliced_40_is_checked_and_keeps_every_vertex() {
-    let orig = read_mesh(data("meshes/bunny.obj")).expect("bunny");
-    let (stack, _) = sliced(&orig, 40);
-    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
-    support::common::check_input_vertices(&stack, &r);
-    cgal_agrees(&r.mesh);
-    assert!(signed_volume(&r.mesh) > 0.0);
-    assert_eq!(r.stats.repairs.unresolved, 0);
+fn bunny_sliced_40() {
+    compare("meshes/bunny.obj", 40, &[0]);
+}
+
+#[test]
+fn bunny_sliced_60() {
+    compare("meshes/bunny.obj", 60, &[0]);
 }
 
 fn run(stack: &ContourStack) -> Reconstruction {

@@ -47,20 +47,26 @@ fn cup() {
     assert_genus(&r, &[0]);
 }
 
+/// A hollow sphere holding a solid ball (nesting depth 2 on the middle levels): three shells of
+/// genus 0 — the outer wall, the cavity's wall (oriented into the cavity: the library's check
+/// tells nested shells apart) and the ball.
+#[test]
+fn hollow_sphere_holding_a_ball() {
+    let r = run(&slicer::hollow_with_ball(1.0, 0.7, 0.4, 12, 24));
+    assert_genus(&r, &[0, 0, 0]);
+    assert_eq!(r.stats.repairs.forced_places, 0, "{:?}", r.stats.repairs);
+}
+
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
-    /// A random star-shaped blob (issue 6: "a random star-shaped blob per proptest case"): one
-    /// closed genus-0 shell (checked by the library) that keeps every input contour vertex.
-    ///
-    /// Not asserted here: the cross-section property of `run` (every contour edge a mesh
-    /// edge, no mesh edge on a plane outside the contours). Random blobs break it rarely but
-    /// often enough for the suite to fail at random — session 3: coef = [(0.198…, 3.077…),
-    /// (−0.259…, 0.919…)], m = 4, n = 39 and coef = [(0.0986…, 4.619…), (0.263…, 3.850…)],
-    /// m = 5, n = 35 (both pass since session 4's repair changes); session 4, about one in a
-    /// few thousand: coef = [(0.2385…, 1.7204…)], m = 4, n = 40 (a mesh edge outside the
-    /// contours) — the known PSM limit of the README (the elimination leaves non-manifold
-    /// edges and the repairs that resolve them decide the shape there). The fixed shapes
-    /// above assert it.
+    /// A random star-shaped blob (issue 6: "a random star-shaped blob per proptest case"): the
+    /// checks of `run` (mesh check, every input vertex kept, the mesh edges on each plane are
+    /// the refined contours plus edges inside the material) and one genus-0 shell, with no
+    /// forced repair. Before the fan rule of the elimination (rule 2b) about one blob in a few
+    /// hundred broke the cross-sections (session 3: coef = [(0.198…, 3.077…), (−0.259…,
+    /// 0.919…)], m = 4, n = 39; [(0.0986…, 4.619…), (0.263…, 3.850…)], m = 5, n = 35;
+    /// session 4: [(0.2385…, 1.7204…)], m = 4, n = 40, replayed below), so this test asserted
+    /// less; 3 × 1,000 blobs passed with the rule (release, session 4).
     #[test]
     fn random_star_blob(
         coef in proptest::collection::vec((-0.3f64..0.3, 0.0f64..6.3), 1..4),
@@ -70,9 +76,21 @@ proptest::proptest! {
         let total: f64 = coef.iter().map(|c| c.0.abs()).sum();
         proptest::prop_assume!(total < 0.9);
         let stack = slicer::star_blob(&coef, m, n);
-        let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
-        assert!(delone::mesh::check(&r.mesh).is_ok());
-        check_input_vertices(&stack, &r);
+        let r = run(&stack);
         assert_genus(&r, &[0]);
+        proptest::prop_assert_eq!(r.stats.repairs.forced_places, 0);
     }
+}
+
+/// The blob that proptest shrank to in session 4 when it broke the cross-sections before rule
+/// 2b (a mesh edge on z = 0.25 outside the contour); replayed in every run. (The two blobs of
+/// session 3 were recorded with truncated coefficients, so they are not replayed here.)
+#[test]
+fn recorded_star_blob() {
+    let r = run(&slicer::star_blob(
+        &[(0.23850404080226162, 1.7203904942365675)],
+        4,
+        40,
+    ));
+    assert_genus(&r, &[0]);
 }

@@ -10,6 +10,17 @@
 //!    is solid — a contour edge or an internal edge, i.e. at least one of its two flanking
 //!    triangles is internal. A T12 with an edge on the external Voronoi skeleton (EVS) is thus
 //!    eliminated.
+//! 2b. **Detached T12** (ours; the thesis leaves these as non-manifold situations, §11.2.2):
+//!    around a contour edge of either level the slab's tetrahedra form a fan, from the Ti on
+//!    the edge's internal triangle through T12 tetrahedra (ordered as the edge's Voronoi edge
+//!    crosses the other level's Voronoi edges) to the Ti on its external triangle. Outside the
+//!    other level's contour, Voronoi edges dual to its contour edges (solid) alternate with
+//!    those of its external skeleton (not solid), so rule 2 alone keeps runs of T12 that touch
+//!    the edge but not the solid — fins that give the edge four or more surface faces (929 such
+//!    edges on the knot sample, 11,385 on "BODY", before this rule). Walking the fan from the
+//!    internal Ti, every T12 after the first eliminated one is eliminated too: the kept part
+//!    of the fan is one run attached to the inside, so the edge has exactly two surface faces
+//!    from this slab. No level cross-section changes (a T12 has no base).
 //! 3. **Non-solid connections** (§5.5): the kept Ti tetrahedra are grouped by face adjacency
 //!    (two T1 sharing a vertical face: adjacent bases with the same apex; the JVD's Ti–Ti
 //!    edges); a group with no face shared with a kept T12 is eliminated.
@@ -36,6 +47,9 @@ pub enum Fate {
     NotSolid,
     /// Rule 3: Ti group without a kept T12 neighbour.
     NonSolidConnection,
+    /// Rule 2b: T12 beyond an eliminated T12 in the fan of a contour edge, walked from the
+    /// edge's internal Ti.
+    Detached,
 }
 
 /// Counters of the elimination (summed over slabs in the run statistics).
@@ -44,6 +58,7 @@ pub struct EliminationCounts {
     pub external_t1: usize,
     pub external_t2: usize,
     pub t12_not_solid: usize,
+    pub t12_detached: usize,
     pub non_solid_t1: usize,
     pub non_solid_t2: usize,
     pub kept_t1: usize,
@@ -56,6 +71,7 @@ impl EliminationCounts {
         self.external_t1 += o.external_t1;
         self.external_t2 += o.external_t2;
         self.t12_not_solid += o.t12_not_solid;
+        self.t12_detached += o.t12_detached;
         self.non_solid_t1 += o.non_solid_t1;
         self.non_solid_t2 += o.non_solid_t2;
         self.kept_t1 += o.kept_t1;
@@ -78,7 +94,6 @@ pub fn eliminate(
     hi: &RefinedLevel,
     tets: &[Tet],
 ) -> (Vec<Fate>, EliminationCounts) {
-    let n1 = lo.points.len() as u32;
     let mut fate = Vec::with_capacity(tets.len());
     let mut c = EliminationCounts::default();
     for t in tets {
@@ -101,7 +116,8 @@ pub fn eliminate(
         };
         fate.push(f);
     }
-    let _ = n1;
+    // Rule 2b.
+    detach_fans(lo, hi, tets, &mut fate, &mut c);
     // Rule 3.
     let mut faces: HashMap<[u32; 3], (u32, u32)> = HashMap::with_capacity(tets.len() * 2);
     let mut parent: Vec<u32> = (0..tets.len() as u32).collect();
@@ -169,4 +185,92 @@ pub fn eliminate(
         }
     }
     (fate, c)
+}
+
+/// Rule 2b (module docs): around a contour edge of either level, the slab's tetrahedra form a
+/// fan from the Ti on the edge's internal triangle through T12 tetrahedra to the Ti on its
+/// external triangle (linked by their faces through the edge). The kept tetrahedra must be one
+/// run starting at the internal Ti, or the edge gets more than two surface faces: every T12
+/// after the first eliminated one of the walk is eliminated too (`Detached`).
+fn detach_fans(
+    lo: &RefinedLevel,
+    hi: &RefinedLevel,
+    tets: &[Tet],
+    fate: &mut [Fate],
+    c: &mut EliminationCounts,
+) {
+    let n1 = lo.points.len() as u32;
+    // Ti by base triangle, T12 by their lower and upper edges.
+    let mut t1_of: HashMap<u32, u32> = HashMap::new();
+    let mut t2_of: HashMap<u32, u32> = HashMap::new();
+    let mut by_e1: HashMap<[u32; 2], Vec<u32>> = HashMap::new();
+    let mut by_e2: HashMap<[u32; 2], Vec<u32>> = HashMap::new();
+    for (i, t) in tets.iter().enumerate() {
+        match t.kind {
+            TetKind::T1 => {
+                t1_of.insert(t.base, i as u32);
+            }
+            TetKind::T2 => {
+                t2_of.insert(t.base, i as u32);
+            }
+            TetKind::T12 => {
+                by_e1.entry(t.e1).or_default().push(i as u32);
+                by_e2.entry(t.e2).or_default().push(i as u32);
+            }
+        }
+    }
+    // (level, Ti of that level by base, T12 by that level's edge, the other level's edge of a
+    // T12, the offset of that level's ids in the slab numbering, the other level's offset).
+    let sides: [(
+        &RefinedLevel,
+        &HashMap<u32, u32>,
+        &HashMap<[u32; 2], Vec<u32>>,
+        bool,
+    ); 2] = [(lo, &t1_of, &by_e1, true), (hi, &t2_of, &by_e2, false)];
+    for (lv, ti_of, by_edge, lower) in sides {
+        let (own, other) = if lower { (0, n1) } else { (n1, 0) };
+        for &(a, b) in &lv.contour_edges {
+            let Some(&tri) = lv.edge_tri.get(&(a, b)) else {
+                continue;
+            };
+            let Some(&start) = ti_of.get(&tri) else {
+                continue;
+            };
+            let Some(fan) = by_edge.get(&[a.min(b), a.max(b)]) else {
+                continue;
+            };
+            let (ga, gb) = (a + own, b + own);
+            let Some(mut cur) = tets[start as usize]
+                .v
+                .iter()
+                .copied()
+                .find(|&x| x != ga && x != gb && (x >= n1) == lower)
+            else {
+                continue;
+            };
+            let mut seen: Vec<u32> = Vec::new();
+            let mut cut = fate[start as usize] != Fate::Kept;
+            // The other level's edge of a T12, in slab ids.
+            let far = |t: &Tet| {
+                let e = if lower { t.e2 } else { t.e1 };
+                [e[0] + other, e[1] + other]
+            };
+            while let Some(&next) = fan
+                .iter()
+                .find(|&&t| !seen.contains(&t) && far(&tets[t as usize]).contains(&cur))
+            {
+                seen.push(next);
+                let e = far(&tets[next as usize]);
+                cur = if e[0] == cur { e[1] } else { e[0] };
+                if cut {
+                    if fate[next as usize] == Fate::Kept {
+                        fate[next as usize] = Fate::Detached;
+                        c.t12_detached += 1;
+                    }
+                } else if fate[next as usize] != Fate::Kept {
+                    cut = true;
+                }
+            }
+        }
+    }
 }

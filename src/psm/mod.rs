@@ -280,8 +280,13 @@ pub fn reconstruct(
             {
                 return Err(PsmError::Check(format!(
                     "level {li} (z = {}), contour {ci} (input contour {}): vertex {vi} ({}, {}) \
-                     is not on the surface (its region kept no tetrahedron)",
-                    l.z, c.source.contour_index, p.x, p.y
+                     is not on the surface (its region kept no tetrahedron, or the repairs \
+                     buried it; repairs: {})",
+                    l.z,
+                    c.source.contour_index,
+                    p.x,
+                    p.y,
+                    serde_json::to_string(&stats.repairs).unwrap_or_default()
                 )));
             }
         }
