@@ -10,7 +10,8 @@
 //!    is solid — a contour edge or an internal edge, i.e. at least one of its two flanking
 //!    triangles is internal. A T12 with an edge on the external Voronoi skeleton (EVS) is thus
 //!    eliminated.
-//! 2b. **Detached T12** (ours; the thesis leaves these as non-manifold situations, §11.2.2):
+//!
+//!    **2b. Detached T12** (ours; the thesis leaves these as non-manifold situations, §11.2.2):
 //!    around a contour edge of either level the slab's tetrahedra form a fan, from the Ti on
 //!    the edge's internal triangle through T12 tetrahedra (ordered as the edge's Voronoi edge
 //!    crosses the other level's Voronoi edges) to the Ti on its external triangle. Outside the
@@ -219,14 +220,8 @@ fn detach_fans(
             }
         }
     }
-    // (level, Ti of that level by base, T12 by that level's edge, the other level's edge of a
-    // T12, the offset of that level's ids in the slab numbering, the other level's offset).
-    let sides: [(
-        &RefinedLevel,
-        &HashMap<u32, u32>,
-        &HashMap<[u32; 2], Vec<u32>>,
-        bool,
-    ); 2] = [(lo, &t1_of, &by_e1, true), (hi, &t2_of, &by_e2, false)];
+    // Per level: its Ti by base, its T12 by that level's edge, and whether it is the lower.
+    let sides = [(lo, &t1_of, &by_e1, true), (hi, &t2_of, &by_e2, false)];
     for (lv, ti_of, by_edge, lower) in sides {
         let (own, other) = if lower { (0, n1) } else { (n1, 0) };
         for &(a, b) in &lv.contour_edges {
