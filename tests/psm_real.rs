@@ -1,7 +1,6 @@
 //! PSM end to end on real stacks (issue 6): the pelvis (1 → 4 branching), ROIs of the two RT
 //! Structure Sets, and the shared meshes sliced at 40–60 planes and compared with the original.
-//! "BODY" is not in the suite (refused: a contour vertex the forced repairs would bury, 17 s
-//! release). "Lt Lung" needs a forced repair, so its test asserts what holds there: a checked
+//! "BODY" and "Lt Lung" need forced repairs, so their tests assert what holds there: a checked
 //! mesh that keeps every input vertex (README "Known limits").
 //! Test data provenance: `../shared/data/README.md` (pelvis1_2_3.slc is also bundled in
 //! `examples/data/`; the RT files and meshes are copied in `tests/data`, provenance in the
@@ -146,6 +145,23 @@ fn bunny_sliced_40() {
 #[test]
 fn bunny_sliced_60() {
     compare("meshes/bunny.obj", 60, &[0]);
+}
+
+/// "BODY" (141 contours, 51,846 points): refused until session 4 — contours that map to nothing
+/// on either side lost their vertices, and the repairs left non-manifold places. Now a checked
+/// mesh that keeps every input vertex, with the isolated contours closed by island caps and a
+/// few forced repairs (reported; README "Known limits", so genus and cross-sections are not
+/// asserted).
+#[test]
+fn rt_body_checked_with_island_caps() {
+    let stack = read_stack("rtstruct/dicompyler_rtss.dcm", Some("BODY"));
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
+    eprintln!("BODY: {}", serde_json::to_string(&r.stats).unwrap());
+    support::common::check_input_vertices(&stack, &r);
+    cgal_agrees(&r.mesh);
+    assert!(signed_volume(&r.mesh) > 0.0);
+    assert_eq!(r.stats.repairs.unresolved, 0);
+    assert!(r.stats.repairs.island_caps > 0, "{:?}", r.stats.repairs);
 }
 
 fn run(stack: &ContourStack) -> Reconstruction {

@@ -57,6 +57,34 @@ fn hollow_sphere_holding_a_ball() {
     assert_eq!(r.stats.repairs.forced_places, 0, "{:?}", r.stats.repairs);
 }
 
+/// A cylinder of three levels with a small circle beside it on the middle level only: the
+/// circle maps to nothing on either side (its tetrahedra are all eliminated), so the assembly
+/// closes it apart by a pyramid to a Steiner apex (`island_caps`): two genus-0 shells, the
+/// cross-sections reproduced, no forced repair. (Before the caps the circle was lost, or
+/// joined to the cylinder by forced fills.)
+#[test]
+fn isolated_contour_beside_a_cylinder_is_capped_apart() {
+    for (d, radius) in [(5.0, 0.3), (4.0, 0.5)] {
+        let stack = ContourStack {
+            levels: vec![
+                slicer::level(0.0, vec![slicer::circle(0.0, 0.0, 1.0, 16, 0.0)]),
+                slicer::level(
+                    1.0,
+                    vec![
+                        slicer::circle(0.0, 0.0, 1.0, 16, 0.3),
+                        slicer::circle(d, 0.0, radius, 8, 0.0),
+                    ],
+                ),
+                slicer::level(2.0, vec![slicer::circle(0.0, 0.0, 1.0, 16, 0.1)]),
+            ],
+        };
+        let r = run(&stack);
+        assert_genus(&r, &[0, 0]);
+        assert_eq!(r.stats.repairs.island_caps, 1, "{:?}", r.stats.repairs);
+        assert_eq!(r.stats.repairs.forced_places, 0, "{:?}", r.stats.repairs);
+    }
+}
+
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
     /// A random star-shaped blob (issue 6: "a random star-shaped blob per proptest case"): the

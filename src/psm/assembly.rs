@@ -63,6 +63,19 @@
 //! What remains is reported (`repairs.unresolved`) and the mesh check then fails with its own
 //! message.
 //!
+//! **Isolated contours** (§11.2.1, the Φ groups of 2DSS). A contour whose region kept no
+//! tetrahedron on either side — every Ti on its triangles eliminated for a non-solid
+//! connection, no T12 kept — would vanish from the surface (the thesis keeps the bases: a
+//! zero-thickness membrane, not a solid). Before the repairs, each such face-connected region
+//! of internal triangles that is a disc (V − E + F = 1) is closed by a pyramid: its star in
+//! the slab above (else below) is re-tetrahedralised as the cone from a Steiner point `q`
+//! straight above the region's vertex centroid at ½, ¼, … of the slab's height (rounded once
+//! to f64), accepted only if every new tetrahedron is positively oriented (exact `orient3d`),
+//! and of the cone only the tetrahedra on the region's triangles are kept. The region's
+//! cross-section is then the input contour and the pyramid is a shell of its own
+//! (`island_caps`; regions that are not discs, or that no apex sees, are counted in
+//! `island_caps_refused` and the run refuses the lost vertex).
+//!
 //! **Lifting** (§6.2). An internal point whose boundary faces all lie on its level and whose
 //! star on one side of the level is entirely eliminated is moved to the mid-plane of the slab on
 //! that side, turning the flat saddle into a roof, so that cutting the result with the input
@@ -145,6 +158,12 @@ pub struct RepairCounts {
     pub unresolved: usize,
     pub lifted_points: usize,
     pub lifting_refused: usize,
+    /// Isolated contours (a region that kept no tetrahedron on either side) closed by a
+    /// pyramid to a Steiner apex inside the adjacent slab.
+    pub island_caps: usize,
+    /// Isolated regions that could not be capped that way (not a disc, or no apex sees the
+    /// whole star); the reconstruction then refuses the lost contour.
+    pub island_caps_refused: usize,
 }
 
 /// The stack complex.
@@ -288,6 +307,49 @@ impl Complex {
             }
             counts.non_manifold_edges_found += bad_edges.len();
             counts.non_manifold_vertices_found += bad_vertices.len();
+            if std::env::var_os("DELONE_TRACE_REPAIR").is_some() {
+                eprintln!(
+                    "round {} forced {forced} bury {bury} edges {} verts {} counts {:?}",
+                    counts.rounds,
+                    bad_edges.len(),
+                    bad_vertices.len(),
+                    counts
+                );
+                if counts.rounds == 3 {
+                    for &v in bad_vertices.iter().take(6) {
+                        let star = &vt[v as usize];
+                        let kept: Vec<u32> = star
+                            .iter()
+                            .copied()
+                            .filter(|&t| self.tets[t as usize].kept)
+                            .collect();
+                        let empty: Vec<u32> = star
+                            .iter()
+                            .copied()
+                            .filter(|&t| !self.tets[t as usize].kept)
+                            .collect();
+                        let kc = components(&kept, v, &self.tets);
+                        let ec = components(&empty, v, &self.tets);
+                        let desc = |c: &Vec<u32>| {
+                            c.iter()
+                                .map(|&t| {
+                                    let t = &self.tets[t as usize];
+                                    format!("{}{:?}{:?}", t.slab, t.kind, t.fate)
+                                })
+                                .collect::<Vec<_>>()
+                                .join(",")
+                        };
+                        eprintln!(
+                            "  v{} lvl {} internal {} kept {:?} empty {:?}",
+                            v,
+                            self.vertex_level[v as usize],
+                            self.vertex_internal[v as usize],
+                            kc.iter().map(desc).collect::<Vec<_>>(),
+                            ec.iter().map(desc).collect::<Vec<_>>()
+                        );
+                    }
+                }
+            }
             let mut changed = false;
             if forced || counts.rounds > 64 {
                 forced = true;
@@ -1008,6 +1070,175 @@ impl Complex {
         false
     }
 
+    /// Caps of isolated contours (module docs). `internal[l]` lists the internal Delone
+    /// triangles of level `l` (global vertex ids, counter-clockwise). A face-connected region
+    /// of them none of whose vertices is in a kept tetrahedron would vanish from the surface;
+    /// it is closed instead by the pyramid from a Steiner apex `q` above (below) the region,
+    /// inside the adjacent slab: the region's star in that slab is re-tetrahedralised as the
+    /// cone from `q` (every new tetrahedron positively oriented, exact `orient3d` on the
+    /// once-rounded `q`), and of the cone only the tetrahedra on the region's triangles are
+    /// kept. Regions that are not discs (a cone over an annulus would be pinched at `q`) are
+    /// left alone and counted in `island_caps_refused`.
+    pub fn cap_islands(&mut self, internal: &[Vec<[u32; 3]>], counts: &mut RepairCounts) {
+        let mut vt = self.vertex_tets();
+        let mut faces = self.face_index();
+        let nlev = self.level_z.len() as u32;
+        for (lv, tris) in internal.iter().enumerate() {
+            let lv = lv as u32;
+            for comp in triangle_components(tris) {
+                let region: Vec<[u32; 3]> = comp.iter().map(|&k| tris[k]).collect();
+                let mut verts: Vec<u32> = region.iter().flatten().copied().collect();
+                verts.sort_unstable();
+                verts.dedup();
+                let touched = verts
+                    .iter()
+                    .any(|&w| vt[w as usize].iter().any(|&t| self.tets[t as usize].kept));
+                if touched {
+                    continue;
+                }
+                let mut edges: Vec<(u32, u32)> = region
+                    .iter()
+                    .flat_map(|f| {
+                        (0..3).map(move |k| (f[k].min(f[(k + 1) % 3]), f[k].max(f[(k + 1) % 3])))
+                    })
+                    .collect();
+                edges.sort_unstable();
+                edges.dedup();
+                let euler = verts.len() as i64 - edges.len() as i64 + region.len() as i64;
+                let capped = euler == 1
+                    && [(lv, lv + 1), (lv.wrapping_sub(1), lv.wrapping_sub(1))]
+                        .into_iter()
+                        .filter(|&(_, other)| other < nlev)
+                        .any(|(slab, other)| {
+                            self.cone_island(&region, &verts, lv, slab, other, &mut vt, &mut faces)
+                        });
+                if capped {
+                    counts.island_caps += 1;
+                } else {
+                    counts.island_caps_refused += 1;
+                }
+            }
+        }
+    }
+
+    /// One island cap (see `cap_islands`) in slab `slab` towards level `other`.
+    #[allow(clippy::too_many_arguments)]
+    fn cone_island(
+        &mut self,
+        region: &[[u32; 3]],
+        verts: &[u32],
+        lv: u32,
+        slab: u32,
+        other: u32,
+        vt: &mut Vec<Vec<u32>>,
+        faces: &mut HashMap<[u32; 3], [u32; 2]>,
+    ) -> bool {
+        let mut star: Vec<u32> = verts
+            .iter()
+            .flat_map(|&w| vt[w as usize].iter().copied())
+            .filter(|&t| self.tets[t as usize].slab == slab)
+            .collect();
+        star.sort_unstable();
+        star.dedup();
+        if star.is_empty() {
+            return false;
+        }
+        let mut fc: HashMap<[u32; 3], ([u32; 3], u32, u32)> = HashMap::new();
+        for &t in &star {
+            for f in tet_faces(self.tets[t as usize].v) {
+                fc.entry(sorted(f)).or_insert((f, t, 0)).2 += 1;
+            }
+        }
+        let mut shell: Vec<([u32; 3], u32)> = fc
+            .into_values()
+            .filter(|x| x.2 == 1)
+            .map(|x| (x.0, x.1))
+            .collect();
+        shell.sort_unstable();
+        let base: HashSet<[u32; 3]> = region.iter().map(|&f| sorted(f)).collect();
+        let (cx, cy) = {
+            let k = verts.len() as f64;
+            let sx: f64 = verts.iter().map(|&w| self.positions[w as usize].x).sum();
+            let sy: f64 = verts.iter().map(|&w| self.positions[w as usize].y).sum();
+            (sx / k, sy / k)
+        };
+        let (z, zo) = (self.level_z[lv as usize], self.level_z[other as usize]);
+        let mut frac = 0.5;
+        for _ in 0..24 {
+            let q = Point3::new(cx, cy, z + frac * (zo - z));
+            frac *= 0.5;
+            if !(q.z != z && q.z != zo) {
+                return false;
+            }
+            let positive = shell.iter().all(|(f, _)| {
+                let p = f.map(|x| self.positions[x as usize]);
+                orient3d(p[0], p[1], p[2], q) == Sign::Positive
+            });
+            if !positive {
+                continue;
+            }
+            let qid = self.positions.len() as u32;
+            self.positions.push(q);
+            self.vertex_level.push(self.level_z.len() as u32 + qid);
+            self.vertex_internal.push(false);
+            vt.push(Vec::new());
+            let kind = if slab == lv { TetKind::T1 } else { TetKind::T2 };
+            let new: Vec<CTet> = shell
+                .iter()
+                .map(|&(f, owner)| {
+                    let cap = base.contains(&sorted(f));
+                    let o = self.tets[owner as usize];
+                    CTet {
+                        v: [f[0], f[1], f[2], qid],
+                        kind: if cap { kind } else { o.kind },
+                        fate: if cap { Fate::Kept } else { o.fate },
+                        slab,
+                        kept: cap,
+                        repaired: true,
+                    }
+                })
+                .collect();
+            self.swap_tets(&star, &new, vt, faces);
+            return true;
+        }
+        false
+    }
+
+    /// Replaces the tetrahedra `old` (ids) by `new`, any number: the old slots are reused,
+    /// the rest appended, or the unused old slots filled from the end of the list (ids of the
+    /// moved tetrahedra change; `vt` and `faces` are kept current).
+    fn swap_tets(
+        &mut self,
+        old: &[u32],
+        new: &[CTet],
+        vt: &mut [Vec<u32>],
+        faces: &mut HashMap<[u32; 3], [u32; 2]>,
+    ) {
+        if new.len() >= old.len() {
+            self.replace_tets(old, new, vt, faces);
+            return;
+        }
+        self.unlink(old, vt, faces);
+        let (used, spare) = old.split_at(new.len());
+        for (k, &id) in used.iter().enumerate() {
+            self.tets[id as usize] = new[k];
+        }
+        self.link(used, vt, faces);
+        let mut spare: Vec<u32> = spare.to_vec();
+        spare.sort_unstable_by(|a, b| b.cmp(a));
+        for s in spare {
+            let last = self.tets.len() as u32 - 1;
+            if s != last {
+                self.unlink(&[last], vt, faces);
+                self.tets[s as usize] = self.tets[last as usize];
+                self.tets.pop();
+                self.link(&[s], vt, faces);
+            } else {
+                self.tets.pop();
+            }
+        }
+    }
+
     /// Lifting of internal points (module docs).
     pub fn lift_internal_points(&mut self, counts: &mut RepairCounts) {
         let vt = self.vertex_tets();
@@ -1102,6 +1333,34 @@ fn fans_at(v: u32, faces: &[[u32; 3]]) -> (usize, usize) {
         .filter(|&k| find(&mut parent, k) == k)
         .count();
     (excess, fans)
+}
+
+/// Edge-connected components of a set of triangles (indices into `tris`).
+fn triangle_components(tris: &[[u32; 3]]) -> Vec<Vec<usize>> {
+    let mut parent: Vec<usize> = (0..tris.len()).collect();
+    let mut by_edge: HashMap<(u32, u32), usize> = HashMap::with_capacity(tris.len() * 2);
+    for (i, f) in tris.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (f[k], f[(k + 1) % 3]);
+            match by_edge.entry((a.min(b), a.max(b))) {
+                std::collections::hash_map::Entry::Occupied(e) => {
+                    let (x, y) = (find(&mut parent, i), find(&mut parent, *e.get()));
+                    parent[x] = y;
+                }
+                std::collections::hash_map::Entry::Vacant(e) => {
+                    e.insert(i);
+                }
+            }
+        }
+    }
+    let mut groups: HashMap<usize, Vec<usize>> = HashMap::new();
+    for i in 0..tris.len() {
+        let r = find(&mut parent, i);
+        groups.entry(r).or_default().push(i);
+    }
+    let mut out: Vec<Vec<usize>> = groups.into_values().collect();
+    out.sort();
+    out
 }
 
 /// Face-connected components (through faces containing `v`) of the tetrahedra `set`.

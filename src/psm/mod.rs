@@ -249,6 +249,19 @@ pub fn reconstruct(
         tets: ctets,
     };
     let mut rc = RepairCounts::default();
+    let internal: Vec<Vec<[u32; 3]>> = levels
+        .iter()
+        .enumerate()
+        .map(|(li, l)| {
+            l.triangles
+                .iter()
+                .zip(&l.internal)
+                .filter(|(_, inside)| **inside)
+                .map(|(t, _)| t.map(|x| offset[li] + x))
+                .collect()
+        })
+        .collect();
+    cx.cap_islands(&internal, &mut rc);
     cx.repair(&mut rc);
     cx.lift_internal_points(&mut rc);
     let faces = cx.boundary();
