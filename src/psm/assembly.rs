@@ -286,7 +286,36 @@ impl Complex {
     }
 
     /// Resolves non-manifold edges and vertices of the boundary (module docs).
+    /// Per vertex: whether it is a vertex of some kept tetrahedron, and of any tetrahedron.
+    fn vertex_use(&self) -> (Vec<bool>, Vec<bool>) {
+        let mut kept = vec![false; self.positions.len()];
+        let mut any = vec![false; self.positions.len()];
+        for t in &self.tets {
+            for &x in &t.v {
+                any[x as usize] = true;
+                if t.kept {
+                    kept[x as usize] = true;
+                }
+            }
+        }
+        (kept, any)
+    }
+
     pub fn repair(&mut self, counts: &mut RepairCounts) {
+        // Fast path (no global maps): a manifold boundary and no orphan contour vertex.
+        {
+            let (kept, any) = self.vertex_use();
+            let orphan = (0..self.positions.len())
+                .any(|w| any[w] && !kept[w] && self.is_contour_vertex(w as u32));
+            if !orphan {
+                let bnd = self.boundary();
+                let (e, v) = non_manifold(&bnd, self.positions.len());
+                if e.is_empty() && v.is_empty() {
+                    counts.rounds += 1;
+                    return;
+                }
+            }
+        }
         let mut faces = self.face_index();
         let mut vt = self.vertex_tets();
         // Once the exact repairs are stuck, only forced fills (monotone: this ends).
@@ -1080,6 +1109,16 @@ impl Complex {
     /// kept. Regions that are not discs (a cone over an annulus would be pinched at `q`) are
     /// left alone and counted in `island_caps_refused`.
     pub fn cap_islands(&mut self, internal: &[Vec<[u32; 3]>], counts: &mut RepairCounts) {
+        // Fast path: no level vertex of an internal triangle without a kept tetrahedron.
+        let (kept, _) = self.vertex_use();
+        if !internal
+            .iter()
+            .flatten()
+            .flatten()
+            .any(|&w| !kept[w as usize])
+        {
+            return;
+        }
         let mut vt = self.vertex_tets();
         let mut faces = self.face_index();
         let nlev = self.level_z.len() as u32;
@@ -1241,30 +1280,46 @@ impl Complex {
 
     /// Lifting of internal points (module docs).
     pub fn lift_internal_points(&mut self, counts: &mut RepairCounts) {
-        let vt = self.vertex_tets();
-        let bnd = self.boundary();
-        let mut vfaces: Vec<Vec<u32>> = vec![Vec::new(); self.positions.len()];
-        for (i, f) in bnd.iter().enumerate() {
-            for &x in f {
-                vfaces[x as usize].push(i as u32);
+        // Stars of the internal points only (one pass, no global face map): the boundary faces
+        // at p are the faces through p of the kept tetrahedra of its star that no other kept
+        // tetrahedron of the star shares.
+        let mut vt: Vec<Vec<u32>> = vec![Vec::new(); self.positions.len()];
+        for (i, t) in self.tets.iter().enumerate() {
+            for &x in &t.v {
+                if self.vertex_internal[x as usize] {
+                    vt[x as usize].push(i as u32);
+                }
             }
         }
         let nlev = self.level_z.len() as u32;
-        for p in 0..self.positions.len() {
-            if !self.vertex_internal[p] || vfaces[p].is_empty() {
+        for (p, star) in vt.iter().enumerate() {
+            if !self.vertex_internal[p] || star.is_empty() {
+                continue;
+            }
+            let mut at: HashMap<[u32; 3], ([u32; 3], u32)> = HashMap::new();
+            for &t in star {
+                let t = &self.tets[t as usize];
+                if !t.kept {
+                    continue;
+                }
+                for f in tet_faces(t.v) {
+                    if f.contains(&(p as u32)) {
+                        at.entry(sorted(f)).or_insert((f, 0)).1 += 1;
+                    }
+                }
+            }
+            let bnd_p: Vec<[u32; 3]> = at.into_values().filter(|x| x.1 == 1).map(|x| x.0).collect();
+            if bnd_p.is_empty() {
                 continue;
             }
             let lvl = self.vertex_level[p];
             let z = self.level_z[lvl as usize];
-            let flat = vfaces[p].iter().all(|&f| {
-                bnd[f as usize]
-                    .iter()
-                    .all(|&x| self.positions[x as usize].z == z)
-            });
+            let flat = bnd_p
+                .iter()
+                .all(|f| f.iter().all(|&x| self.positions[x as usize].z == z));
             if !flat {
                 continue;
             }
-            let star = &vt[p];
             let above_kept = star
                 .iter()
                 .any(|&t| self.tets[t as usize].kept && self.tets[t as usize].slab == lvl);
