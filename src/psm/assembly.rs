@@ -724,6 +724,44 @@ impl Complex {
         false
     }
 
+    /// The boundary faces of the tetrahedra `star`, each oriented outward from (and paired
+    /// with) the star tetrahedron owning it, sorted.
+    fn star_shell(&self, star: &[u32]) -> Vec<([u32; 3], u32)> {
+        let mut fc: HashMap<[u32; 3], ([u32; 3], u32, u32)> = HashMap::new();
+        for &t in star {
+            for f in tet_faces(self.tets[t as usize].v) {
+                fc.entry(sorted(f)).or_insert((f, t, 0)).2 += 1;
+            }
+        }
+        let mut shell: Vec<([u32; 3], u32)> = fc
+            .into_values()
+            .filter(|x| x.2 == 1)
+            .map(|x| (x.0, x.1))
+            .collect();
+        shell.sort_unstable();
+        shell
+    }
+
+    /// Whether `q` lies strictly on the inner side of every face of `shell` (exact `orient3d`):
+    /// then the cone from `q` over the shell is a valid re-tetrahedralisation of the star.
+    fn sees_shell(&self, shell: &[([u32; 3], u32)], q: Point3) -> bool {
+        shell.iter().all(|(f, _)| {
+            let p = f.map(|x| self.positions[x as usize]);
+            orient3d(p[0], p[1], p[2], q) == Sign::Positive
+        })
+    }
+
+    /// Appends the Steiner point `q` (a level number past the last level marks it) and returns
+    /// its id.
+    fn push_steiner(&mut self, q: Point3, vt: &mut Vec<Vec<u32>>) -> u32 {
+        let qid = self.positions.len() as u32;
+        self.positions.push(q);
+        self.vertex_level.push(self.level_z.len() as u32 + qid);
+        self.vertex_internal.push(false);
+        vt.push(Vec::new());
+        qid
+    }
+
     /// One Steiner-cone attempt on the tetrahedra `star` (see `steiner_cone`): q straight above
     /// (below) sigma, or for a partial star towards the centroid of its vertices.
     #[allow(clippy::too_many_arguments)]
@@ -739,22 +777,9 @@ impl Complex {
         faces: &mut HashMap<[u32; 3], [u32; 2]>,
         counts: &mut RepairCounts,
     ) -> bool {
-        let nlev = self.level_z.len() as u32;
         {
             let star: Vec<u32> = star.to_vec();
-            // The boundary of the star, each face with its owner.
-            let mut fc: HashMap<[u32; 3], ([u32; 3], u32, u32)> = HashMap::new();
-            for &t in &star {
-                for f in tet_faces(self.tets[t as usize].v) {
-                    fc.entry(sorted(f)).or_insert((f, t, 0)).2 += 1;
-                }
-            }
-            let mut shell: Vec<([u32; 3], u32)> = fc
-                .into_values()
-                .filter(|x| x.2 == 1)
-                .map(|x| (x.0, x.1))
-                .collect();
-            shell.sort_unstable();
+            let shell = self.star_shell(&star);
             if shell.len() < star.len() {
                 return false;
             }
@@ -785,21 +810,13 @@ impl Complex {
                 if !(q.z != z && q.z != zo) {
                     break;
                 }
-                let positive = shell.iter().all(|(f, _)| {
-                    let p = f.map(|x| self.positions[x as usize]);
-                    orient3d(p[0], p[1], p[2], q) == Sign::Positive
-                });
-                if !positive {
+                if !self.sees_shell(&shell, q) {
                     continue;
                 }
                 let before = self.badness_at(sigma, vt);
                 let snapshot = (self.tets.len(), self.positions.len());
                 let old: Vec<CTet> = star.iter().map(|&t| self.tets[t as usize]).collect();
-                let qid = self.positions.len() as u32;
-                self.positions.push(q);
-                self.vertex_level.push(nlev + qid);
-                self.vertex_internal.push(false);
-                vt.push(Vec::new());
+                let qid = self.push_steiner(q, vt);
                 let new: Vec<CTet> = shell
                     .iter()
                     .map(|&(f, owner)| CTet {
@@ -1182,18 +1199,7 @@ impl Complex {
         if star.is_empty() {
             return false;
         }
-        let mut fc: HashMap<[u32; 3], ([u32; 3], u32, u32)> = HashMap::new();
-        for &t in &star {
-            for f in tet_faces(self.tets[t as usize].v) {
-                fc.entry(sorted(f)).or_insert((f, t, 0)).2 += 1;
-            }
-        }
-        let mut shell: Vec<([u32; 3], u32)> = fc
-            .into_values()
-            .filter(|x| x.2 == 1)
-            .map(|x| (x.0, x.1))
-            .collect();
-        shell.sort_unstable();
+        let shell = self.star_shell(&star);
         let base: HashSet<[u32; 3]> = region.iter().map(|&f| sorted(f)).collect();
         let (cx, cy) = {
             let k = verts.len() as f64;
@@ -1209,18 +1215,10 @@ impl Complex {
             if !(q.z != z && q.z != zo) {
                 return false;
             }
-            let positive = shell.iter().all(|(f, _)| {
-                let p = f.map(|x| self.positions[x as usize]);
-                orient3d(p[0], p[1], p[2], q) == Sign::Positive
-            });
-            if !positive {
+            if !self.sees_shell(&shell, q) {
                 continue;
             }
-            let qid = self.positions.len() as u32;
-            self.positions.push(q);
-            self.vertex_level.push(self.level_z.len() as u32 + qid);
-            self.vertex_internal.push(false);
-            vt.push(Vec::new());
+            let qid = self.push_steiner(q, vt);
             let kind = if slab == lv { TetKind::T1 } else { TetKind::T2 };
             let new: Vec<CTet> = shell
                 .iter()
@@ -1515,28 +1513,8 @@ pub struct ShellInfo {
 /// Splits a closed mesh into its edge-connected shells and computes each one's genus from
 /// Euler's relation (V − E + F = 2 − 2g).
 pub fn shells(mesh: &TriMesh) -> Vec<ShellInfo> {
-    let nf = mesh.triangles.len();
-    let mut parent: Vec<usize> = (0..nf).collect();
-    let mut by_edge: HashMap<(u32, u32), usize> = HashMap::new();
-    for (i, f) in mesh.triangles.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (f[k], f[(k + 1) % 3]);
-            let e = (a.min(b), a.max(b));
-            if let Some(&j) = by_edge.get(&e) {
-                let (x, y) = (find(&mut parent, i), find(&mut parent, j));
-                parent[x] = y;
-            } else {
-                by_edge.insert(e, i);
-            }
-        }
-    }
-    let mut groups: HashMap<usize, Vec<usize>> = HashMap::new();
-    for i in 0..nf {
-        let r = find(&mut parent, i);
-        groups.entry(r).or_default().push(i);
-    }
-    let mut out: Vec<ShellInfo> = groups
-        .values()
+    let mut out: Vec<ShellInfo> = triangle_components(&mesh.triangles)
+        .iter()
         .map(|fs| {
             let mut vs: Vec<u32> = fs.iter().flat_map(|&i| mesh.triangles[i]).collect();
             vs.sort_unstable();
