@@ -84,7 +84,7 @@
 //! the surface embedded; otherwise it stays (counted in `lifting_refused`).
 
 use super::elimination::Fate;
-use super::slab::TetKind;
+use super::slab::{NO_TET, TetKind};
 use crate::mesh::TriMesh;
 use crate::predicates::{Point3, Sign, orient3d};
 use std::collections::{HashMap, HashSet};
@@ -175,11 +175,31 @@ pub struct Complex {
     pub vertex_internal: Vec<bool>,
     pub level_z: Vec<f64>,
     pub tets: Vec<CTet>,
+    /// Face adjacency: entry `j` of `nb[i]` is the tetrahedron across the face opposite
+    /// `tets[i].v[j]`, [`NO_TET`] on the complex's hull. Built from the slabs' JVDs and linked
+    /// across the levels through the shared triangles; the Steiner cones and island caps keep
+    /// it current (`link` / `unlink`).
+    pub nb: Vec<[u32; 4]>,
+    /// Set when tetrahedra were replaced (Steiner cones, island caps): debug builds then
+    /// check the adjacency against a face map after the repairs.
+    pub restructured: bool,
 }
+
+/// The slot `j` of [`Complex::nb`] opposite face `k` of [`tet_faces`].
+const FACE_OPPOSITE: [usize; 4] = [3, 2, 1, 0];
 
 impl Complex {
     fn vertex_tets(&self) -> Vec<Vec<u32>> {
-        let mut vt = vec![Vec::new(); self.positions.len()];
+        let mut deg = vec![0u32; self.positions.len()];
+        for t in &self.tets {
+            for &v in &t.v {
+                deg[v as usize] += 1;
+            }
+        }
+        let mut vt: Vec<Vec<u32>> = deg
+            .into_iter()
+            .map(|d| Vec::with_capacity(d as usize))
+            .collect();
         for (i, t) in self.tets.iter().enumerate() {
             for &v in &t.v {
                 vt[v as usize].push(i as u32);
@@ -188,63 +208,48 @@ impl Complex {
         vt
     }
 
-    /// For each face: the tetrahedra containing it (at most two in a conforming complex).
-    fn face_index(&self) -> HashMap<[u32; 3], [u32; 2]> {
-        let mut m: HashMap<[u32; 3], [u32; 2]> = HashMap::with_capacity(self.tets.len() * 2);
-        for (i, t) in self.tets.iter().enumerate() {
-            for f in tet_faces(t.v) {
-                let e = m.entry(sorted(f)).or_insert([u32::MAX; 2]);
-                if e[0] == u32::MAX {
-                    e[0] = i as u32;
-                } else {
-                    e[1] = i as u32;
-                }
-            }
-        }
-        m
-    }
-
-    /// The boundary faces of the union of kept tetrahedra, oriented outward.
+    /// The boundary faces of the union of kept tetrahedra, oriented outward, sorted: the faces
+    /// of kept tetrahedra with no kept tetrahedron across (by the face adjacency `nb`).
     pub fn boundary(&self) -> Vec<[u32; 3]> {
-        let mut m: HashMap<[u32; 3], ([u32; 3], u32)> = HashMap::new();
-        for t in self.tets.iter().filter(|t| t.kept) {
-            for f in tet_faces(t.v) {
-                let e = m.entry(sorted(f)).or_insert((f, 0));
-                e.1 += 1;
-            }
-        }
-        let mut out: Vec<[u32; 3]> = m
-            .into_values()
-            .filter(|(_, n)| *n == 1)
-            .map(|(f, _)| f)
+        use rayon::prelude::*;
+        let mut out: Vec<[u32; 3]> = self
+            .tets
+            .par_iter()
+            .zip(&self.nb)
+            .filter(|(t, _)| t.kept)
+            .flat_map_iter(|(t, nb)| {
+                tet_faces(t.v)
+                    .into_iter()
+                    .zip(FACE_OPPOSITE)
+                    .filter(|&(_, j)| {
+                        let o = nb[j];
+                        o == NO_TET || !self.tets[o as usize].kept
+                    })
+                    .map(|(f, _)| f)
+            })
             .collect();
-        out.sort_unstable();
+        out.par_sort_unstable();
         out
     }
 
     /// The kept tetrahedron of the adjacent slab on the base of Ti tetrahedron `i`, if any.
-    fn covering_tet(&self, i: usize, faces: &HashMap<[u32; 3], [u32; 2]>) -> Option<u32> {
+    fn covering_tet(&self, i: usize) -> Option<u32> {
         let t = &self.tets[i];
         let lv = |v: u32| self.vertex_level[v as usize];
-        let base: Vec<u32> = {
-            // The base is the face whose three vertices are on one level.
-            let mut out = Vec::new();
-            for f in tet_faces(t.v) {
-                if lv(f[0]) == lv(f[1]) && lv(f[1]) == lv(f[2]) {
-                    out = f.to_vec();
-                }
-            }
-            out
-        };
-        if base.len() != 3 {
-            return None;
-        }
-        let k = sorted([base[0], base[1], base[2]]);
-        faces.get(&k).and_then(|p| {
-            p.iter()
-                .copied()
-                .find(|&o| o != u32::MAX && o as usize != i && self.tets[o as usize].kept)
-        })
+        // The base is the face whose three vertices are on one level.
+        let k = tet_faces(t.v)
+            .iter()
+            .position(|f| lv(f[0]) == lv(f[1]) && lv(f[1]) == lv(f[2]))?;
+        let o = self.nb[i][FACE_OPPOSITE[k]];
+        (o != NO_TET && self.tets[o as usize].kept).then_some(o)
+    }
+
+    /// Whether tetrahedron `t` has a face through vertex `v` on the hull of the complex.
+    fn hull_face_at(&self, t: u32, v: u32) -> bool {
+        tet_faces(self.tets[t as usize].v)
+            .iter()
+            .zip(FACE_OPPOSITE)
+            .any(|(f, j)| f.contains(&v) && self.nb[t as usize][j] == NO_TET)
     }
 
     fn fillable(&self, i: usize) -> bool {
@@ -264,12 +269,7 @@ impl Complex {
     /// among them is covered across its level by a kept tetrahedron that is not removed with
     /// it (a T1 and the T2 on the same triangle must not justify each other's removal, which
     /// would open a hole in the level's cross-section).
-    fn removable_all(
-        &self,
-        drop: &[u32],
-        vt: &[Vec<u32>],
-        faces: &HashMap<[u32; 3], [u32; 2]>,
-    ) -> bool {
+    fn removable_all(&self, drop: &[u32], vt: &[Vec<u32>]) -> bool {
         let gone: HashSet<u32> = drop.iter().copied().collect();
         !self.orphans_contour_vertex(&gone, vt)
             && drop.iter().all(|&t| {
@@ -280,7 +280,7 @@ impl Complex {
                 if tt.kind == TetKind::T12 {
                     return true;
                 }
-                self.covering_tet(t as usize, faces)
+                self.covering_tet(t as usize)
                     .is_some_and(|o| !gone.contains(&o))
             })
     }
@@ -316,7 +316,6 @@ impl Complex {
                 }
             }
         }
-        let mut faces = self.face_index();
         let mut vt = self.vertex_tets();
         // Once the exact repairs are stuck, only forced fills (monotone: this ends).
         let mut forced = false;
@@ -388,11 +387,11 @@ impl Complex {
                     EdgeMode::Force
                 };
                 for &(u, v) in &bad_edges {
-                    changed |= self.repair_edge(u, v, &vt, &faces, counts, mode);
+                    changed |= self.repair_edge(u, v, &vt, counts, mode);
                 }
                 if bad_edges.is_empty() {
                     for &v in &bad_vertices {
-                        changed |= self.force_vertex(v, &vt, &faces, &mut removed_at, bury, counts);
+                        changed |= self.force_vertex(v, &vt, &mut removed_at, bury, counts);
                     }
                 }
                 if !changed {
@@ -406,29 +405,29 @@ impl Complex {
                 continue;
             }
             for &(u, v) in &bad_edges {
-                changed |= self.repair_edge(u, v, &vt, &faces, counts, EdgeMode::Exact);
+                changed |= self.repair_edge(u, v, &vt, counts, EdgeMode::Exact);
             }
             if bad_edges.is_empty() {
                 for &v in &bad_vertices {
-                    changed |= self.repair_vertex(v, &vt, &faces, counts);
+                    changed |= self.repair_vertex(v, &vt, counts);
                 }
             }
             if !changed {
                 // Steiner cones (module docs), one element at a time: each changes the stars.
                 for &(u, v) in &bad_edges {
-                    if self.steiner_cone(&[u, v], &mut vt, &mut faces, counts) {
+                    if self.steiner_cone(&[u, v], &mut vt, counts) {
                         changed = true;
                     }
                 }
                 for &v in &bad_vertices {
-                    if self.steiner_cone(&[v], &mut vt, &mut faces, counts) {
+                    if self.steiner_cone(&[v], &mut vt, counts) {
                         changed = true;
                     }
                 }
             }
             if !changed {
                 for &(u, v) in &bad_edges {
-                    changed |= self.repair_edge(u, v, &vt, &faces, counts, EdgeMode::Bridge);
+                    changed |= self.repair_edge(u, v, &vt, counts, EdgeMode::Bridge);
                 }
             }
             if !changed {
@@ -447,17 +446,12 @@ impl Complex {
         &mut self,
         v: u32,
         vt: &[Vec<u32>],
-        faces: &HashMap<[u32; 3], [u32; 2]>,
         removed_at: &mut HashSet<u32>,
         bury: bool,
         counts: &mut RepairCounts,
     ) -> bool {
         let star = &vt[v as usize];
-        let hull_face = |t: u32| {
-            tet_faces(self.tets[t as usize].v)
-                .into_iter()
-                .any(|f| f.contains(&v) && faces.get(&sorted(f)).is_some_and(|e| e[1] == u32::MAX))
-        };
+        let hull_face = |t: u32| self.hull_face_at(t, v);
         let on_hull = star.iter().any(|&t| hull_face(t));
         let empty: Vec<u32> = star
             .iter()
@@ -474,7 +468,7 @@ impl Complex {
         // Candidate fills in order of preference; one that would bury a contour vertex inside
         // the solid (every tetrahedron around it kept) is passed over.
         let fill_first: Vec<u32> = comps.iter().skip(skip).flatten().copied().collect();
-        if comps.len() > skip && self.force_fill(&fill_first, vt, faces, bury, counts) {
+        if comps.len() > skip && self.force_fill(&fill_first, vt, bury, counts) {
             return true;
         }
         // Pinched between solids around one closed empty wedge: filling it would bury the
@@ -494,7 +488,7 @@ impl Complex {
         ];
         tries
             .iter()
-            .any(|f| !f.is_empty() && self.force_fill(f, vt, faces, bury, counts))
+            .any(|f| !f.is_empty() && self.force_fill(f, vt, bury, counts))
     }
 
     /// A forced fill of `fill` unless it buries a contour vertex (see `buries_contour_vertex`).
@@ -502,12 +496,11 @@ impl Complex {
         &mut self,
         fill: &[u32],
         vt: &[Vec<u32>],
-        faces: &HashMap<[u32; 3], [u32; 2]>,
         bury: bool,
         counts: &mut RepairCounts,
     ) -> bool {
         let set: HashSet<u32> = fill.iter().copied().collect();
-        if !bury && self.buries_contour_vertex(&set, vt, faces) {
+        if !bury && self.buries_contour_vertex(&set, vt) {
             return false;
         }
         counts.forced_places += 1;
@@ -521,21 +514,13 @@ impl Complex {
     /// Whether keeping the tetrahedra `fill` too would leave a contour vertex of theirs with
     /// every tetrahedron around it kept and no face on the hull of the complex: inside the
     /// solid, off the surface.
-    fn buries_contour_vertex(
-        &self,
-        fill: &HashSet<u32>,
-        vt: &[Vec<u32>],
-        faces: &HashMap<[u32; 3], [u32; 2]>,
-    ) -> bool {
+    fn buries_contour_vertex(&self, fill: &HashSet<u32>, vt: &[Vec<u32>]) -> bool {
         fill.iter().any(|&t| {
             self.tets[t as usize].v.iter().any(|&w| {
                 self.is_contour_vertex(w)
                     && vt[w as usize].iter().all(|&o| {
                         (self.tets[o as usize].kept || fill.contains(&o))
-                            && !tet_faces(self.tets[o as usize].v).into_iter().any(|f| {
-                                f.contains(&w)
-                                    && faces.get(&sorted(f)).is_some_and(|e| e[1] == u32::MAX)
-                            })
+                            && !self.hull_face_at(o, w)
                     })
             })
         })
@@ -654,7 +639,6 @@ impl Complex {
         &mut self,
         sigma: &[u32],
         vt: &mut Vec<Vec<u32>>,
-        faces: &mut HashMap<[u32; 3], [u32; 2]>,
         counts: &mut RepairCounts,
     ) -> bool {
         let lv = self.vertex_level[sigma[0] as usize];
@@ -716,7 +700,7 @@ impl Complex {
                 cands.push((part, true));
             }
             for (star, partial) in cands {
-                if self.cone_candidate(sigma, &star, partial, base, z, zo, vt, faces, counts) {
+                if self.cone_candidate(sigma, &star, partial, base, z, zo, vt, counts) {
                     return true;
                 }
             }
@@ -774,7 +758,6 @@ impl Complex {
         z: f64,
         zo: f64,
         vt: &mut Vec<Vec<u32>>,
-        faces: &mut HashMap<[u32; 3], [u32; 2]>,
         counts: &mut RepairCounts,
     ) -> bool {
         {
@@ -824,7 +807,7 @@ impl Complex {
                         ..self.tets[owner as usize]
                     })
                     .collect();
-                self.replace_tets(&star, &new, vt, faces);
+                self.replace_tets(&star, &new, vt);
                 let (after, bq) = (self.badness_at(sigma, vt), self.badness_at(&[qid], vt));
                 if after < before && bq == 0 {
                     counts.steiner_points += 1;
@@ -833,7 +816,7 @@ impl Complex {
                 // Revert.
                 let back: Vec<u32> = star.clone();
                 let cur: Vec<u32> = self.replace_ids(snapshot.0, &star, new.len());
-                self.restore(&cur, &back, &old, vt, faces);
+                self.restore(&cur, &back, &old, vt);
                 self.positions.truncate(snapshot.1);
                 self.vertex_level.truncate(snapshot.1);
                 self.vertex_internal.truncate(snapshot.1);
@@ -855,38 +838,27 @@ impl Complex {
 
     /// Replaces the tetrahedra `old` (ids) by `new` (reusing the old slots, appending the rest;
     /// requires `new.len() >= old.len()`), keeping `vt` and `faces` current. Returns the new ids.
-    fn replace_tets(
-        &mut self,
-        old: &[u32],
-        new: &[CTet],
-        vt: &mut [Vec<u32>],
-        faces: &mut HashMap<[u32; 3], [u32; 2]>,
-    ) -> Vec<u32> {
+    fn replace_tets(&mut self, old: &[u32], new: &[CTet], vt: &mut [Vec<u32>]) -> Vec<u32> {
+        self.restructured = true;
         let len = self.tets.len();
         let ids = self.replace_ids(len, old, new.len());
-        self.unlink(old, vt, faces);
+        self.unlink(old, vt);
         for (k, t) in new.iter().enumerate() {
             let id = ids[k];
             if (id as usize) < self.tets.len() {
                 self.tets[id as usize] = *t;
             } else {
                 self.tets.push(*t);
+                self.nb.push([NO_TET; 4]);
             }
         }
-        self.link(&ids, vt, faces);
+        self.link(&ids, vt);
         ids
     }
 
     /// Undoes `replace_tets`: the tetrahedra `cur` go, `old` comes back in the slots `back`.
-    fn restore(
-        &mut self,
-        cur: &[u32],
-        back: &[u32],
-        old: &[CTet],
-        vt: &mut [Vec<u32>],
-        faces: &mut HashMap<[u32; 3], [u32; 2]>,
-    ) {
-        self.unlink(cur, vt, faces);
+    fn restore(&mut self, cur: &[u32], back: &[u32], old: &[CTet], vt: &mut [Vec<u32>]) {
+        self.unlink(cur, vt);
         let keep = back.len();
         for (k, &id) in back.iter().enumerate() {
             self.tets[id as usize] = old[k];
@@ -894,11 +866,14 @@ impl Complex {
         let min_appended = cur.iter().skip(keep).copied().min();
         if let Some(m) = min_appended {
             self.tets.truncate(m as usize);
+            self.nb.truncate(m as usize);
         }
-        self.link(back, vt, faces);
+        self.link(back, vt);
     }
 
-    fn unlink(&self, ids: &[u32], vt: &mut [Vec<u32>], faces: &mut HashMap<[u32; 3], [u32; 2]>) {
+    /// Takes the tetrahedra `ids` out of `vt` and of the face adjacency (their neighbours then
+    /// see the hull there until `link` puts tetrahedra back).
+    fn unlink(&mut self, ids: &[u32], vt: &mut [Vec<u32>]) {
         for &id in ids {
             let t = self.tets[id as usize];
             for &x in &t.v {
@@ -906,38 +881,75 @@ impl Complex {
                     l.retain(|&y| y != id);
                 }
             }
-            for f in tet_faces(t.v) {
-                let k = sorted(f);
-                if let Some(e) = faces.get_mut(&k) {
-                    if e[0] == id {
-                        e[0] = e[1];
-                        e[1] = u32::MAX;
-                    } else if e[1] == id {
-                        e[1] = u32::MAX;
+            for j in 0..4 {
+                let o = self.nb[id as usize][j];
+                if o != NO_TET {
+                    let ov = self.tets[o as usize].v;
+                    if let Some(k) = (0..4).find(|&k| !t.v.contains(&ov[k]))
+                        && self.nb[o as usize][k] == id
+                    {
+                        self.nb[o as usize][k] = NO_TET;
                     }
-                    if e[0] == u32::MAX {
-                        faces.remove(&k);
+                }
+            }
+            self.nb[id as usize] = [NO_TET; 4];
+        }
+    }
+
+    /// Puts the tetrahedra `ids` (already stored) into `vt` and the face adjacency: the
+    /// tetrahedron across each face is found in the star of one of its vertices.
+    fn link(&mut self, ids: &[u32], vt: &mut [Vec<u32>]) {
+        for &id in ids {
+            for &x in &self.tets[id as usize].v {
+                vt[x as usize].push(id);
+            }
+        }
+        for &id in ids {
+            let v = self.tets[id as usize].v;
+            for j in 0..4 {
+                let f: Vec<u32> = (0..4).filter(|&k| k != j).map(|k| v[k]).collect();
+                let w = *f
+                    .iter()
+                    .min_by_key(|&&x| vt[x as usize].len())
+                    .unwrap_or(&f[0]);
+                let o = vt[w as usize].iter().copied().find(|&o| {
+                    o != id && {
+                        let ov = &self.tets[o as usize].v;
+                        f.iter().all(|x| ov.contains(x))
                     }
+                });
+                match o {
+                    Some(o) => {
+                        self.nb[id as usize][j] = o;
+                        let ov = self.tets[o as usize].v;
+                        if let Some(k) = (0..4).find(|&k| !f.contains(&ov[k])) {
+                            self.nb[o as usize][k] = id;
+                        }
+                    }
+                    None => self.nb[id as usize][j] = NO_TET,
                 }
             }
         }
     }
 
-    fn link(&self, ids: &[u32], vt: &mut [Vec<u32>], faces: &mut HashMap<[u32; 3], [u32; 2]>) {
-        for &id in ids {
-            let t = self.tets[id as usize];
-            for &x in &t.v {
-                vt[x as usize].push(id);
-            }
-            for f in tet_faces(t.v) {
-                let e = faces.entry(sorted(f)).or_insert([u32::MAX; 2]);
-                if e[0] == u32::MAX {
-                    e[0] = id;
-                } else {
-                    e[1] = id;
-                }
+    /// Whether the face adjacency agrees with the tetrahedra (checked in debug builds after
+    /// the repairs): every face shared by two tetrahedra links them, every other face is on
+    /// the hull.
+    pub fn adjacency_is_consistent(&self) -> bool {
+        let mut m: HashMap<[u32; 3], Vec<(u32, usize)>> = HashMap::new();
+        for (i, t) in self.tets.iter().enumerate() {
+            for (f, j) in tet_faces(t.v).into_iter().zip(FACE_OPPOSITE) {
+                m.entry(sorted(f)).or_default().push((i as u32, j));
             }
         }
+        self.nb.len() == self.tets.len()
+            && m.values().all(|l| match l.as_slice() {
+                [(a, j)] => self.nb[*a as usize][*j] == NO_TET,
+                [(a, j), (b, k)] => {
+                    self.nb[*a as usize][*j] == *b && self.nb[*b as usize][*k] == *a
+                }
+                _ => false,
+            })
     }
 
     fn repair_edge(
@@ -945,7 +957,6 @@ impl Complex {
         u: u32,
         v: u32,
         vt: &[Vec<u32>],
-        faces: &HashMap<[u32; 3], [u32; 2]>,
         counts: &mut RepairCounts,
         mode: EdgeMode,
     ) -> bool {
@@ -1045,7 +1056,7 @@ impl Complex {
                 .flat_map(|g| g.iter().copied())
                 .collect();
             if mode == EdgeMode::Force || mode == EdgeMode::ForceAny {
-                return self.force_fill(&fill, vt, faces, mode == EdgeMode::ForceAny, counts);
+                return self.force_fill(&fill, vt, mode == EdgeMode::ForceAny, counts);
             }
             for t in fill {
                 if !self.fillable(t as usize) {
@@ -1061,7 +1072,7 @@ impl Complex {
             let mut s: Vec<&Vec<u32>> = solids.clone();
             s.sort_by_key(|r| std::cmp::Reverse(r.len()));
             let drop: Vec<u32> = s[1..].iter().flat_map(|r| r.iter().copied()).collect();
-            if self.removable_all(&drop, vt, faces) {
+            if self.removable_all(&drop, vt) {
                 for t in drop {
                     self.tets[t as usize].kept = false;
                     self.tets[t as usize].repaired = true;
@@ -1073,13 +1084,7 @@ impl Complex {
         false
     }
 
-    fn repair_vertex(
-        &mut self,
-        v: u32,
-        vt: &[Vec<u32>],
-        faces: &HashMap<[u32; 3], [u32; 2]>,
-        counts: &mut RepairCounts,
-    ) -> bool {
+    fn repair_vertex(&mut self, v: u32, vt: &[Vec<u32>], counts: &mut RepairCounts) -> bool {
         let star = &vt[v as usize];
         let kept: Vec<u32> = star
             .iter()
@@ -1091,7 +1096,7 @@ impl Complex {
             let mut c = comps.clone();
             c.sort_by_key(|r| std::cmp::Reverse(r.len()));
             let drop: Vec<u32> = c[1..].iter().flat_map(|r| r.iter().copied()).collect();
-            if self.removable_all(&drop, vt, faces) {
+            if self.removable_all(&drop, vt) {
                 for t in drop {
                     self.tets[t as usize].kept = false;
                     self.tets[t as usize].repaired = true;
@@ -1137,7 +1142,6 @@ impl Complex {
             return;
         }
         let mut vt = self.vertex_tets();
-        let mut faces = self.face_index();
         let nlev = self.level_z.len() as u32;
         for (lv, tris) in internal.iter().enumerate() {
             let lv = lv as u32;
@@ -1166,7 +1170,7 @@ impl Complex {
                         .into_iter()
                         .filter(|&(_, other)| other < nlev)
                         .any(|(slab, other)| {
-                            self.cone_island(&region, &verts, lv, slab, other, &mut vt, &mut faces)
+                            self.cone_island(&region, &verts, lv, slab, other, &mut vt)
                         });
                 if capped {
                     counts.island_caps += 1;
@@ -1187,7 +1191,6 @@ impl Complex {
         slab: u32,
         other: u32,
         vt: &mut Vec<Vec<u32>>,
-        faces: &mut HashMap<[u32; 3], [u32; 2]>,
     ) -> bool {
         let mut star: Vec<u32> = verts
             .iter()
@@ -1235,7 +1238,7 @@ impl Complex {
                     }
                 })
                 .collect();
-            self.swap_tets(&star, &new, vt, faces);
+            self.swap_tets(&star, &new, vt);
             return true;
         }
         false
@@ -1244,34 +1247,31 @@ impl Complex {
     /// Replaces the tetrahedra `old` (ids) by `new`, any number: the old slots are reused,
     /// the rest appended, or the unused old slots filled from the end of the list (ids of the
     /// moved tetrahedra change; `vt` and `faces` are kept current).
-    fn swap_tets(
-        &mut self,
-        old: &[u32],
-        new: &[CTet],
-        vt: &mut [Vec<u32>],
-        faces: &mut HashMap<[u32; 3], [u32; 2]>,
-    ) {
+    fn swap_tets(&mut self, old: &[u32], new: &[CTet], vt: &mut [Vec<u32>]) {
+        self.restructured = true;
         if new.len() >= old.len() {
-            self.replace_tets(old, new, vt, faces);
+            self.replace_tets(old, new, vt);
             return;
         }
-        self.unlink(old, vt, faces);
+        self.unlink(old, vt);
         let (used, spare) = old.split_at(new.len());
         for (k, &id) in used.iter().enumerate() {
             self.tets[id as usize] = new[k];
         }
-        self.link(used, vt, faces);
+        self.link(used, vt);
         let mut spare: Vec<u32> = spare.to_vec();
         spare.sort_unstable_by(|a, b| b.cmp(a));
         for s in spare {
             let last = self.tets.len() as u32 - 1;
             if s != last {
-                self.unlink(&[last], vt, faces);
+                self.unlink(&[last], vt);
                 self.tets[s as usize] = self.tets[last as usize];
                 self.tets.pop();
-                self.link(&[s], vt, faces);
+                self.nb.pop();
+                self.link(&[s], vt);
             } else {
                 self.tets.pop();
+                self.nb.pop();
             }
         }
     }

@@ -35,8 +35,7 @@
 //! doubled membrane; the union rule drops it instead, so the result stays closed.
 
 use super::level::RefinedLevel;
-use super::slab::{Tet, TetKind};
-use std::collections::HashMap;
+use super::slab::{NO_TET, Tet, TetKind};
 
 /// Why a tetrahedron was eliminated (or not).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -119,38 +118,27 @@ pub fn eliminate(
     }
     // Rule 2b.
     detach_fans(lo, hi, tets, &mut fate, &mut c);
-    // Rule 3.
-    let mut faces: HashMap<[u32; 3], (u32, u32)> = HashMap::with_capacity(tets.len() * 2);
+    // Rule 3: Ti groups by the slab's face adjacency (each face once, from its lower id).
     let mut parent: Vec<u32> = (0..tets.len() as u32).collect();
     let mut anchored = vec![false; tets.len()];
-    for (i, t) in tets.iter().enumerate() {
-        if fate[i] != Fate::Kept {
+    for (a, t) in tets.iter().enumerate() {
+        if fate[a] != Fate::Kept {
             continue;
         }
-        for f in super::assembly::tet_faces(t.v) {
-            let mut k = f;
-            k.sort_unstable();
-            match faces.get_mut(&k) {
-                None => {
-                    faces.insert(k, (i as u32, u32::MAX));
+        for &b in &t.nb {
+            if b == NO_TET || (b as usize) < a || fate[b as usize] != Fate::Kept {
+                continue;
+            }
+            let (ka, kb) = (t.kind, tets[b as usize].kind);
+            match (ka == TetKind::T12, kb == TetKind::T12) {
+                (false, false) => {
+                    let (ra, rb) = (find(&mut parent, a as u32), find(&mut parent, b));
+                    parent[ra as usize] = rb;
                 }
-                Some(e) => e.1 = i as u32,
+                (false, true) => anchored[a] = true,
+                (true, false) => anchored[b as usize] = true,
+                (true, true) => {}
             }
-        }
-    }
-    for &(a, b) in faces.values() {
-        if b == u32::MAX {
-            continue;
-        }
-        let (ka, kb) = (tets[a as usize].kind, tets[b as usize].kind);
-        match (ka == TetKind::T12, kb == TetKind::T12) {
-            (false, false) => {
-                let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
-                parent[ra as usize] = rb;
-            }
-            (false, true) => anchored[a as usize] = true,
-            (true, false) => anchored[b as usize] = true,
-            (true, true) => {}
         }
     }
     let mut root_anchored = vec![false; tets.len()];
@@ -201,62 +189,59 @@ fn detach_fans(
     c: &mut EliminationCounts,
 ) {
     let n1 = lo.points.len() as u32;
-    // Ti by base triangle, T12 by their lower and upper edges.
-    let mut t1_of: HashMap<u32, u32> = HashMap::new();
-    let mut t2_of: HashMap<u32, u32> = HashMap::new();
-    let mut by_e1: HashMap<[u32; 2], Vec<u32>> = HashMap::new();
-    let mut by_e2: HashMap<[u32; 2], Vec<u32>> = HashMap::new();
+    // Ti by base triangle, per level.
+    let mut t1_of = vec![NO_TET; lo.triangles.len()];
+    let mut t2_of = vec![NO_TET; hi.triangles.len()];
     for (i, t) in tets.iter().enumerate() {
         match t.kind {
-            TetKind::T1 => {
-                t1_of.insert(t.base, i as u32);
-            }
-            TetKind::T2 => {
-                t2_of.insert(t.base, i as u32);
-            }
-            TetKind::T12 => {
-                by_e1.entry(t.e1).or_default().push(i as u32);
-                by_e2.entry(t.e2).or_default().push(i as u32);
-            }
+            TetKind::T1 => t1_of[t.base as usize] = i as u32,
+            TetKind::T2 => t2_of[t.base as usize] = i as u32,
+            TetKind::T12 => {}
         }
     }
-    // Per level: its Ti by base, its T12 by that level's edge, and whether it is the lower.
-    let sides = [(lo, &t1_of, &by_e1, true), (hi, &t2_of, &by_e2, false)];
-    for (lv, ti_of, by_edge, lower) in sides {
-        let (own, other) = if lower { (0, n1) } else { (n1, 0) };
+    let sides = [(lo, &t1_of, true), (hi, &t2_of, false)];
+    for (lv, ti_of, lower) in sides {
+        let own = if lower { 0 } else { n1 };
         for &(a, b) in &lv.contour_edges {
             let Some(&tri) = lv.edge_tri.get(&(a, b)) else {
                 continue;
             };
-            let Some(&start) = ti_of.get(&tri) else {
+            let start = ti_of[tri as usize];
+            if start == NO_TET {
                 continue;
-            };
-            let Some(fan) = by_edge.get(&[a.min(b), a.max(b)]) else {
-                continue;
-            };
+            }
             let (ga, gb) = (a + own, b + own);
-            let Some(mut cur) = tets[start as usize]
-                .v
-                .iter()
-                .copied()
-                .find(|&x| x != ga && x != gb && (x >= n1) == lower)
+            let st = &tets[start as usize];
+            // The apex (the other level's vertex) and the slot of the base's third vertex:
+            // the face opposite it is the first face of the fan through the edge.
+            let Some(mut cur) =
+                st.v.iter()
+                    .copied()
+                    .find(|&x| x != ga && x != gb && (x >= n1) == lower)
             else {
                 continue;
             };
-            let mut seen: Vec<u32> = Vec::new();
-            let mut cut = fate[start as usize] != Fate::Kept;
-            // The other level's edge of a T12, in slab ids.
-            let far = |t: &Tet| {
-                let e = if lower { t.e2 } else { t.e1 };
-                [e[0] + other, e[1] + other]
+            let Some(mut slot) = st.v.iter().position(|&x| x != ga && x != gb && x != cur) else {
+                continue;
             };
-            while let Some(&next) = fan
-                .iter()
-                .find(|&&t| !seen.contains(&t) && far(&tets[t as usize]).contains(&cur))
-            {
-                seen.push(next);
-                let e = far(&tets[next as usize]);
-                cur = if e[0] == cur { e[1] } else { e[0] };
+            let mut at = start;
+            let mut cut = fate[start as usize] != Fate::Kept;
+            // Around the edge, each tetrahedron shares the face (a, b, cur) with the next; the
+            // walk ends at the Ti on the edge's external triangle, or on the hull.
+            for _ in 0..tets.len() {
+                let next = tets[at as usize].nb[slot];
+                if next == NO_TET || tets[next as usize].kind != TetKind::T12 {
+                    break;
+                }
+                let nt = &tets[next as usize];
+                let (Some(w), Some(s)) = (
+                    nt.v.iter()
+                        .copied()
+                        .find(|&x| x != ga && x != gb && x != cur),
+                    nt.v.iter().position(|&x| x == cur),
+                ) else {
+                    break;
+                };
                 if cut {
                     if fate[next as usize] == Fate::Kept {
                         fate[next as usize] = Fate::Detached;
@@ -265,6 +250,9 @@ fn detach_fans(
                 } else if fate[next as usize] != Fate::Kept {
                     cut = true;
                 }
+                at = next;
+                slot = s;
+                cur = w;
             }
         }
     }

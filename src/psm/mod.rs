@@ -41,6 +41,7 @@ use elimination::Fate;
 use jvd::JvdError;
 use level::{LevelBuilder, LevelError, RefinedLevel, VertexKind};
 use rayon::prelude::*;
+use slab::TetKind;
 use stats::Stats;
 use std::time::Instant;
 
@@ -220,7 +221,13 @@ pub fn reconstruct(
             vertex_internal.push(*k == VertexKind::Internal);
         }
     }
-    let mut ctets = Vec::new();
+    let total: usize = slabs.iter().map(|s| s.1.len()).sum();
+    let mut ctets = Vec::with_capacity(total);
+    let mut nb: Vec<[u32; 4]> = Vec::with_capacity(total);
+    // Per level and triangle: the T2 of the slab below and the T1 of the slab above on it
+    // (global ids), to link the face adjacency across the level.
+    let mut under: Vec<Vec<(u32, u32, u8)>> = vec![Vec::new(); nl];
+    let mut over: Vec<Vec<(u32, u32, u8)>> = vec![Vec::new(); nl];
     for (i, tets, fates, jc, ec) in slabs {
         stats.tetrahedra.t1 += jc.t1;
         stats.tetrahedra.t2 += jc.t2;
@@ -229,8 +236,22 @@ pub fn reconstruct(
         stats.elimination.add(&ec);
         let n1 = levels[i].points.len() as u32;
         let (o1, o2) = (offset[i], offset[i + 1]);
+        let t0 = ctets.len() as u32;
         for (t, f) in tets.iter().zip(fates) {
             let v = t.v.map(|x| if x < n1 { o1 + x } else { o2 + (x - n1) });
+            let id = ctets.len() as u32;
+            nb.push(t.nb.map(|m| if m == slab::NO_TET { m } else { t0 + m }));
+            match t.kind {
+                TetKind::T1 => {
+                    let apex = t.v.iter().position(|&x| x >= n1).unwrap_or(0);
+                    over[i].push((t.base, id, apex as u8));
+                }
+                TetKind::T2 => {
+                    let apex = t.v.iter().position(|&x| x < n1).unwrap_or(0);
+                    under[i + 1].push((t.base, id, apex as u8));
+                }
+                TetKind::T12 => {}
+            }
             ctets.push(CTet {
                 v,
                 kind: t.kind,
@@ -241,12 +262,31 @@ pub fn reconstruct(
             });
         }
     }
+    for (li, l) in levels.iter().enumerate() {
+        if under[li].is_empty() || over[li].is_empty() {
+            continue;
+        }
+        let mut by_tri = vec![(u32::MAX, 0u8); l.triangles.len()];
+        for &(t, id, slot) in &under[li] {
+            by_tri[t as usize] = (id, slot);
+        }
+        for &(t, id, slot) in &over[li] {
+            let (other, oslot) = by_tri[t as usize];
+            if other != u32::MAX {
+                nb[id as usize][slot as usize] = other;
+                nb[other as usize][oslot as usize] = id;
+            }
+        }
+    }
+    drop((under, over));
     let mut cx = Complex {
         positions,
         vertex_level,
         vertex_internal,
         level_z: levels.iter().map(|l| l.z).collect(),
         tets: ctets,
+        nb,
+        restructured: false,
     };
     let mut rc = RepairCounts::default();
     let internal: Vec<Vec<[u32; 3]>> = levels
@@ -264,6 +304,10 @@ pub fn reconstruct(
     cx.cap_islands(&internal, &mut rc);
     cx.repair(&mut rc);
     cx.lift_internal_points(&mut rc);
+    debug_assert!(
+        !cx.restructured || cx.adjacency_is_consistent(),
+        "face adjacency out of date after the Steiner cones / island caps"
+    );
     let faces = cx.boundary();
     let mesh = assembly::to_mesh(&cx.positions, &faces);
     stats.repairs = rc;

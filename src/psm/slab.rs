@@ -17,7 +17,14 @@ pub struct Tet {
     /// T12: the lower edge (level-1 ids) and the upper edge (level-2 ids).
     pub e1: [u32; 2],
     pub e2: [u32; 2],
+    /// Entry `j`: the tetrahedron of this slab across the face opposite `v[j]` (an index into
+    /// the slab's list), [`NO_TET`] on the slab's convex hull and on the base of a Ti (the
+    /// tetrahedron beyond a base lies in the adjacent slab).
+    pub nb: [u32; 4],
 }
+
+/// No tetrahedron (hull, or the other side of a level).
+pub const NO_TET: u32 = u32::MAX;
 
 /// Builds the JVD of the slab `lo`–`hi` from the levels' own Delone triangulations and
 /// converts its nodes. In debug builds (tests) the JVD's exact `is_valid` is run too.
@@ -41,7 +48,7 @@ pub fn build(lo: &RefinedLevel, hi: &RefinedLevel) -> Result<(Vec<Tet>, JvdStats
             .ok_or_else(|| JvdError::Internal(format!("JVD base {tri:?} is not a level triangle")))
     };
     let mut out = Vec::with_capacity(jvd.tets.len());
-    for (t, node) in jvd.tets.iter().zip(&jvd.nodes) {
+    for ((t, node), nb) in jvd.tets.iter().zip(&jvd.nodes).zip(jvd.adjacency()) {
         let v = (*t).map(|x| if x.level == 0 { x.v.0 } else { n1 + x.v.0 });
         let (base, e1, e2) = match *node {
             JvdNode::T1 { triangle, .. } => (base_of(lo, triangle.map(|x| x.0))?, [0; 2], [0; 2]),
@@ -58,6 +65,7 @@ pub fn build(lo: &RefinedLevel, hi: &RefinedLevel) -> Result<(Vec<Tet>, JvdStats
             base,
             e1,
             e2,
+            nb: *nb,
         });
     }
     let _ = NodeKind::T1;

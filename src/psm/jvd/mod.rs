@@ -293,6 +293,12 @@ impl Jvd {
         (m != level::NONE).then_some(NodeId(m))
     }
 
+    /// The face adjacency: entry `j` of node `i` is the node across the face opposite
+    /// `tets[i][j]`, `u32::MAX` on the convex hull.
+    pub fn adjacency(&self) -> &[[u32; 4]] {
+        &self.neighbors
+    }
+
     /// The edges of the JVD graph, each once as `(a, b)` with `a < b`.
     pub fn graph_edges(&self) -> Vec<(NodeId, NodeId)> {
         let mut out = Vec::new();
