@@ -4,8 +4,8 @@
 use delone::io::ReadErrorKind;
 use delone::io::brep::{Brep, Shell, parse_brep, write_brep};
 use delone::io::mesh_formats::{
-    MeshFormat, WriteError, parse_obj, parse_off, parse_ply, parse_stl, read_mesh, write_mesh,
-    write_mesh_as, write_mesh_unchecked, write_to,
+    MeshFormat, WriteError, parse_obj, parse_off, parse_ply, parse_stl, read_mesh,
+    write_checked_mesh, write_mesh, write_mesh_as, write_mesh_unchecked, write_to,
 };
 use delone::mesh::{TriMesh, check};
 use delone::predicates::Point3;
@@ -100,6 +100,33 @@ fn write_mesh_refuses_a_broken_mesh_and_writes_nothing() {
 }
 
 #[test]
+fn write_checked_mesh_trusts_only_a_matching_ok_report() {
+    let good = sphere();
+    let good_report = check(&good);
+    assert!(good_report.is_ok());
+    let p = tmp("prechecked.ply");
+    write_checked_mesh(&p, &good, &good_report).unwrap();
+    assert_eq!(read_mesh(&p).unwrap(), good);
+    // A broken mesh with its own (failed) report, or with the report of another mesh: checked
+    // again, refused, nothing written.
+    let mut broken = sphere();
+    broken.triangles.pop();
+    let own = check(&broken);
+    for report in [&own, &good_report] {
+        let q = tmp("prechecked_broken.ply");
+        let _ = std::fs::remove_file(&q);
+        assert!(
+            matches!(
+                write_checked_mesh(&q, &broken, report),
+                Err(WriteError::Check { .. })
+            ),
+            "a broken mesh was written"
+        );
+        assert!(!q.exists());
+    }
+}
+
+#[test]
 fn stl_refuses_a_mesh_that_f32_rounding_breaks() {
     // Two faces 1e-12 apart: distinct in f64, coincident after rounding to f32.
     let s = sphere();
@@ -113,6 +140,11 @@ fn stl_refuses_a_mesh_that_f32_rounding_breaks() {
     assert!(write_mesh(tmp("ok.ply"), &two).is_ok());
     assert!(matches!(
         write_mesh(tmp("rounded.stl"), &two),
+        Err(WriteError::Check { .. })
+    ));
+    // Its f64 report is ok, but STL stores f32: checked again and refused.
+    assert!(matches!(
+        write_checked_mesh(tmp("rounded2.stl"), &two, &check(&two)),
         Err(WriteError::Check { .. })
     ));
 }

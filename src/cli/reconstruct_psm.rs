@@ -75,10 +75,10 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     let result = reconstruct(stack, Some(cbr));
     bar.finish_and_clear();
     let r = result?;
-    crate::io::mesh_formats::write_mesh(&out, &r.mesh)?;
+    // Checked inside the PSM (`r.report`); not checked a second time.
+    crate::io::mesh_formats::write_checked_mesh(&out, &r.mesh, &r.report)?;
     if let Some(png) = &args.preview {
-        let report = crate::mesh::check(&r.mesh);
-        super::preview::write_preview(&r.mesh, &report, png)?;
+        super::preview::write_preview(&r.mesh, &r.report, png)?;
     }
     if let Some(sp) = &args.stats {
         let json = serde_json::to_string_pretty(&r.stats)?;

@@ -23,7 +23,7 @@
 use super::brep::{Brep, BrepError};
 use super::error::{ReadError, ReadErrorKind};
 use crate::mesh::TriMesh;
-use crate::mesh::check::{MeshCheckError, require_ok};
+use crate::mesh::check::{MeshCheckError, MeshReport, require_ok};
 use crate::predicates::{EXACT_RANGE, Point3};
 use std::fs;
 use std::io::{self, BufWriter, Write};
@@ -88,6 +88,28 @@ pub fn write_mesh(path: impl AsRef<Path>, mesh: &TriMesh) -> Result<(), WriteErr
     let path = path.as_ref();
     let format = format_of(path)?;
     write_mesh_as(path, mesh, format)
+}
+
+/// As [`write_mesh`] for a mesh its caller has already checked: `report` is
+/// `mesh::check(mesh)` (the PSM checks its result before returning it, and checking a
+/// million-face mesh twice costs seconds). A report that is not ok or not of this mesh's
+/// size is not trusted: the mesh is checked again. A format that changes the coordinates
+/// when storing them (STL: f32) is always checked again on what it stores.
+pub fn write_checked_mesh(
+    path: impl AsRef<Path>,
+    mesh: &TriMesh,
+    report: &MeshReport,
+) -> Result<(), WriteError> {
+    let path = path.as_ref();
+    let format = format_of(path)?;
+    let trusted = format != MeshFormat::Stl
+        && report.is_ok()
+        && report.vertex_count == mesh.vertices.len()
+        && report.face_count == mesh.triangles.len();
+    if !trusted {
+        return write_mesh_as(path, mesh, format);
+    }
+    write_file(path, mesh, format)
 }
 
 /// As [`write_mesh`] with an explicit format.

@@ -70,8 +70,13 @@ fn seg_tri2(p: Point2, q: Point2, t: [Point2; 3], s: Sign) -> bool {
 /// Closed segment `[p, q]` (p ≠ q) meets the closed non-degenerate triangle `t`. Exact.
 pub fn segment_meets_triangle(p: Point3, q: Point3, t: [Point3; 3]) -> bool {
     let [a, b, c] = t;
-    let sp = orient3d(a, b, c, p);
-    let sq = orient3d(a, b, c, q);
+    segment_meets_triangle_signed(p, q, orient3d(a, b, c, p), orient3d(a, b, c, q), t)
+}
+
+/// [`segment_meets_triangle`] with the sides `sp`, `sq` of `p` and `q` against the plane of
+/// `t` (`orient3d(t[0], t[1], t[2], ·)`) already known.
+fn segment_meets_triangle_signed(p: Point3, q: Point3, sp: Sign, sq: Sign, t: [Point3; 3]) -> bool {
+    let [a, b, c] = t;
     if sp != Sign::Zero && sp == sq {
         return false;
     }
@@ -93,8 +98,119 @@ pub fn segment_meets_triangle(p: Point3, q: Point3, t: [Point3; 3]) -> bool {
     !(o.contains(&Sign::Positive) && o.contains(&Sign::Negative))
 }
 
+/// The part of a closed triangle lying in the plane `x_axis = c`, when the triangle lies on
+/// one side of that plane: the vertices on it (their convex hull), projected along `axis`.
+fn piece_on_plane(t: &[Point3; 3], axis: usize, c: f64) -> ([Point2; 3], usize) {
+    let mut out = [Point2::new(0.0, 0.0); 3];
+    let mut n = 0;
+    for p in t {
+        if coord(*p, axis) == c {
+            out[n] = proj(*p, axis);
+            n += 1;
+        }
+    }
+    (out, n)
+}
+
+#[inline]
+fn coord(p: Point3, axis: usize) -> f64 {
+    match axis {
+        0 => p.x,
+        1 => p.y,
+        _ => p.z,
+    }
+}
+
+/// Whether the closed segment `[a, b]` contains `p` (exact).
+fn point_on_segment(p: Point2, a: Point2, b: Point2) -> bool {
+    orient2d(a, b, p) == Sign::Zero
+        && a.x.min(b.x) <= p.x
+        && p.x <= a.x.max(b.x)
+        && a.y.min(b.y) <= p.y
+        && p.y <= a.y.max(b.y)
+}
+
+/// Whether two convex pieces of one plane (a point, a segment or a triangle each, as their
+/// vertices) meet; `None` for a flat triangle piece (left to the general test).
+fn pieces_meet(a: &[Point2], b: &[Point2]) -> Option<bool> {
+    let tri = |t: &[Point2]| -> Option<([Point2; 3], Sign)> {
+        let t = [t[0], t[1], t[2]];
+        let s = orient2d(t[0], t[1], t[2]);
+        (s != Sign::Zero).then_some((t, s))
+    };
+    Some(match (a.len(), b.len()) {
+        (1, 1) => a[0] == b[0],
+        (1, 2) => point_on_segment(a[0], b[0], b[1]),
+        (2, 1) => point_on_segment(b[0], a[0], a[1]),
+        (1, 3) => {
+            let (t, s) = tri(b)?;
+            point_in_tri2(a[0], t, s)
+        }
+        (3, 1) => {
+            let (t, s) = tri(a)?;
+            point_in_tri2(b[0], t, s)
+        }
+        (2, 2) => {
+            segment_intersection(a[0], a[1], b[0], b[1])
+                != crate::predicates::SegmentIntersection::Disjoint
+        }
+        (2, 3) => {
+            let (t, s) = tri(b)?;
+            seg_tri2(a[0], a[1], t, s)
+        }
+        (3, 2) => {
+            let (t, s) = tri(a)?;
+            seg_tri2(b[0], b[1], t, s)
+        }
+        (3, 3) => {
+            let (t, s) = tri(a)?;
+            let (u, r) = tri(b)?;
+            (0..3).any(|i| seg_tri2(t[i], t[(i + 1) % 3], u, r)) || point_in_tri2(u[0], t, s)
+        }
+        _ => return None,
+    })
+}
+
+/// Triangles whose bounding boxes only touch, on a plane `x_axis = c` with one triangle on
+/// each side: they can meet only in that plane, where each is the convex hull of its vertices
+/// on it. Decided by coordinate comparisons and `orient2d` in the plane; `None` when the boxes
+/// do not merely touch on some axis (or a piece is flat), for the general test.
+fn touching_meet(t: &[Point3; 3], u: &[Point3; 3]) -> Option<bool> {
+    for axis in 0..3 {
+        let (t_lo, t_hi) = min_max(t, axis);
+        let (u_lo, u_hi) = min_max(u, axis);
+        if t_hi < u_lo || u_hi < t_lo {
+            return Some(false);
+        }
+        let c = if t_hi == u_lo {
+            t_hi
+        } else if u_hi == t_lo {
+            u_hi
+        } else {
+            continue;
+        };
+        let (a, na) = piece_on_plane(t, axis, c);
+        let (b, nb) = piece_on_plane(u, axis, c);
+        return pieces_meet(&a[..na], &b[..nb]);
+    }
+    None
+}
+
+fn min_max(t: &[Point3; 3], axis: usize) -> (f64, f64) {
+    let v = t.map(|p| coord(p, axis));
+    (v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2]))
+}
+
 /// Closed non-degenerate triangles `t` and `u` share at least one point. Exact.
 pub fn triangles_meet(t: [Point3; 3], u: [Point3; 3]) -> bool {
+    if let Some(m) = touching_meet(&t, &u) {
+        return m;
+    }
+    triangles_meet_general(t, u)
+}
+
+/// [`triangles_meet`] without the touching-boxes shortcut.
+fn triangles_meet_general(t: [Point3; 3], u: [Point3; 3]) -> bool {
     let su = u.map(|p| orient3d(t[0], t[1], t[2], p));
     if su[0] != Sign::Zero && su[0] == su[1] && su[1] == su[2] {
         return false;
@@ -114,8 +230,14 @@ pub fn triangles_meet(t: [Point3; 3], u: [Point3; 3]) -> bool {
         return (0..3).any(|i| seg_tri2(t2[i], t2[(i + 1) % 3], u2, r))
             || point_in_tri2(u2[0], t2, s);
     }
-    (0..3).any(|i| segment_meets_triangle(t[i], t[(i + 1) % 3], u))
-        || (0..3).any(|i| segment_meets_triangle(u[i], u[(i + 1) % 3], t))
+    // The sides already known are reused: an edge of `t` against the plane of `u` is `st`.
+    (0..3).any(|i| {
+        let j = (i + 1) % 3;
+        segment_meets_triangle_signed(t[i], t[j], st[i], st[j], u)
+    }) || (0..3).any(|i| {
+        let j = (i + 1) % 3;
+        segment_meets_triangle_signed(u[i], u[j], su[i], su[j], t)
+    })
 }
 
 /// Whether two non-degenerate faces of a mesh, given by vertex indices and points, meet beyond
@@ -226,6 +348,55 @@ mod tests {
         // Non-coplanar, touching only at v.
         let tent = [p(0., 0., 0.), p(-1., 0., 1.), p(0., -1., 1.)];
         assert!(!faces_intersect([0, 1, 2], tp, [0, 3, 4], tent));
+    }
+
+    /// The touching-boxes shortcut against the general test, on random small-integer
+    /// triangles on the two sides of a coordinate plane with vertices on it (and a few not
+    /// touching it at all).
+    #[test]
+    fn touching_shortcut_agrees_with_the_general_test() {
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = |m: u64| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % m) as f64
+        };
+        let (mut met, mut apart, mut shortcut) = (0, 0, 0);
+        for case in 0..40_000 {
+            let axis = case % 3;
+            let side = |sign: f64, rnd: &mut dyn FnMut(u64) -> f64| -> [Point3; 3] {
+                [0, 1, 2].map(|_| {
+                    let h = if rnd(3) < 1.0 { 0.0 } else { sign * rnd(3) };
+                    let (a, b) = (rnd(5) - 2.0, rnd(5) - 2.0);
+                    match axis {
+                        0 => p(h, a, b),
+                        1 => p(a, h, b),
+                        _ => p(a, b, h),
+                    }
+                })
+            };
+            let t = side(-1.0, &mut rnd);
+            let u = side(1.0, &mut rnd);
+            if is_degenerate(t[0], t[1], t[2]) || is_degenerate(u[0], u[1], u[2]) {
+                continue;
+            }
+            let general = triangles_meet_general(t, u);
+            if touching_meet(&t, &u).is_some() {
+                shortcut += 1;
+            }
+            assert_eq!(triangles_meet(t, u), general, "{t:?} {u:?}");
+            assert_eq!(triangles_meet(u, t), general, "{u:?} {t:?}");
+            if general {
+                met += 1;
+            } else {
+                apart += 1;
+            }
+        }
+        assert!(
+            met > 1000 && apart > 1000 && shortcut > 10_000,
+            "{met} {apart} {shortcut}"
+        );
     }
 
     #[test]

@@ -77,6 +77,8 @@ pub type Progress<'a> = &'a (dyn Fn(Stage, usize, usize) + Sync);
 #[derive(Clone, Debug)]
 pub struct Reconstruction {
     pub mesh: TriMesh,
+    /// `mesh::check(&mesh)`, run before returning (it is ok).
+    pub report: crate::mesh::MeshReport,
     pub stats: Stats,
     /// The refined levels (the input contours with the points added by the conditions).
     pub levels: Vec<RefinedLevel>,
@@ -317,7 +319,7 @@ pub fn reconstruct(
     stats.seconds.assembly = (t3 - t2).as_secs_f64();
     report(Stage::Assembly, 1, 1);
 
-    crate::mesh::require_ok(&mesh).map_err(|e| {
+    let report = crate::mesh::require_ok(&mesh).map_err(|e| {
         PsmError::Check(format!(
             "{e} (repairs: {})",
             serde_json::to_string(&stats.repairs).unwrap_or_default()
@@ -354,6 +356,7 @@ pub fn reconstruct(
     stats.seconds.total = (t4 - t0).as_secs_f64();
     Ok(Reconstruction {
         mesh,
+        report,
         stats,
         levels,
     })
