@@ -1,8 +1,10 @@
 //! Criterion benchmark of the whole PSM (`psm::reconstruct`): the RT Structure Set ROIs
-//! "Lt Lung" and "BODY" (tests/data/rtstruct/dicompyler_rtss.dcm) and a synthetic stack of
-//! `L` levels × `N` vertices (a wobbly sphere, golden-angle phase per level), at two sizes to
-//! show the growth. Run with `cargo bench --bench psm`; per-stage seconds are in
-//! `Stats::seconds` (`delone reconstruct --stats`).
+//! "Lt Lung" and "BODY" (tests/data/rtstruct/dicompyler_rtss.dcm) and the synthetic stacks of
+//! `benches/psm_stack.py` (`L` levels × `N` vertices, golden-angle phase per level): the
+//! wobbly sphere and the torso, at sizes that double the levels and the points. Run with
+//! `cargo bench --bench psm`; per-stage seconds are in `Stats::seconds` (`delone reconstruct
+//! --stats`). The 1e6-vertex torso (200 × 5000) is measured with the CLI (benches/README.md):
+//! ten criterion samples of it would take minutes.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use delone::contour::{Contour, ContourStack, Level, SourceRef};
@@ -22,7 +24,13 @@ fn rt(roi: &str) -> ContourStack {
     input.stack_or_err().expect("stack").clone()
 }
 
-fn synthetic(levels: usize, n: usize) -> ContourStack {
+#[derive(Clone, Copy)]
+enum Shape {
+    Wobbly,
+    Torso,
+}
+
+fn synthetic(shape: Shape, levels: usize, n: usize) -> ContourStack {
     let golden = 2.399_963_229_728_653;
     ContourStack {
         levels: (0..levels)
@@ -32,8 +40,19 @@ fn synthetic(levels: usize, n: usize) -> ContourStack {
                 let pts = (0..n)
                     .map(|i| {
                         let a = k as f64 * golden + std::f64::consts::TAU * i as f64 / n as f64;
-                        let s = r * (1.0 + 0.1 * (5.0 * a + 3.0 * z).cos());
-                        Point2::new(s * a.cos(), s * a.sin())
+                        match shape {
+                            Shape::Wobbly => {
+                                let s = r * (1.0 + 0.1 * (5.0 * a + 3.0 * z).cos());
+                                Point2::new(s * a.cos(), s * a.sin())
+                            }
+                            Shape::Torso => {
+                                let s = r
+                                    * (1.0
+                                        + 0.1 * (5.0 * a + 3.0 * z).cos()
+                                        + 0.05 * (11.0 * a - 2.0 * z).cos());
+                                Point2::new(1.8 * s * a.cos(), s * a.sin())
+                            }
+                        }
                     })
                     .collect();
                 Level {
@@ -57,9 +76,16 @@ fn bench(c: &mut Criterion) {
             b.iter(|| black_box(reconstruct(&s, None).expect("psm")))
         });
     }
-    for (l, n) in [(50, 1000), (100, 1000), (100, 2000)] {
-        let s = synthetic(l, n);
-        g.bench_function(format!("synthetic_{l}x{n}"), |b| {
+    for (shape, name, l, n) in [
+        (Shape::Wobbly, "wobbly", 50, 1000),
+        (Shape::Wobbly, "wobbly", 100, 1000),
+        (Shape::Wobbly, "wobbly", 100, 2000),
+        (Shape::Torso, "torso", 100, 1250),
+        (Shape::Torso, "torso", 200, 1250),
+        (Shape::Torso, "torso", 200, 2500),
+    ] {
+        let s = synthetic(shape, l, n);
+        g.bench_function(format!("{name}_{l}x{n}"), |b| {
             b.iter(|| black_box(reconstruct(&s, None).expect("psm")))
         });
     }

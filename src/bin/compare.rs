@@ -19,7 +19,9 @@
 //! insertions see a random order), and `jvd_uniform_2x50k`, `jvd_uniform_2x250k`,
 //! `jvd_uniform_2x500k`, `jvd_copy_2x500k` (two planes z = 0 and z = 1 with independent
 //! uniform points in [−1, 1]², or the same points copied; 2x250k is there to measure one
-//! doubling of the input directly). `ism_solve_*` is reserved for the implicit surface
+//! doubling of the input directly), `jvd_torso_2x1250`, `jvd_torso_2x2500`, `jvd_torso_2x5000`
+//! (two adjacent levels of the PSM benchmark's 200-level torso stack: N points each on smooth,
+//! similar contours — the slab whose T12 count grows like N²). `ism_solve_*` is reserved for the implicit surface
 //! method's solver.
 //!
 //! Implementations: `delone_tree` (`DeloneTree::from_points`: random order, history DAG),
@@ -48,11 +50,14 @@ use rand::{Rng, SeedableRng};
 use spade::{DelaunayTriangulation, HierarchyHintGenerator, Triangulation};
 
 const DT2_CASES: [&str; 3] = ["dt2_uniform_1e5", "dt2_uniform_1e6", "dt2_grid_1000"];
-const JVD_CASES: [&str; 4] = [
+const JVD_CASES: [&str; 7] = [
     "jvd_uniform_2x50k",
     "jvd_uniform_2x250k",
     "jvd_uniform_2x500k",
     "jvd_copy_2x500k",
+    "jvd_torso_2x1250",
+    "jvd_torso_2x2500",
+    "jvd_torso_2x5000",
 ];
 const DT2_IMPLS: [&str; 6] = [
     "delone_tree",
@@ -105,8 +110,34 @@ fn dt2_input(case: &str) -> Option<Vec<Point2>> {
     }
 }
 
+/// Level `k` of the `levels`-level torso stack of the PSM benchmark (`benches/psm_stack.py
+/// torso`): `n` points on r = √(1−z²)(1 + 0.1 cos(5φ + 3z) + 0.05 cos(11φ − 2z)), x
+/// stretched by 1.8, golden-angle phase per level.
+fn torso_level(levels: usize, k: usize, n: usize) -> Vec<Point2> {
+    let golden = 2.399_963_229_728_653;
+    let z = -1.0 + 2.0 * (k as f64 + 0.5) / levels as f64;
+    let r = (1.0 - z * z).sqrt();
+    (0..n)
+        .map(|i| {
+            let a = k as f64 * golden + std::f64::consts::TAU * i as f64 / n as f64;
+            let s = r * (1.0 + 0.1 * (5.0 * a + 3.0 * z).cos() + 0.05 * (11.0 * a - 2.0 * z).cos());
+            Point2::new(1.8 * s * a.cos(), s * a.sin())
+        })
+        .collect()
+}
+
 /// The two levels of a JVD case (planes z = 0 and z = 1).
 fn jvd_input(case: &str) -> Option<[Vec<Point2>; 2]> {
+    // Two adjacent levels (100 and 101 of 200) of the PSM benchmark's torso stack: smooth
+    // contours whose slab has many more T12 than T1 (the count grows like N² at a fixed
+    // level spacing; CGAL builds the same tetrahedra, the binary checks it).
+    let torso = |n: usize| Some([torso_level(200, 100, n), torso_level(200, 101, n)]);
+    match case {
+        "jvd_torso_2x1250" => return torso(1250),
+        "jvd_torso_2x2500" => return torso(2500),
+        "jvd_torso_2x5000" => return torso(5000),
+        _ => {}
+    }
     let mut rng = StdRng::seed_from_u64(0x3d);
     let plane = |n: usize, rng: &mut StdRng| -> Vec<Point2> {
         (0..n)
