@@ -122,3 +122,58 @@ fn recorded_star_blob() {
     ));
     assert_genus(&r, &[0]);
 }
+
+/// A scan-like stack: the lobed "torso" of `benches/psm_stack.py` on 100 levels with points
+/// spaced uniformly along each contour (as in a segmentation, ~78k vertices) and moved
+/// radially by a random amount below a quarter of the spacing (xorshift, fixed seed). It
+/// reconstructs into one checked genus-0 shell, with forced repairs near the poles, where a
+/// level's contour lies many point spacings inside the next one's. Not every seed does: with
+/// seeds 3 and 4 of the same generator the forced phase ends on a pinched contour vertex, and
+/// seed 2 gives genus 1 (README, known limits).
+#[test]
+fn noisy_scan_like_torso_stack() {
+    use delone::contour::{Contour, Level, SourceRef};
+    use delone::predicates::Point2;
+    let mut s = 0x2545_f491_4f6c_dd1du64;
+    let mut rnd = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let levels = 100;
+    let golden = 2.399_963_229_728_653;
+    let stack = ContourStack {
+        levels: (0..levels)
+            .map(|k| {
+                let z = -1.0 + 2.0 * (k as f64 + 0.5) / levels as f64;
+                let r = (1.0 - z * z).sqrt();
+                let n = ((1000.0 * r).round() as usize).max(8);
+                let h = std::f64::consts::TAU * r / n as f64;
+                let points = (0..n)
+                    .map(|i| {
+                        let a = k as f64 * golden + std::f64::consts::TAU * i as f64 / n as f64;
+                        let s = r
+                            * (1.0
+                                + 0.1 * (5.0 * a + 3.0 * z).cos()
+                                + 0.05 * (11.0 * a - 2.0 * z).cos())
+                            + 0.5 * h * (rnd() - 0.5);
+                        Point2::new(1.8 * s * a.cos(), s * a.sin())
+                    })
+                    .collect();
+                Level {
+                    z,
+                    contours: vec![Contour {
+                        points,
+                        source: SourceRef::default(),
+                    }],
+                }
+            })
+            .collect(),
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
+    // `reconstruct` has checked the mesh and that every input vertex is on it; forced repairs
+    // are allowed here (the surface leaves the cross-sections at those places), the topology
+    // is the shape's.
+    assert_genus(&r, &[0]);
+}

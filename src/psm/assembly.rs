@@ -335,7 +335,10 @@ impl Complex {
             }
             counts.non_manifold_edges_found += bad_edges.len();
             counts.non_manifold_vertices_found += bad_vertices.len();
-            if std::env::var_os("DELONE_TRACE_REPAIR").is_some() {
+            // Debugging aid: DELONE_TRACE_REPAIR=K prints every round and the stars of the
+            // non-manifold vertices at round K (3 if K is not a number).
+            if let Some(trace) = std::env::var_os("DELONE_TRACE_REPAIR") {
+                let at: usize = trace.to_str().and_then(|t| t.parse().ok()).unwrap_or(3);
                 eprintln!(
                     "round {} forced {forced} bury {bury} edges {} verts {} counts {:?}",
                     counts.rounds,
@@ -343,7 +346,7 @@ impl Complex {
                     bad_vertices.len(),
                     counts
                 );
-                if counts.rounds == 3 {
+                if counts.rounds == at {
                     for &v in bad_vertices.iter().take(6) {
                         let star = &vt[v as usize];
                         let kept: Vec<u32> = star
@@ -464,7 +467,9 @@ impl Complex {
                 .partition(|c| !c.iter().any(|&t| hull_face(t)));
         comps.sort_by_key(|c| std::cmp::Reverse(c.len()));
         open.sort_by_key(|c| std::cmp::Reverse(c.len()));
-        let skip = usize::from(!on_hull);
+        // A vertex that is not a contour vertex (an internal point, a Steiner point) need not
+        // stay on the surface: all its closed empty wedges are filled, burying it.
+        let skip = usize::from(!on_hull && self.is_contour_vertex(v));
         // Candidate fills in order of preference; one that would bury a contour vertex inside
         // the solid (every tetrahedron around it kept) is passed over.
         let fill_first: Vec<u32> = comps.iter().skip(skip).flatten().copied().collect();
