@@ -125,16 +125,20 @@ fn recorded_star_blob() {
 
 /// A scan-like stack: the lobed "torso" of `benches/psm_stack.py` on 100 levels with points
 /// spaced uniformly along each contour (as in a segmentation, ~78k vertices) and moved
-/// radially by a random amount below a quarter of the spacing (xorshift, fixed seed). It
-/// reconstructs into one checked genus-0 shell, with forced repairs near the poles, where a
-/// level's contour lies many point spacings inside the next one's. Not every seed does: with
-/// seeds 3 and 4 of the same generator the forced phase ends on a pinched contour vertex, and
-/// seed 2 gives genus 1 (README, known limits).
+/// radially by a random amount below a quarter of the spacing (xorshift, seed 4). Near the
+/// poles, where a level's contour lies many point spacings inside the next one's, the
+/// elimination leaves internal points touched by the outside from below; the forced phase
+/// filled one of their empty wedges, pinching the contour vertex beside it, whose fan removal
+/// undid the fill, round after round until the 320 rounds ran out (refused with a non-manifold
+/// vertex after 44 s, release, before commit 3aad9d8). An internal point need not stay on the
+/// surface, so all its closed empty wedges are filled now: one checked genus-0 shell (≈ 42
+/// forced places). Not every seed gets there: seed 3 of the same generator is still refused
+/// and seed 2 gives genus 1 (README, known limits).
 #[test]
 fn noisy_scan_like_torso_stack() {
     use delone::contour::{Contour, Level, SourceRef};
     use delone::predicates::Point2;
-    let mut s = 0x2545_f491_4f6c_dd1du64;
+    let mut s = 4u64;
     let mut rnd = move || {
         s ^= s << 13;
         s ^= s >> 7;
@@ -171,6 +175,19 @@ fn noisy_scan_like_torso_stack() {
             })
             .collect(),
     };
+    // Through an SLC file and the reader, as `delone reconstruct` sees it (the reader's
+    // order of the vertices decides which of several equal repairs comes first).
+    let slices: Vec<(f64, Vec<Vec<Point2>>)> = stack
+        .levels
+        .iter()
+        .map(|l| (l.z, l.contours.iter().map(|c| c.points.clone()).collect()))
+        .collect();
+    let dir = std::env::temp_dir().join(format!("delone-psm-noisy-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("noisy_torso.slc");
+    delone::mesh::write_slc0(&mut std::fs::File::create(&path).unwrap(), &slices).unwrap();
+    let input = delone::io::read::read_contours(&path, &Default::default()).unwrap();
+    let stack = input.stack_or_err().unwrap().clone();
     let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
     // `reconstruct` has checked the mesh and that every input vertex is on it; forced repairs
     // are allowed here (the surface leaves the cross-sections at those places), the topology

@@ -185,6 +185,9 @@ pub struct Complex {
     pub restructured: bool,
 }
 
+/// How many times the forced phase treats one place in one stage (see `repair`).
+const FORCED_VISITS: u32 = 16;
+
 /// The slot `j` of [`Complex::nb`] opposite face `k` of [`tet_faces`].
 const FACE_OPPOSITE: [usize; 4] = [3, 2, 1, 0];
 
@@ -323,6 +326,15 @@ impl Complex {
         // forced phase still ends).
         let mut removed_at: HashSet<u32> = HashSet::new();
         let mut bury = false;
+        // Forced actions per place (edge, or vertex with `u32::MAX`) and stage: a place treated
+        // FORCED_VISITS times is left alone, so places that undo each other's repairs end the
+        // forced phase in a few rounds (then the check names what is left) instead of 320.
+        let mut visits: HashMap<(u32, u32, bool), u32> = HashMap::new();
+        let mut visit = |a: u32, b: u32, bury: bool| {
+            let n = visits.entry((a, b, bury)).or_insert(0);
+            *n += 1;
+            *n <= FORCED_VISITS
+        };
         self.keep_orphan_bases(&vt, counts);
         // Each round recomputes the boundary (O(n)): bounded for large inputs; what remains
         // is reported as unresolved and the mesh check refuses it.
@@ -390,11 +402,15 @@ impl Complex {
                     EdgeMode::Force
                 };
                 for &(u, v) in &bad_edges {
-                    changed |= self.repair_edge(u, v, &vt, counts, mode);
+                    if visit(u.min(v), u.max(v), bury) {
+                        changed |= self.repair_edge(u, v, &vt, counts, mode);
+                    }
                 }
                 if bad_edges.is_empty() {
                     for &v in &bad_vertices {
-                        changed |= self.force_vertex(v, &vt, &mut removed_at, bury, counts);
+                        if visit(v, u32::MAX, bury) {
+                            changed |= self.force_vertex(v, &vt, &mut removed_at, bury, counts);
+                        }
                     }
                 }
                 if !changed {
