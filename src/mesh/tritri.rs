@@ -24,7 +24,9 @@
 //! * a shared edge `u v` (third vertices `c`, `f`): non-coplanar faces meet exactly in `[u, v]`;
 //!   coplanar ones overlap iff `c` and `f` lie on the same side of the line `u v`.
 
-use crate::predicates::{Point2, Point3, Sign, orient2d, orient3d, segment_intersection};
+use crate::predicates::{
+    Point2, Point3, Sign, on_segment, orient2d, orient3d, segment_intersection,
+};
 
 /// Projection onto a coordinate plane: drop axis 0 (x), 1 (y) or 2 (z).
 #[inline]
@@ -55,6 +57,12 @@ pub fn is_degenerate(a: Point3, b: Point3, c: Point3) -> bool {
 fn point_in_tri2(p: Point2, t: [Point2; 3], s: Sign) -> bool {
     let r = s.reversed();
     orient2d(t[0], t[1], p) != r && orient2d(t[1], t[2], p) != r && orient2d(t[2], t[0], p) != r
+}
+
+/// Closed 2D triangles `t` (orientation `s`) and `u` (orientation `r`), both non-degenerate,
+/// meet: an edge of `t` meets `u`, or `u` lies inside `t`.
+fn tri_tri2(t: [Point2; 3], s: Sign, u: [Point2; 3], r: Sign) -> bool {
+    (0..3).any(|i| seg_tri2(t[i], t[(i + 1) % 3], u, r)) || point_in_tri2(u[0], t, s)
 }
 
 /// Closed segment `[p, q]` meets the closed 2D triangle `t` (orientation `s ≠ 0`).
@@ -121,15 +129,6 @@ fn coord(p: Point3, axis: usize) -> f64 {
     }
 }
 
-/// Whether the closed segment `[a, b]` contains `p` (exact).
-fn point_on_segment(p: Point2, a: Point2, b: Point2) -> bool {
-    orient2d(a, b, p) == Sign::Zero
-        && a.x.min(b.x) <= p.x
-        && p.x <= a.x.max(b.x)
-        && a.y.min(b.y) <= p.y
-        && p.y <= a.y.max(b.y)
-}
-
 /// Whether two convex pieces of one plane (a point, a segment or a triangle each, as their
 /// vertices) meet; `None` for a flat triangle piece (left to the general test).
 fn pieces_meet(a: &[Point2], b: &[Point2]) -> Option<bool> {
@@ -140,8 +139,8 @@ fn pieces_meet(a: &[Point2], b: &[Point2]) -> Option<bool> {
     };
     Some(match (a.len(), b.len()) {
         (1, 1) => a[0] == b[0],
-        (1, 2) => point_on_segment(a[0], b[0], b[1]),
-        (2, 1) => point_on_segment(b[0], a[0], a[1]),
+        (1, 2) => on_segment(b[0], b[1], a[0]),
+        (2, 1) => on_segment(a[0], a[1], b[0]),
         (1, 3) => {
             let (t, s) = tri(b)?;
             point_in_tri2(a[0], t, s)
@@ -165,7 +164,7 @@ fn pieces_meet(a: &[Point2], b: &[Point2]) -> Option<bool> {
         (3, 3) => {
             let (t, s) = tri(a)?;
             let (u, r) = tri(b)?;
-            (0..3).any(|i| seg_tri2(t[i], t[(i + 1) % 3], u, r)) || point_in_tri2(u[0], t, s)
+            tri_tri2(t, s, u, r)
         }
         _ => return None,
     })
@@ -227,8 +226,7 @@ fn triangles_meet_general(t: [Point3; 3], u: [Point3; 3]) -> bool {
         let u2 = u.map(|p| proj(p, k));
         let s = orient2d(t2[0], t2[1], t2[2]);
         let r = orient2d(u2[0], u2[1], u2[2]);
-        return (0..3).any(|i| seg_tri2(t2[i], t2[(i + 1) % 3], u2, r))
-            || point_in_tri2(u2[0], t2, s);
+        return tri_tri2(t2, s, u2, r);
     }
     // The sides already known are reused: an edge of `t` against the plane of `u` is `st`.
     (0..3).any(|i| {
