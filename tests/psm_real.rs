@@ -77,14 +77,21 @@ fn rt_heart() {
 
 #[test]
 fn rt_lt_lung_forced_repairs_reported() {
-    let stack = read_stack("rtstruct/dicompyler_rtss.dcm", Some("Lt Lung"));
+    forced_roi("Lt Lung");
+}
+
+/// A dicompyler ROI that needs forced repairs: a checked mesh (`reconstruct` returns only
+/// those) that keeps every input vertex, agrees with CGAL's checks, encloses a positive volume
+/// and leaves nothing unresolved; cross-sections and genus are not asserted.
+fn forced_roi(roi: &str) -> Reconstruction {
+    let stack = read_stack("rtstruct/dicompyler_rtss.dcm", Some(roi));
     let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
-    eprintln!("Lt Lung: {}", serde_json::to_string(&r.stats).unwrap());
-    // `reconstruct` returns only checked meshes; every input vertex is kept.
+    eprintln!("{roi}: {}", serde_json::to_string(&r.stats).unwrap());
     support::common::check_input_vertices(&stack, &r);
     cgal_agrees(&r.mesh);
     assert!(signed_volume(&r.mesh) > 0.0);
     assert_eq!(r.stats.repairs.unresolved, 0);
+    r
 }
 
 /// pydicom's test RT Structure Set, ROI "patient": a 400 × 300 box over z = −200 … −180 whose
@@ -154,13 +161,7 @@ fn bunny_sliced_60() {
 /// asserted).
 #[test]
 fn rt_body_checked_with_island_caps() {
-    let stack = read_stack("rtstruct/dicompyler_rtss.dcm", Some("BODY"));
-    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
-    eprintln!("BODY: {}", serde_json::to_string(&r.stats).unwrap());
-    support::common::check_input_vertices(&stack, &r);
-    cgal_agrees(&r.mesh);
-    assert!(signed_volume(&r.mesh) > 0.0);
-    assert_eq!(r.stats.repairs.unresolved, 0);
+    let r = forced_roi("BODY");
     assert!(r.stats.repairs.island_caps > 0, "{:?}", r.stats.repairs);
 }
 
