@@ -81,13 +81,16 @@ fn rt_lt_lung_forced_repairs_reported() {
 }
 
 /// A dicompyler ROI that needs forced repairs: a checked mesh (`reconstruct` returns only
-/// those) that keeps every input vertex, agrees with CGAL's checks, encloses a positive volume
-/// and leaves nothing unresolved; cross-sections and genus are not asserted.
+/// those) that keeps every input vertex, reports its departures from the cross-sections
+/// truly, agrees with CGAL's checks, encloses a positive volume and leaves nothing
+/// unresolved; the cross-sections themselves and the genus are not asserted.
 fn forced_roi(roi: &str) -> Reconstruction {
     let stack = read_stack("rtstruct/dicompyler_rtss.dcm", Some(roi));
     let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
     eprintln!("{roi}: {}", serde_json::to_string(&r.stats).unwrap());
-    support::common::check_input_vertices(&stack, &r);
+    // The surface leaves the cross-sections where the repairs were forced: the library counts
+    // those places, and the count is the one found independently here.
+    support::common::assert_cross_section_stats(&stack, &r);
     cgal_agrees(&r.mesh);
     assert!(signed_volume(&r.mesh) > 0.0);
     assert_eq!(r.stats.repairs.unresolved, 0);

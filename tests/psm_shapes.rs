@@ -193,4 +193,10 @@ fn noisy_scan_like_torso_stack() {
     // are allowed here (the surface leaves the cross-sections at those places), the topology
     // is the shape's.
     assert_genus(&r, &[0]);
+    // Where they were forced the surface leaves the cross-sections, and the library's count of
+    // that (`stats.cross_sections`) is the one found independently. Non-vacuous while this
+    // stack needs forced repairs (README "Known limits"); once it does not, this becomes
+    // `check_cross_sections`.
+    let d = support::common::assert_cross_section_stats(&stack, &r);
+    assert!(d.levels_affected > 0 && r.stats.repairs.forced_places > 0);
 }

@@ -95,6 +95,13 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             rp.forced_places, rp.forced_fills, rp.forced_removals, rp.t12_bridges
         );
     }
+    let cs = &r.stats.cross_sections;
+    if cs.levels_affected > 0 {
+        eprintln!(
+            "delone: note: the surface leaves the input cross-sections on {} level(s): {} contour              edge(s) not on it, {} edge(s) on an input plane outside the contours (see --stats,              \"cross_sections\")",
+            cs.levels_affected, cs.contour_edges_missing, cs.level_edges_outside
+        );
+    }
     if !args.quiet {
         let what = match &args.input {
             Some(p) => p.display().to_string(),

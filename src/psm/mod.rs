@@ -42,7 +42,8 @@ use jvd::JvdError;
 use level::{LevelBuilder, LevelError, RefinedLevel, VertexKind};
 use rayon::prelude::*;
 use slab::TetKind;
-use stats::Stats;
+use stats::{CrossSections, Stats};
+use std::collections::HashSet;
 use std::time::Instant;
 
 /// Why a reconstruction failed.
@@ -311,6 +312,7 @@ pub fn reconstruct(
         "face adjacency out of date after the Steiner cones / island caps"
     );
     let faces = cx.boundary();
+    stats.cross_sections = cross_sections(&levels, &offset, &cx.positions, &faces);
     let mesh = assembly::to_mesh(&cx.positions, &faces);
     stats.repairs = rc;
     stats.output_vertices = mesh.vertices.len();
@@ -360,6 +362,61 @@ pub fn reconstruct(
         stats,
         levels,
     })
+}
+
+/// The surface's cross-sections against the refined levels (see [`CrossSections`]), read off
+/// the boundary `faces` of the complex (vertex ids: level `li`'s vertex `k` is `offset[li] + k`;
+/// Steiner points come after the last level). Combinatorial: an edge lies on a level when both
+/// ends are vertices of that level still at its height (not lifted), and whether it lies inside
+/// the material is the level's exact classification of the Delone triangles flanking it.
+fn cross_sections(
+    levels: &[RefinedLevel],
+    offset: &[u32],
+    positions: &[Point3],
+    faces: &[[u32; 3]],
+) -> CrossSections {
+    let nl = levels.len();
+    let level_of = |x: u32| -> Option<usize> {
+        let li = offset.partition_point(|&o| o <= x).checked_sub(1)?;
+        (li < nl && positions[x as usize].z == levels[li].z).then_some(li)
+    };
+    // Undirected surface edges lying on a level, as local ids, per level.
+    let mut on_level: Vec<HashSet<(u32, u32)>> = vec![HashSet::new(); nl];
+    for f in faces {
+        for k in 0..3 {
+            let (a, b) = (f[k], f[(k + 1) % 3]);
+            if let (Some(la), Some(lb)) = (level_of(a), level_of(b))
+                && la == lb
+            {
+                let (x, y) = (a - offset[la], b - offset[la]);
+                on_level[la].insert((x.min(y), x.max(y)));
+            }
+        }
+    }
+    let mut cs = CrossSections::default();
+    for (li, lv) in levels.iter().enumerate() {
+        let is_contour = |a: u32, b: u32| {
+            lv.contour_edges.contains(&(a, b)) || lv.contour_edges.contains(&(b, a))
+        };
+        let missing = lv
+            .contour_edges
+            .iter()
+            .filter(|&&(a, b)| !on_level[li].contains(&(a.min(b), a.max(b))))
+            .count();
+        let inside = |a: u32, b: u32| {
+            [(a, b), (b, a)]
+                .iter()
+                .all(|e| lv.edge_tri.get(e).is_some_and(|&t| lv.internal[t as usize]))
+        };
+        let outside = on_level[li]
+            .iter()
+            .filter(|&&(a, b)| !is_contour(a, b) && !inside(a, b))
+            .count();
+        cs.contour_edges_missing += missing;
+        cs.level_edges_outside += outside;
+        cs.levels_affected += usize::from(missing + outside > 0);
+    }
+    cs
 }
 
 /// The bit patterns of a point with −0 read as +0 (the same point; a reader may keep the

@@ -52,6 +52,20 @@ pub struct Seconds {
     pub total: f64,
 }
 
+/// How far the surface is from reproducing the (refined) input cross-sections (thesis §6.2:
+/// cutting the result with the input planes gives the input back), measured on the output.
+/// Both counts are 0 unless forced repairs or T12 bridges changed the surface there.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct CrossSections {
+    /// Contour edges (after refinement) that are not surface edges.
+    pub contour_edges_missing: usize,
+    /// Surface edges lying on an input plane that are not contour edges and do not lie inside
+    /// the level's material (both flanking Delone triangles internal).
+    pub level_edges_outside: usize,
+    /// Levels with at least one of the above.
+    pub levels_affected: usize,
+}
+
 /// Everything `--stats` reports.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Stats {
@@ -69,6 +83,7 @@ pub struct Stats {
     pub special_cases: SpecialCases,
     pub elimination: EliminationCounts,
     pub repairs: RepairCounts,
+    pub cross_sections: CrossSections,
     pub output_vertices: usize,
     pub output_faces: usize,
     pub shells: Vec<ShellInfo>,

@@ -42,10 +42,25 @@ pub fn check_input_vertices(stack: &ContourStack, r: &Reconstruction) {
     }
 }
 
-/// Every input contour vertex is a mesh vertex; every refined contour edge is a mesh edge; every
-/// other mesh edge lying on an input plane has its midpoint strictly inside the material.
-pub fn check_cross_sections(stack: &ContourStack, r: &Reconstruction) {
+/// What `cross_section_defects` finds against the input cross-sections.
+#[derive(Debug, Default)]
+pub struct Defects {
+    /// Input contour vertices that are not mesh vertices.
+    pub vertices_missing: Vec<String>,
+    /// Refined contour edges that are not mesh edges.
+    pub contour_edges_missing: Vec<String>,
+    /// Other mesh edges on an input plane whose midpoint is not inside the material.
+    pub edges_outside: Vec<String>,
+    /// Levels with a missing contour edge or an edge outside.
+    pub levels_affected: usize,
+}
+
+/// The mesh against the input cross-sections, found independently of the library's own count
+/// (`stats.cross_sections`, combinatorial): mesh vertices matched by coordinates, "inside" by
+/// the parity of `point_in_polygon` at the edge's midpoint (f64).
+pub fn cross_section_defects(stack: &ContourStack, r: &Reconstruction) -> Defects {
     let mesh = &r.mesh;
+    let mut d = Defects::default();
     let index: HashMap<(u64, u64, u64), u32> = mesh
         .vertices
         .iter()
@@ -55,11 +70,10 @@ pub fn check_cross_sections(stack: &ContourStack, r: &Reconstruction) {
     for l in &stack.levels {
         for c in &l.contours {
             for p in &c.points {
-                assert!(
-                    index.contains_key(&key(p.lift(l.z))),
-                    "input vertex {p:?} at z = {} missing",
-                    l.z
-                );
+                if !index.contains_key(&key(p.lift(l.z))) {
+                    d.vertices_missing
+                        .push(format!("input vertex {p:?} at z = {} missing", l.z));
+                }
             }
         }
     }
@@ -72,6 +86,7 @@ pub fn check_cross_sections(stack: &ContourStack, r: &Reconstruction) {
     }
     for lv in &r.levels {
         let mut cedges = HashSet::new();
+        let mut bad = false;
         let polys: Vec<Vec<Point2>> = lv
             .contours
             .iter()
@@ -81,12 +96,16 @@ pub fn check_cross_sections(stack: &ContourStack, r: &Reconstruction) {
             for k in 0..c.len() {
                 let pa = lv.points[c[k] as usize].lift(lv.z);
                 let pb = lv.points[c[(k + 1) % c.len()] as usize].lift(lv.z);
-                let (a, b) = (index[&key(pa)], index[&key(pb)]);
-                assert!(
-                    edges.contains(&(a.min(b), a.max(b))),
-                    "contour edge {pa:?}-{pb:?} is not a mesh edge"
-                );
-                cedges.insert((a.min(b), a.max(b)));
+                match (index.get(&key(pa)), index.get(&key(pb))) {
+                    (Some(&a), Some(&b)) if edges.contains(&(a.min(b), a.max(b))) => {
+                        cedges.insert((a.min(b), a.max(b)));
+                    }
+                    _ => {
+                        bad = true;
+                        d.contour_edges_missing
+                            .push(format!("contour edge {pa:?}-{pb:?} is not a mesh edge"));
+                    }
+                }
             }
         }
         for &(a, b) in &edges {
@@ -99,11 +118,50 @@ pub fn check_cross_sections(stack: &ContourStack, r: &Reconstruction) {
                 .iter()
                 .filter(|p| point_in_polygon(m, p) == Some(true))
                 .count();
-            assert!(
-                depth % 2 == 1,
-                "mesh edge {pa:?}-{pb:?} on plane z = {} lies outside the contours",
-                lv.z
-            );
+            if depth % 2 == 0 {
+                bad = true;
+                d.edges_outside.push(format!(
+                    "mesh edge {pa:?}-{pb:?} on plane z = {} lies outside the contours",
+                    lv.z
+                ));
+            }
         }
+        d.levels_affected += usize::from(bad);
     }
+    d
+}
+
+/// The library's count of cross-section defects (`stats.cross_sections`) is the one found
+/// independently by `cross_section_defects`, and no input vertex is lost.
+pub fn assert_cross_section_stats(stack: &ContourStack, r: &Reconstruction) -> Defects {
+    let d = cross_section_defects(stack, r);
+    assert!(d.vertices_missing.is_empty(), "{:?}", d.vertices_missing);
+    let cs = &r.stats.cross_sections;
+    assert_eq!(
+        (
+            d.contour_edges_missing.len(),
+            d.edges_outside.len(),
+            d.levels_affected
+        ),
+        (
+            cs.contour_edges_missing,
+            cs.level_edges_outside,
+            cs.levels_affected
+        ),
+        "stats {cs:?}; found {d:?}"
+    );
+    d
+}
+
+/// Every input contour vertex is a mesh vertex; every refined contour edge is a mesh edge; every
+/// other mesh edge lying on an input plane has its midpoint strictly inside the material — and
+/// the library's own count (`stats.cross_sections`) agrees.
+pub fn check_cross_sections(stack: &ContourStack, r: &Reconstruction) {
+    let d = assert_cross_section_stats(stack, r);
+    assert!(
+        d.contour_edges_missing.is_empty() && d.edges_outside.is_empty(),
+        "{:?} {:?}",
+        d.contour_edges_missing.first(),
+        d.edges_outside.first()
+    );
 }
