@@ -98,8 +98,13 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     let cs = &r.stats.cross_sections;
     if cs.levels_affected > 0 {
         eprintln!(
-            "delone: note: the surface leaves the input cross-sections on {} level(s): {} contour              edge(s) not on it, {} edge(s) on an input plane outside the contours (see --stats,              \"cross_sections\")",
-            cs.levels_affected, cs.contour_edges_missing, cs.level_edges_outside
+            "delone: note: the surface leaves the input cross-sections on {} level(s): {} contour \
+             edge(s) not on it, {} edge(s) on an input plane outside the contours, {} internal \
+             point(s) touching an input plane (see --stats, \"cross_sections\")",
+            cs.levels_affected,
+            cs.contour_edges_missing,
+            cs.level_edges_outside,
+            cs.internal_points_on_levels
         );
     }
     if !args.quiet {

@@ -76,12 +76,29 @@
 //! (`island_caps`; regions that are not discs, or that no apex sees, are counted in
 //! `island_caps_refused` and the run refuses the lost vertex).
 //!
-//! **Lifting** (§6.2). An internal point whose boundary faces all lie on its level and whose
-//! star on one side of the level is entirely eliminated is moved to the mid-plane of the slab on
-//! that side, turning the flat saddle into a roof, so that cutting the result with the input
-//! planes gives back the input contours. It is moved only if every tetrahedron of its star stays
-//! positively oriented (exact `orient3d` on the moved, once-rounded coordinates), which keeps
-//! the surface embedded; otherwise it stays (counted in `lifting_refused`).
+//! **Lifting** (§6.2). An internal point on the surface would make the surface touch its level
+//! inside the contours, so that cutting the result with the input planes would not give back
+//! the input contours. Two cases are moved off the level, vertically, to the mid-plane of a
+//! slab:
+//! * its boundary faces all lie on its level and its star on one side of the level is entirely
+//!   eliminated (a flat saddle): it goes to the side of the solid, the flat saddle becomes a
+//!   roof;
+//! * otherwise, the eliminated tetrahedra of its star all lie on one side (the usual case: the
+//!   point is the Voronoi vertex of a notch of the other level's contour, Algorithm 6, and the
+//!   external tetrahedron on that notch, eliminated, reaches it — a crack): it goes into that
+//!   slab, so the crack ends before the level and the level is covered there from the other
+//!   side.
+//!
+//! The point moves to the mid-plane, or ½, ¼, … (down to 2⁻¹⁰) of the way, the first position
+//! at which every tetrahedron of its star stays positively oriented (exact `orient3d` on the
+//! moved, once-rounded coordinates), which keeps the complex conforming and the surface
+//! embedded; otherwise it stays (counted in `lifting_refused`). Points of one level joined by
+//! an edge and going the same way move together first (circumcentres of nearly co-circular
+//! triangles lie a hair apart, and moving one alone flips the slivers between them), then
+//! each alone. Points touched from both sides, or not at all, stay. What stays on a level is
+//! counted in `stats.cross_sections.internal_points_on_levels` (before this rule the lifting
+//! took the flat case only and left ~4,700 of the ~4,750 internal points of the noisy torso
+//! test, and all 6,031 of the smooth 200 × 2500 torso, on their levels).
 
 use super::elimination::Fate;
 use super::slab::{NO_TET, TetKind};
@@ -1311,6 +1328,8 @@ impl Complex {
             }
         }
         let nlev = self.level_z.len() as u32;
+        // The points to move: id -> (target height, candidate index).
+        let mut cand: HashMap<u32, (f64, usize)> = HashMap::new();
         for (p, star) in vt.iter().enumerate() {
             if !self.vertex_internal[p] || star.is_empty() {
                 continue;
@@ -1336,41 +1355,108 @@ impl Complex {
             let flat = bnd_p
                 .iter()
                 .all(|f| f.iter().all(|&x| self.positions[x as usize].z == z));
-            if !flat {
-                continue;
-            }
-            let above_kept = star
-                .iter()
-                .any(|&t| self.tets[t as usize].kept && self.tets[t as usize].slab == lvl);
-            let below_kept = star
-                .iter()
-                .any(|&t| self.tets[t as usize].kept && self.tets[t as usize].slab + 1 == lvl);
-            let target = match (above_kept, below_kept) {
-                (false, true) if lvl + 1 < nlev => 0.5 * (z + self.level_z[lvl as usize + 1]),
-                (true, false) if lvl > 0 => 0.5 * (z + self.level_z[lvl as usize - 1]),
+            let side = |above: bool, kept: bool| {
+                star.iter().any(|&t| {
+                    let t = &self.tets[t as usize];
+                    t.kept == kept && (t.slab == lvl) == above
+                })
+            };
+            let (above_kept, below_kept) = (side(true, true), side(false, true));
+            let (above_empty, below_empty) = (side(true, false), side(false, false));
+            let up = lvl + 1 < nlev;
+            let down = lvl > 0;
+            // Into the one side holding eliminated tetrahedra of its star (a crack from a notch
+            // of the other level reaching the point, or the floor of a cavity): the crack ends
+            // before the level, which the other side covers. Else a flat saddle goes to the
+            // side that is entirely eliminated.
+            let into_up = match (above_empty, below_empty) {
+                (true, false) => Some(true),
+                (false, true) => Some(false),
+                _ if flat => match (above_kept, below_kept) {
+                    (false, true) => Some(true),
+                    (true, false) => Some(false),
+                    _ => None,
+                },
+                _ => None,
+            };
+            let target = match into_up {
+                Some(true) if up => 0.5 * (z + self.level_z[lvl as usize + 1]),
+                Some(false) if down => 0.5 * (z + self.level_z[lvl as usize - 1]),
                 _ => continue,
             };
-            let old = self.positions[p];
-            let mut done = false;
-            for frac in [1.0, 0.5, 0.25] {
-                let nz = z + frac * (target - z);
-                self.positions[p] = Point3::new(old.x, old.y, nz);
-                let ok = star.iter().all(|&t| {
-                    let v = self.tets[t as usize].v.map(|x| self.positions[x as usize]);
-                    orient3d(v[0], v[1], v[2], v[3]) == Sign::Positive
-                });
-                if ok {
-                    done = true;
-                    break;
+            cand.insert(p as u32, (target, cand.len()));
+        }
+        // Candidates joined by an edge on their level that go the same way move together: the
+        // circumcentres of (nearly) co-circular triangles, a hair apart, would otherwise each
+        // flip the slivers between them.
+        let mut parent: Vec<usize> = (0..cand.len()).collect();
+        for (&p, &(target, i)) in &cand {
+            for &t in &vt[p as usize] {
+                for &x in &self.tets[t as usize].v {
+                    if let Some(&(tx, j)) = cand.get(&x)
+                        && tx == target
+                        && self.vertex_level[x as usize] == self.vertex_level[p as usize]
+                    {
+                        let (ri, rj) = (find(&mut parent, i), find(&mut parent, j));
+                        parent[ri] = rj;
+                    }
                 }
             }
-            if done {
-                counts.lifted_points += 1;
+        }
+        let mut groups: HashMap<usize, Vec<u32>> = HashMap::new();
+        for (&p, &(_, i)) in &cand {
+            groups.entry(find(&mut parent, i)).or_default().push(p);
+        }
+        let mut groups: Vec<Vec<u32>> = groups.into_values().collect();
+        for g in &mut groups {
+            g.sort_unstable();
+        }
+        groups.sort_unstable();
+        for g in groups {
+            // The group together, else each member alone.
+            let moved = if self.lift_group(&g, cand[&g[0]].0, &vt) {
+                g.len()
+            } else if g.len() > 1 {
+                g.iter()
+                    .filter(|&&p| self.lift_group(&[p], cand[&p].0, &vt))
+                    .count()
             } else {
-                self.positions[p] = old;
-                counts.lifting_refused += 1;
+                0
+            };
+            counts.lifted_points += moved;
+            counts.lifting_refused += g.len() - moved;
+        }
+    }
+
+    /// Moves the points `g` (one level's, stars in `vt`) vertically to `target`, or ½, ¼, … (down
+    /// to 2⁻¹⁰) of the way, the first position where every tetrahedron of their stars is
+    /// positively oriented (exact `orient3d`); leaves them where they were if there is none.
+    fn lift_group(&mut self, g: &[u32], target: f64, vt: &[Vec<u32>]) -> bool {
+        let z = self.positions[g[0] as usize].z;
+        let old: Vec<Point3> = g.iter().map(|&p| self.positions[p as usize]).collect();
+        let mut star: Vec<u32> = g
+            .iter()
+            .flat_map(|&p| vt[p as usize].iter().copied())
+            .collect();
+        star.sort_unstable();
+        star.dedup();
+        for frac in (0..11).map(|k| 0.5f64.powi(k)) {
+            let nz = z + frac * (target - z);
+            for (&p, o) in g.iter().zip(&old) {
+                self.positions[p as usize] = Point3::new(o.x, o.y, nz);
+            }
+            let ok = star.iter().all(|&t| {
+                let v = self.tets[t as usize].v.map(|x| self.positions[x as usize]);
+                orient3d(v[0], v[1], v[2], v[3]) == Sign::Positive
+            });
+            if ok {
+                return true;
             }
         }
+        for (&p, o) in g.iter().zip(&old) {
+            self.positions[p as usize] = *o;
+        }
+        false
     }
 }
 

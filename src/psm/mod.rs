@@ -393,6 +393,17 @@ fn cross_sections(
             }
         }
     }
+    // Internal points on the surface and still at their level's height, per level.
+    let mut touching = vec![0usize; nl];
+    let mut seen = HashSet::new();
+    for &x in faces.iter().flatten() {
+        if let Some(li) = level_of(x)
+            && levels[li].kinds[(x - offset[li]) as usize] == VertexKind::Internal
+            && seen.insert(x)
+        {
+            touching[li] += 1;
+        }
+    }
     let mut cs = CrossSections::default();
     for (li, lv) in levels.iter().enumerate() {
         let is_contour = |a: u32, b: u32| {
@@ -414,7 +425,8 @@ fn cross_sections(
             .count();
         cs.contour_edges_missing += missing;
         cs.level_edges_outside += outside;
-        cs.levels_affected += usize::from(missing + outside > 0);
+        cs.internal_points_on_levels += touching[li];
+        cs.levels_affected += usize::from(missing + outside + touching[li] > 0);
     }
     cs
 }

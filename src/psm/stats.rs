@@ -62,6 +62,10 @@ pub struct CrossSections {
     /// Surface edges lying on an input plane that are not contour edges and do not lie inside
     /// the level's material (both flanking Delone triangles internal).
     pub level_edges_outside: usize,
+    /// Internal points (§5.3) that are surface vertices still on their level: the surface
+    /// touches the plane inside the contours there (the lifting of §6.2 moves them off it
+    /// where it can).
+    pub internal_points_on_levels: usize,
     /// Levels with at least one of the above.
     pub levels_affected: usize,
 }

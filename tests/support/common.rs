@@ -51,7 +51,10 @@ pub struct Defects {
     pub contour_edges_missing: Vec<String>,
     /// Other mesh edges on an input plane whose midpoint is not inside the material.
     pub edges_outside: Vec<String>,
-    /// Levels with a missing contour edge or an edge outside.
+    /// Mesh vertices on an input plane that are not vertices of its refined contours (the
+    /// internal points left on their level).
+    pub points_on_levels: Vec<String>,
+    /// Levels with any of the above (but lost input vertices).
     pub levels_affected: usize,
 }
 
@@ -87,6 +90,21 @@ pub fn cross_section_defects(stack: &ContourStack, r: &Reconstruction) -> Defect
     for lv in &r.levels {
         let mut cedges = HashSet::new();
         let mut bad = false;
+        let on_contours: HashSet<(u64, u64, u64)> = lv
+            .contours
+            .iter()
+            .flatten()
+            .map(|&v| key(lv.points[v as usize].lift(lv.z)))
+            .collect();
+        for &p in &mesh.vertices {
+            if p.z == lv.z && !on_contours.contains(&key(p)) {
+                bad = true;
+                d.points_on_levels.push(format!(
+                    "mesh vertex {p:?} on plane z = {} is no contour vertex",
+                    lv.z
+                ));
+            }
+        }
         let polys: Vec<Vec<Point2>> = lv
             .contours
             .iter()
@@ -141,11 +159,13 @@ pub fn assert_cross_section_stats(stack: &ContourStack, r: &Reconstruction) -> D
         (
             d.contour_edges_missing.len(),
             d.edges_outside.len(),
+            d.points_on_levels.len(),
             d.levels_affected
         ),
         (
             cs.contour_edges_missing,
             cs.level_edges_outside,
+            cs.internal_points_on_levels,
             cs.levels_affected
         ),
         "stats {cs:?}; found {d:?}"
@@ -155,7 +175,8 @@ pub fn assert_cross_section_stats(stack: &ContourStack, r: &Reconstruction) -> D
 
 /// Every input contour vertex is a mesh vertex; every refined contour edge is a mesh edge; every
 /// other mesh edge lying on an input plane has its midpoint strictly inside the material — and
-/// the library's own count (`stats.cross_sections`) agrees.
+/// the library's own count (`stats.cross_sections`) agrees, internal points left on their
+/// level included (asserted to be none by `assert_lifted` where the lifting reaches them all).
 pub fn check_cross_sections(stack: &ContourStack, r: &Reconstruction) {
     let d = assert_cross_section_stats(stack, r);
     assert!(
@@ -164,4 +185,16 @@ pub fn check_cross_sections(stack: &ContourStack, r: &Reconstruction) {
         d.contour_edges_missing.first(),
         d.edges_outside.first()
     );
+}
+
+/// Every internal point on the surface was lifted off its level (§6.2): the surface meets the
+/// input planes only in the contours.
+pub fn assert_lifted(stack: &ContourStack, r: &Reconstruction) {
+    let d = cross_section_defects(stack, r);
+    assert!(
+        d.points_on_levels.is_empty(),
+        "{:?}",
+        d.points_on_levels.first()
+    );
+    assert_eq!(r.stats.cross_sections.internal_points_on_levels, 0);
 }
