@@ -86,6 +86,38 @@ fn isolated_contour_beside_a_cylinder_is_capped_apart() {
     }
 }
 
+/// A departure from the cross-sections that no forced repair caused is reported, not silent.
+/// Found by the `psm_stack` fuzz target (session 6): a triangle under a larger quadrilateral
+/// that overhangs it on one side; the overhanging part's Ti tetrahedra find no T12 (rule 3),
+/// so two contour edges of the quadrilateral are on no kept tetrahedron while their vertices
+/// are. Exact repairs only; `stats.cross_sections` must count exactly what an independent look
+/// at the mesh finds. (Keeping those Ti again makes the stack need forced repairs instead, so
+/// that was not done; if a later rule reproduces these edges, this becomes `run`.)
+#[test]
+fn unforced_departure_is_reported() {
+    use delone::predicates::Point2;
+    let p = |v: &[(f64, f64)]| v.iter().map(|&(x, y)| Point2::new(x, y)).collect();
+    let stack = ContourStack {
+        levels: vec![
+            slicer::level(-2.0, vec![p(&[(19.0, -4.0), (-4.0, 8.0), (2.5, -4.75)])]),
+            slicer::level(
+                2.0,
+                vec![p(&[
+                    (8.75, 10.5),
+                    (-31.25, -1.75),
+                    (0.25, -10.5),
+                    (-25.25, 0.0),
+                ])],
+            ),
+        ],
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
+    assert_eq!(r.stats.repairs.forced_places, 0, "{:?}", r.stats.repairs);
+    assert_eq!(r.stats.repairs.t12_bridges, 0, "{:?}", r.stats.repairs);
+    let d = assert_cross_section_stats(&stack, &r);
+    assert!(!d.contour_edges_missing.is_empty(), "{d:?}");
+}
+
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
     /// A random star-shaped blob (issue 6: "a random star-shaped blob per proptest case"): the
