@@ -78,16 +78,16 @@
 //!
 //! **Lifting** (§6.2). An internal point on the surface would make the surface touch its level
 //! inside the contours, so that cutting the result with the input planes would not give back
-//! the input contours. Two cases are moved off the level, vertically, to the mid-plane of a
-//! slab:
-//! * its boundary faces all lie on its level and its star on one side of the level is entirely
-//!   eliminated (a flat saddle): it goes to the side of the solid, the flat saddle becomes a
-//!   roof;
-//! * otherwise, the eliminated tetrahedra of its star all lie on one side (the usual case: the
-//!   point is the Voronoi vertex of a notch of the other level's contour, Algorithm 6, and the
-//!   external tetrahedron on that notch, eliminated, reaches it — a crack): it goes into that
-//!   slab, so the crack ends before the level and the level is covered there from the other
-//!   side.
+//! the input contours. Two cases are moved off the level, vertically, towards the mid-plane of
+//! a slab:
+//! * the eliminated tetrahedra of its star all lie on one side (the usual case: the point is
+//!   the Voronoi vertex of a notch of the other level's contour, Algorithm 6, and the external
+//!   tetrahedron on that notch, eliminated, reaches it — a crack; or the floor of a cavity): it
+//!   goes into that slab, so the crack ends before the level and the level is covered there
+//!   from the other side;
+//! * otherwise, if its boundary faces all lie on its level and its star on one side of the
+//!   level is entirely eliminated (a flat saddle): it goes into that side, the flat saddle
+//!   becomes a roof.
 //!
 //! The point moves to the mid-plane, or ½, ¼, … (down to 2⁻¹⁰) of the way, the first position
 //! at which every tetrahedron of its star stays positively oriented (exact `orient3d` on the

@@ -54,7 +54,8 @@ pub struct Seconds {
 
 /// How far the surface is from reproducing the (refined) input cross-sections (thesis §6.2:
 /// cutting the result with the input planes gives the input back), measured on the output.
-/// Both counts are 0 unless forced repairs or T12 bridges changed the surface there.
+/// Forced repairs and T12 bridges cause most departures, but not all: a contour overhanging
+/// the next one's can lose contour edges with exact repairs only (README "Known limits").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct CrossSections {
     /// Contour edges (after refinement) that are not surface edges.
