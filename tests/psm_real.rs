@@ -66,7 +66,7 @@ fn rt_heart() {
     assert_exact_repairs(&r);
     // Its 39 internal points on the surface stayed on their levels until the lifting took
     // the cracks' case too (session 6).
-    assert_lifted(&stack, &r);
+    assert_lifted(&r);
     // Contours on a scanner's grid are degenerate: the JVD's special case "Voronoi vertex on a
     // Voronoi edge of the other level" (five co-spherical points) occurs in this real run, in
     // both directions, and is resolved exactly.
@@ -140,7 +140,7 @@ fn rt_small_rois_exact() {
         let stack = read_stack("rtstruct/dicompyler_rtss.dcm", Some(roi));
         let r = run(&stack);
         assert_exact_repairs(&r);
-        assert_lifted(&stack, &r);
+        assert_lifted(&r);
         assert!(signed_volume(&r.mesh) > 0.0, "{roi}");
         let g: Vec<i64> = r.stats.shells.iter().map(|s| s.genus).collect();
         assert_eq!(g, [0], "{roi}");
@@ -228,7 +228,7 @@ fn compare(rel: &str, planes: usize, genus: &[i64]) {
     let orig = read_mesh(data(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
     let (stack, spacing) = sliced(&orig, planes);
     let r = run(&stack);
-    assert_lifted(&stack, &r);
+    assert_lifted(&r);
     let h = hausdorff(&orig, &r.mesh, 20_000);
     let (v0, v1) = (signed_volume(&orig), signed_volume(&r.mesh));
     eprintln!(

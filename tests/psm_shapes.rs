@@ -13,7 +13,7 @@ use support::common::*;
 fn run(stack: &ContourStack) -> Reconstruction {
     let r = reconstruct(stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
     check_cross_sections(stack, &r);
-    assert_lifted(stack, &r);
+    assert_lifted(&r);
     r
 }
 

@@ -26,22 +26,6 @@ pub fn assert_genus(r: &Reconstruction, want: &[i64]) {
     assert_eq!(got, w, "shell genera; stats: {:?}", r.stats.shells);
 }
 
-/// Every input contour vertex is a mesh vertex.
-pub fn check_input_vertices(stack: &ContourStack, r: &Reconstruction) {
-    let index: HashSet<(u64, u64, u64)> = r.mesh.vertices.iter().map(|&p| key(p)).collect();
-    for l in &stack.levels {
-        for c in &l.contours {
-            for p in &c.points {
-                assert!(
-                    index.contains(&key(p.lift(l.z))),
-                    "input vertex {p:?} at z = {} missing",
-                    l.z
-                );
-            }
-        }
-    }
-}
-
 /// What `cross_section_defects` finds against the input cross-sections.
 #[derive(Debug, Default)]
 pub struct Defects {
@@ -188,13 +172,12 @@ pub fn check_cross_sections(stack: &ContourStack, r: &Reconstruction) {
 }
 
 /// Every internal point on the surface was lifted off its level (§6.2): the surface meets the
-/// input planes only in the contours.
-pub fn assert_lifted(stack: &ContourStack, r: &Reconstruction) {
-    let d = cross_section_defects(stack, r);
-    assert!(
-        d.points_on_levels.is_empty(),
+/// input planes only in the contours. Reads the library's count, which `check_cross_sections`
+/// (run first by every caller) has matched against the mesh.
+pub fn assert_lifted(r: &Reconstruction) {
+    assert_eq!(
+        r.stats.cross_sections.internal_points_on_levels, 0,
         "{:?}",
-        d.points_on_levels.first()
+        r.stats.cross_sections
     );
-    assert_eq!(r.stats.cross_sections.internal_points_on_levels, 0);
 }
