@@ -8,13 +8,8 @@ use delone::delone_tree::DeloneTree;
 use delone::predicates::Point2;
 use std::hint::black_box;
 
-fn random_points(n: usize, mut s: u64) -> Vec<Point2> {
-    let mut f = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+fn random_points(n: usize, s: u64) -> Vec<Point2> {
+    let mut f = delone::mesh::unit_stream(s);
     (0..n).map(|_| Point2::new(f(), f())).collect()
 }
 

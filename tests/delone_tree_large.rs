@@ -41,13 +41,7 @@ fn grid_200_by_200_delone_tree_is_exactly_valid() {
 
 #[test]
 fn random_100k_both_paths_then_more_insertions() {
-    let mut s = 0x1234_5678_9abc_def0u64;
-    let mut f = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut f = delone::mesh::unit_stream(0x1234_5678_9abc_def0);
     let pts: Vec<Point2> = (0..100_000).map(|_| Point2::new(f(), f())).collect();
     let extra: Vec<Point2> = (0..2000)
         .map(|i| {

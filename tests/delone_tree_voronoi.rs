@@ -62,13 +62,7 @@ fn check(t: &DeloneTree) {
 
 #[test]
 fn random_points() {
-    let mut s = 99u64;
-    let mut f = || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut f = delone::mesh::unit_stream(99);
     let pts: Vec<Point2> = (0..500).map(|_| Point2::new(f(), f())).collect();
     check(&DeloneTree::from_points(&pts).unwrap().0);
     check(&DeloneTree::bulk_load(&pts).unwrap().0);

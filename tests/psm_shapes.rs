@@ -171,13 +171,7 @@ fn recorded_star_blob() {
 fn noisy_scan_like_torso_stack() {
     use delone::contour::{Contour, Level, SourceRef};
     use delone::predicates::Point2;
-    let mut s = 4u64;
-    let mut rnd = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rnd = delone::mesh::unit_stream(4);
     let levels = 100;
     let golden = 2.399_963_229_728_653;
     let stack = ContourStack {

@@ -184,12 +184,7 @@ mod tests {
     fn overlap_query_matches_brute_force() {
         let mut boxes = Vec::new();
         let mut s = 12345u64;
-        let mut rnd = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 1000) as f64 / 100.0
-        };
+        let mut rnd = || (crate::mesh::xorshift64(&mut s) % 1000) as f64 / 100.0;
         for _ in 0..300 {
             let p = Point3::new(rnd(), rnd(), rnd());
             let q = Point3::new(p.x + rnd() / 10.0, p.y + rnd() / 10.0, p.z + rnd() / 10.0);

@@ -614,14 +614,11 @@ fn self_intersections(mesh: &TriMesh, testable: &[bool]) -> Vec<[FaceId; 2]> {
 fn point_inside(mesh: &TriMesh, faces: &[u32], bbox: &Aabb, q: Point3) -> Option<bool> {
     let c = bbox.center();
     let r = 4.0 * bbox.diagonal().max(1.0) + bbox.max.iter().map(|v| v.abs()).fold(0.0, f64::max);
-    let mut s = 0x9e37_79b9_7f4a_7c15u64;
+    let mut rnd = super::unit_stream(0x9e37_79b9_7f4a_7c15);
     'attempt: for _ in 0..16 {
         let mut dir = [0.0; 3];
         for d in &mut dir {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            *d = (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+            *d = rnd() * 2.0 - 1.0;
         }
         let n = super::norm(dir);
         if n < 0.1 {

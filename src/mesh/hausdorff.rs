@@ -89,13 +89,7 @@ pub fn sample_points(m: &TriMesh, extra: usize) -> Vec<[f64; 3]> {
         .map(|&[p, q, r]| 0.5 * super::norm(super::cross(sub(q, p), sub(r, p))))
         .collect();
     let total: f64 = areas.iter().sum();
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let mut rnd = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rnd = super::unit_stream(0x2545_f491_4f6c_dd1d);
     let mut carry = 0.0;
     for (k, &[p, q, r]) in faces.iter().enumerate() {
         out.push(bary(p, q, r, 1.0 / 3.0, 1.0 / 3.0));

@@ -30,6 +30,21 @@ pub use check::{ComponentReport, MeshCheckError, MeshReport, check, require_ok};
 pub use hausdorff::{HausdorffDistance, hausdorff};
 pub use slice::{SliceError, slice_z, write_slc0};
 
+/// One step of Marsaglia's xorshift64 (shifts 13, 7, 17): a deterministic stream for the
+/// sampling here (Hausdorff points, ray directions) and for tests. `state` must not be 0.
+pub fn xorshift64(state: &mut u64) -> u64 {
+    *state ^= *state << 13;
+    *state ^= *state >> 7;
+    *state ^= *state << 17;
+    *state
+}
+
+/// Uniform f64 in [0, 1) from the top 53 bits of successive [`xorshift64`] steps from `seed`.
+pub fn unit_stream(seed: u64) -> impl FnMut() -> f64 {
+    let mut s = seed;
+    move || (xorshift64(&mut s) >> 11) as f64 / (1u64 << 53) as f64
+}
+
 use crate::predicates::Point3;
 use serde::Serialize;
 use std::collections::HashMap;

@@ -354,12 +354,7 @@ mod tests {
     #[test]
     fn touching_shortcut_agrees_with_the_general_test() {
         let mut s = 0x9e37_79b9_7f4a_7c15u64;
-        let mut rnd = |m: u64| {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % m) as f64
-        };
+        let mut rnd = |m: u64| (crate::mesh::xorshift64(&mut s) % m) as f64;
         let (mut met, mut apart, mut shortcut) = (0, 0, 0);
         for case in 0..40_000 {
             let axis = case % 3;
