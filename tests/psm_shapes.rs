@@ -158,20 +158,16 @@ fn recorded_star_blob() {
 
 /// A scan-like stack: the lobed "torso" of `benches/psm_stack.py` on 100 levels with points
 /// spaced uniformly along each contour (as in a segmentation, ~78k vertices) and moved
-/// radially by a random amount below a quarter of the spacing (xorshift, seed 4). Near the
-/// poles, where a level's contour lies many point spacings inside the next one's, the
-/// elimination leaves internal points touched by the outside from below; the forced phase
-/// filled one of their empty wedges, pinching the contour vertex beside it, whose fan removal
-/// undid the fill, round after round until the 320 rounds ran out (refused with a non-manifold
-/// vertex after 44 s, release, before commit 3aad9d8). An internal point need not stay on the
-/// surface, so all its closed empty wedges are filled now: one checked genus-0 shell (≈ 42
-/// forced places). Not every seed gets there: seed 3 of the same generator is still refused
-/// and seed 2 gives genus 1 (README, known limits).
-#[test]
-fn noisy_scan_like_torso_stack() {
+/// radially by a random amount below a quarter of the spacing (xorshift, seed `seed`), written
+/// to an SLC file and read back, as `delone reconstruct` sees it (the reader's order of the
+/// vertices decides which of several equal repairs comes first); reconstructed.
+/// Near the poles, where a level's contour lies many point spacings inside the next one's, the
+/// elimination leaves pinched contour vertices and internal points touched by the outside;
+/// these stacks need forced repairs (README, known limits).
+fn noisy_torso(seed: u64) -> (ContourStack, Reconstruction) {
     use delone::contour::{Contour, Level, SourceRef};
     use delone::predicates::Point2;
-    let mut rnd = delone::mesh::unit_stream(4);
+    let mut rnd = delone::mesh::unit_stream(seed);
     let levels = 100;
     let golden = 2.399_963_229_728_653;
     let stack = ContourStack {
@@ -211,11 +207,21 @@ fn noisy_scan_like_torso_stack() {
         .collect();
     let dir = std::env::temp_dir().join(format!("delone-psm-noisy-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("noisy_torso.slc");
+    let path = dir.join(format!("noisy_torso_{seed}.slc"));
     delone::mesh::write_slc0(&mut std::fs::File::create(&path).unwrap(), &slices).unwrap();
     let input = delone::io::read::read_contours(&path, &Default::default()).unwrap();
     let stack = input.stack_or_err().unwrap().clone();
     let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
+    (stack, r)
+}
+
+/// Seed 4: the forced phase filled one of the empty wedges of an internal point, pinching the
+/// contour vertex beside it, whose fan removal undid the fill, round after round until the 320
+/// rounds ran out (refused with a non-manifold vertex after 44 s, release, before commit
+/// 3aad9d8); an internal point need not stay on the surface, so its wedges are filled now.
+#[test]
+fn noisy_scan_like_torso_stack() {
+    let (stack, r) = noisy_torso(4);
     // `reconstruct` has checked the mesh and that every input vertex is on it; forced repairs
     // are allowed here (the surface leaves the cross-sections at those places), the topology
     // is the shape's.
@@ -226,4 +232,19 @@ fn noisy_scan_like_torso_stack() {
     // `check_cross_sections`.
     let d = support::common::assert_cross_section_stats(&stack, &r);
     assert!(d.levels_affected > 0 && r.stats.repairs.forced_places > 0);
+}
+
+/// Seed 3 was refused ("1 non-manifold vertex", before this test): a contour vertex pinched
+/// between its fan and a three-tetrahedron fan that joins a vertex of the next level to it;
+/// removing that fan opened a closed wedge at the other vertex, whose fill brought it back,
+/// until the forced phase gave up. The pinch is now closed by a chain of eliminated
+/// tetrahedra around the vertex (`forced_chains`), and the result is the shape's.
+#[test]
+fn noisy_scan_like_torso_stack_needing_a_chain() {
+    let (stack, r) = noisy_torso(3);
+    assert_genus(&r, &[0]);
+    assert!(r.stats.repairs.forced_chains > 0, "{:?}", r.stats.repairs);
+    let d = support::common::assert_cross_section_stats(&stack, &r);
+    // No contour edge is lost there (the chain fills, it removes nothing).
+    assert!(d.contour_edges_missing.is_empty(), "{d:?}");
 }

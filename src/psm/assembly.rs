@@ -48,17 +48,26 @@
 //!    with its level (`t12_bridges`).
 //! 4. *forced* — when the tiers above change nothing (or after 64 rounds): around an edge every
 //!    gap but the largest (or the one open to the outside of the complex) is filled, at a
-//!    vertex every empty wedge of its star not open to the outside but the largest, then the
-//!    rest. A fill that would *bury* a contour vertex (every tetrahedron around it kept, none
-//!    on the hull: the vertex would leave the surface) is passed over; at a vertex pinched
-//!    between kept fans around one closed empty wedge the fans but the largest are removed
-//!    instead, once per vertex, if no contour vertex is left in no kept tetrahedron
-//!    (`forced_removals`). When nothing is left to do that way, a last stage allows the
-//!    burying fills and repeats the fan removals; a vertex buried there makes the run fail with
-//!    the typed error naming the lost contour vertex. Cut at 320 rounds in all, since each
-//!    recomputes the boundary. The result is manifold but there the surface no longer
-//!    reproduces the input cross-sections and may gain handles; counted in `forced_places`,
-//!    `forced_fills`, `forced_removals`, and the CLI prints a note.
+//!    vertex every empty wedge of its star not open to the outside but one, then the rest. The
+//!    wedge left is the largest at a contour vertex; at an internal or Steiner point (which may
+//!    leave the surface) it is the one holding the most tetrahedra with an external base, so
+//!    the crack from the other level's notch stays and the pocket of T12 beside it is filled,
+//!    not the crack (filling that adds material outside the contours). A fill that would *bury*
+//!    a contour vertex (every tetrahedron around it kept, none on the hull: the vertex would
+//!    leave the surface) is passed over; at a vertex pinched between kept fans around one
+//!    closed empty wedge the fans but the largest are removed instead, once per vertex, if no
+//!    contour vertex is left in no kept tetrahedron (`forced_removals`). A vertex still pinched
+//!    between kept fans is then joined by a *chain*: the cheapest sequence of eliminated
+//!    tetrahedra of its star, consecutive ones sharing a face through the vertex, from its
+//!    smallest fan to another (a T12 or non-solid Ti costs 1, an external Ti 4), is filled
+//!    (`forced_chains`) — a bridge instead of a whole wedge; without it a fan removal at one
+//!    vertex and the refill of the wedge it opened at the next undid each other until the phase
+//!    gave up (a noisy torso seed was refused so). When nothing is left to do that way, a last
+//!    stage allows the burying fills and repeats the fan removals; a vertex buried there makes
+//!    the run fail with the typed error naming the lost contour vertex. Cut at 320 rounds in
+//!    all, since each recomputes the boundary. The result is manifold but there the surface no
+//!    longer reproduces the input cross-sections and may gain handles; counted in
+//!    `forced_places`, `forced_fills`, `forced_removals`, and the CLI prints a note.
 //!
 //! What remains is reported (`repairs.unresolved`) and the mesh check then fails with its own
 //! message.
@@ -171,6 +180,9 @@ pub struct RepairCounts {
     /// the vertex inside the solid.
     pub forced_removals: usize,
     pub forced_places: usize,
+    /// Of the forced places, pinched vertices joined by a chain of filled tetrahedra around
+    /// them (`force_path_fill`) rather than by filling or removing whole wedges.
+    pub forced_chains: usize,
     pub rounds: usize,
     pub unresolved: usize,
     pub lifted_points: usize,
@@ -376,7 +388,7 @@ impl Complex {
                     counts
                 );
                 if counts.rounds == at {
-                    for &v in bad_vertices.iter().take(6) {
+                    for &v in bad_vertices.iter().take(64) {
                         let star = &vt[v as usize];
                         let kept: Vec<u32> = star
                             .iter()
@@ -498,11 +510,25 @@ impl Complex {
             components(&empty, v, &self.tets)
                 .into_iter()
                 .partition(|c| !c.iter().any(|&t| hull_face(t)));
-        comps.sort_by_key(|c| std::cmp::Reverse(c.len()));
+        // The closed wedge to leave empty (when one must be) is the one whose filling would
+        // add the most material outside the contours (tetrahedra with an external base), then
+        // the largest: a crack reaching an internal point from the other level's notch stays,
+        // a pocket of T12 beside it is filled.
+        let external = |c: &Vec<u32>| {
+            c.iter()
+                .filter(|&&t| self.tets[t as usize].fate == Fate::External)
+                .count()
+        };
+        if self.is_contour_vertex(v) {
+            comps.sort_by_key(|c| std::cmp::Reverse(c.len()));
+        } else {
+            comps.sort_by_key(|c| std::cmp::Reverse((external(c), c.len())));
+        }
         open.sort_by_key(|c| std::cmp::Reverse(c.len()));
-        // A vertex that is not a contour vertex (an internal point, a Steiner point) need not
-        // stay on the surface: all its closed empty wedges are filled, burying it.
-        let skip = usize::from(!on_hull && self.is_contour_vertex(v));
+        // A contour vertex must stay on the surface: one closed wedge stays empty. A vertex
+        // that is not one (an internal point, a Steiner point) need not: with one closed wedge
+        // it is filled, burying the vertex; with more, all but one are, as for a contour vertex.
+        let skip = usize::from(!on_hull && (self.is_contour_vertex(v) || comps.len() > 1));
         // Candidate fills in order of preference; one that would bury a contour vertex inside
         // the solid (every tetrahedron around it kept) is passed over.
         let fill_first: Vec<u32> = comps.iter().skip(skip).flatten().copied().collect();
@@ -518,6 +544,11 @@ impl Complex {
         {
             return true;
         }
+        // Still pinched between kept fans: the cheapest chain of eliminated tetrahedra around
+        // `v` joining the smallest fan to another is filled (a bridge, not a whole wedge).
+        if self.force_path_fill(v, vt, bury, counts) {
+            return true;
+        }
         let rest_open: Vec<u32> = open.iter().skip(1).flatten().copied().collect();
         let tries: [&[u32]; 3] = [
             comps.first().map_or(&[], |c| c.as_slice()),
@@ -527,6 +558,98 @@ impl Complex {
         tries
             .iter()
             .any(|f| !f.is_empty() && self.force_fill(f, vt, bury, counts))
+    }
+
+    /// The tetrahedra across the three faces of tetrahedron `t` that contain its vertex `v`
+    /// (neighbours in the link of `v`).
+    fn link_neighbours(&self, t: u32, v: u32) -> impl Iterator<Item = u32> + '_ {
+        let tv = self.tets[t as usize].v;
+        let nb = self.nb[t as usize];
+        (0..4)
+            .filter(move |&j| tv[j] != v)
+            .map(move |j| nb[j])
+            .filter(|&o| o != NO_TET)
+    }
+
+    /// Forced bridge at a vertex `v` pinched between kept fans (module docs): the cheapest
+    /// chain of eliminated tetrahedra of its star, consecutive ones sharing a face through `v`,
+    /// from its smallest kept fan to another fan is filled, so the fans become one. A T12 or a
+    /// Ti eliminated for a non-solid connection costs 1 (no level's material changes, or only
+    /// inside a contour), an external Ti 4 (it adds material outside a contour). Passed over if
+    /// it would bury a contour vertex (unless `bury`). Counted as a forced place.
+    fn force_path_fill(
+        &mut self,
+        v: u32,
+        vt: &[Vec<u32>],
+        bury: bool,
+        counts: &mut RepairCounts,
+    ) -> bool {
+        use std::cmp::Reverse;
+        use std::collections::BinaryHeap;
+        let star = &vt[v as usize];
+        let kept: Vec<u32> = star
+            .iter()
+            .copied()
+            .filter(|&t| self.tets[t as usize].kept)
+            .collect();
+        let mut fans = components(&kept, v, &self.tets);
+        if fans.len() < 2 {
+            return false;
+        }
+        fans.sort_by_key(|c| (c.len(), c.first().copied()));
+        let dst: HashSet<u32> = fans[1..].iter().flatten().copied().collect();
+        let cost = |t: u32| {
+            let t = &self.tets[t as usize];
+            if t.kind == TetKind::T12 || t.fate == Fate::NonSolidConnection {
+                1u32
+            } else {
+                4
+            }
+        };
+        let mut dist: HashMap<u32, u32> = HashMap::new();
+        let mut prev: HashMap<u32, u32> = HashMap::new();
+        let mut heap = BinaryHeap::new();
+        for &s in &fans[0] {
+            for o in self.link_neighbours(s, v) {
+                if !self.tets[o as usize].kept && dist.get(&o).is_none_or(|&d| cost(o) < d) {
+                    dist.insert(o, cost(o));
+                    prev.remove(&o);
+                    heap.push(Reverse((cost(o), o)));
+                }
+            }
+        }
+        let mut end = None;
+        while let Some(Reverse((d, t))) = heap.pop() {
+            if dist.get(&t).is_some_and(|&b| d > b) {
+                continue;
+            }
+            if self.link_neighbours(t, v).any(|o| dst.contains(&o)) {
+                end = Some(t);
+                break;
+            }
+            for o in self.link_neighbours(t, v) {
+                if self.tets[o as usize].kept {
+                    continue;
+                }
+                let nd = d + cost(o);
+                if dist.get(&o).is_none_or(|&b| nd < b) {
+                    dist.insert(o, nd);
+                    prev.insert(o, t);
+                    heap.push(Reverse((nd, o)));
+                }
+            }
+        }
+        let Some(mut t) = end else {
+            return false;
+        };
+        let mut path = vec![t];
+        while let Some(&p) = prev.get(&t) {
+            path.push(p);
+            t = p;
+        }
+        let done = self.force_fill(&path, vt, bury, counts);
+        counts.forced_chains += usize::from(done);
+        done
     }
 
     /// A forced fill of `fill` unless it buries a contour vertex (see `buries_contour_vertex`).
