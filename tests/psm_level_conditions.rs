@@ -4,14 +4,14 @@
 //! exact check (rationals); the added points lie within an ulp or so of the input edges; the
 //! circumcenter of every triangle lies in the closure of its own region (confinement, eq. 5.3),
 //! checked with exact rational circumcenters and point-in-polygon. Also the exact `dot_sign`
-//! predicate and the constructions against rationals.
+//! predicate (`predicates::dot`) and the constructions against rationals.
 
 mod psm_level_common;
 
 use delone::delone_tree::{DeloneTree, VertexId};
-use delone::predicates::{Point2, Sign};
+use delone::predicates::{Point2, Sign, dot_sign};
 use delone::psm::conditions::{
-    AddedBy, ConditionError, DEFAULT_MAX_ROUNDS, check_conditions, dot_sign, midpoint, projection,
+    AddedBy, ConditionError, DEFAULT_MAX_ROUNDS, check_conditions, midpoint, projection,
     satisfy_condition01, satisfy_conditions,
 };
 use psm_level_common::*;

@@ -10,7 +10,7 @@
 //! * self-intersections are exact triangle–triangle tests ([`super::tritri`]) on the candidate
 //!   pairs of a BVH, in parallel (rayon); faces sharing vertices are reported only when they
 //!   meet beyond the shared vertex or edge;
-//! * the sign of each component's volume is exact ([`super::exact_sum`]).
+//! * the sign of each component's volume is exact ([`crate::predicates::exact_sum`]).
 //!
 //! # Design choices (the issue is silent on these)
 //! * **Components** are the connected components of the vertex–face incidence graph (faces
@@ -38,11 +38,10 @@
 //!   intersection (the face is reported as zero-area).
 
 use super::bvh::Bvh;
-use super::exact_sum::ExactSum;
 use super::halfedge::{EdgeKind, HalfEdges, UnionFind};
 use super::tritri::{faces_intersect, is_degenerate, segment_meets_triangle};
 use super::{Aabb, FaceId, TriMesh, VertexId};
-use crate::predicates::{ORIENT3D_RANGE, Point3, Sign, orient3d};
+use crate::predicates::{ExactSum, ORIENT3D_RANGE, Point3, Sign, orient3d};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::fmt;

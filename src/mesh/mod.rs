@@ -15,12 +15,11 @@
 //!
 //! Every topological decision is exact: orientation and collinearity by `orient3d`/`orient2d`,
 //! box overlaps by comparisons of input values, the sign of a component's volume by an exact
-//! superaccumulator ([`exact_sum`]). Lengths, areas, volumes and distances that are *reported*
-//! are plain f64.
+//! superaccumulator ([`crate::predicates::exact_sum`]). Lengths, areas, volumes and distances
+//! that are *reported* are plain f64.
 
 pub mod bvh;
 pub mod check;
-pub mod exact_sum;
 pub mod halfedge;
 pub mod hausdorff;
 pub mod slice;

@@ -5,6 +5,14 @@
 //! Shewchuk's adaptive-precision expansion arithmetic as implemented by the `robust` crate and
 //! return a [`Sign`], never an `f64`, so that no caller is tempted to compare against an epsilon.
 //!
+//! Two exact helpers that `robust` does not provide live in submodules, with their own
+//! expansion arithmetic:
+//! * [`dot`] — the exact sign of a dot product of differences ([`dot_sign`],
+//!   [`dot_diff_sign`]), hence "is this angle obtuse" ([`is_obtuse_at`]) and the exact order of
+//!   points along a direction ([`cmp_along`]); degree 2, exact inside [`ORIENT2D_RANGE`];
+//! * [`exact_sum`] — an exact superaccumulator of f64 values ([`ExactSum`]), for the exact sign
+//!   of a mesh's volume; exact for triple products of coordinates inside [`ORIENT3D_RANGE`].
+//!
 //! # Exactness range
 //!
 //! Shewchuk's expansion arithmetic is exact as long as no intermediate product overflows and no
@@ -30,6 +38,12 @@
 //! entry points ([`orient2d_checked`] …) refuse anything outside with [`PredicateError`].
 
 use thiserror::Error;
+
+pub mod dot;
+pub mod exact_sum;
+
+pub use dot::{cmp_along, dot_diff_sign, dot_sign, is_obtuse_at};
+pub use exact_sum::ExactSum;
 
 /// A point of the plane. Coordinates are plain `f64` input values (or constructed values rounded
 /// once to `f64`, which from then on count as input).

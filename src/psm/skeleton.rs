@@ -31,8 +31,8 @@
 //! inserted and then the conditions are established again (§6.1).
 
 use crate::delone_tree::{DeloneError, DeloneTree, Location, TriangleId, VertexId};
-use crate::predicates::{Point2, Sign, check_point2, incircle, lex_cmp2};
-use crate::psm::conditions::{ConditionError, ConditionStats, Dd, dot_sign, satisfy_conditions};
+use crate::predicates::{Point2, Sign, check_point2, dot_sign, incircle, lex_cmp2};
+use crate::psm::conditions::{ConditionError, ConditionStats, Dd, satisfy_conditions};
 use std::collections::HashMap;
 use thiserror::Error;
 
@@ -392,7 +392,7 @@ pub struct InternalPointsStats {
 pub enum InternalPointPolicy {
     /// Every candidate strictly inside the solid that does not encroach a contour edge, i.e.
     /// does not lie strictly inside the diametral circle of a contour edge (decided exactly
-    /// with [`crate::psm::conditions::dot_sign`]). Such a point breaks neither condition 0/1
+    /// with [`crate::predicates::dot_sign`]). Such a point breaks neither condition 0/1
     /// nor condition 2 (a contour edge with an empty diametral circle stays a Delone edge with
     /// no obtuse angle in front), so the contours are not refined again and a level shared by
     /// two slabs keeps one contour refinement. The default: with [`Self::All`], an EVS vertex

@@ -1,12 +1,13 @@
 //! Exact sign of a mesh's signed volume: a superaccumulator (a long fixed-point integer) that
 //! adds f64 values without rounding, fed with the exact expansion of every `det(a, b, c)`.
+//! Used by the mesh checker (`mesh::check`) to decide whether a closed component is outward.
 //!
 //! Why: "outward" is decided by the sign of a closed component's volume, and an f64 sum can get
 //! that sign wrong for thin or nearly flat components. `det(a, b, c)` is a sum of six triple
 //! products of input coordinates; each triple product is exactly four f64 values by two levels
 //! of the error-free product `a·b = p + e` (`e = fma(a, b, −p)`), which holds as long as no
 //! product overflows or has a subnormal error term — guaranteed for coordinates in
-//! [`crate::predicates::ORIENT3D_RANGE`] (magnitudes in `[2^-280, 2^330]`: products of three are
+//! [`super::ORIENT3D_RANGE`] (magnitudes in `[2^-280, 2^330]`: products of three are
 //! below `2^990`, and every error term is a multiple of `2^-996`).
 //!
 //! The accumulator holds `Σ limb_i · 2^(32 i − BIAS)` with 32-bit digits kept in `i64` limbs;
