@@ -62,7 +62,7 @@ fn hollow_sphere_holding_a_ball() {
 /// circle maps to nothing on either side (its tetrahedra are all eliminated), so the assembly
 /// closes it apart by a pyramid to a Steiner apex (`island_caps`): two genus-0 shells, the
 /// cross-sections reproduced, no forced repair. (Before the caps the circle was lost, or
-/// joined to the cylinder by forced fills.)
+/// joined to the cylinder by forced fills.) The 2DSS maps the circle to Φ in both slabs.
 #[test]
 fn isolated_contour_beside_a_cylinder_is_capped_apart() {
     for (d, radius) in [(5.0, 0.3), (4.0, 0.5)] {
@@ -83,7 +83,87 @@ fn isolated_contour_beside_a_cylinder_is_capped_apart() {
         assert_genus(&r, &[0, 0]);
         assert_eq!(r.stats.repairs.island_caps, 1, "{:?}", r.stats.repairs);
         assert_eq!(r.stats.repairs.forced_places, 0, "{:?}", r.stats.repairs);
+        let m = &r.stats.mapping_groups;
+        assert!(m.phi == 2 && m.fallback.is_none(), "{m:?}");
     }
+}
+
+/// Two squares on adjacent levels that do not overlap at all: the 2DSS maps each to Φ, rule 0
+/// eliminates every tetrahedron (each joins the two squares), and each square is closed by its
+/// own pyramid: two shells. Without the 2DSS (`overlap_threshold: None`) the Delone
+/// tetrahedra join them into one slanted prism — the rule is what keeps them apart.
+#[test]
+fn squares_that_do_not_overlap_are_not_joined() {
+    use delone::predicates::Point2;
+    let sq = |x: f64, y: f64| {
+        vec![
+            Point2::new(x, y),
+            Point2::new(x + 1.0, y),
+            Point2::new(x + 1.0, y + 1.0),
+            Point2::new(x, y + 1.0),
+        ]
+    };
+    let stack = ContourStack {
+        levels: vec![
+            slicer::level(0.0, vec![sq(0.0, 0.0)]),
+            slicer::level(1.0, vec![sq(5.0, 5.0)]),
+        ],
+    };
+    let r = run(&stack);
+    assert_genus(&r, &[0, 0]);
+    assert_eq!(
+        r.stats.mapping_groups.phi, 2,
+        "{:?}",
+        r.stats.mapping_groups
+    );
+    assert!(
+        r.stats.elimination.unmapped > 0,
+        "{:?}",
+        r.stats.elimination
+    );
+    assert_eq!(r.stats.repairs.island_caps, 2, "{:?}", r.stats.repairs);
+    let off = delone::psm::PsmOptions {
+        overlap_threshold: None,
+    };
+    let joined = delone::psm::reconstruct_with(&stack, None, &off).unwrap();
+    assert_eq!(joined.stats.shells.len(), 1, "{:?}", joined.stats.shells);
+    assert_eq!(joined.stats.elimination.unmapped, 0);
+}
+
+/// An annulus (a contour with a hole) on the middle level only, beside a cylinder: mapped to
+/// Φ on both sides, its tetrahedra all go (rule 0), and an island cap cannot close a region
+/// that is not a disc, so that reconstruction fails its checks (a lost contour vertex). It is
+/// then redone without the 2DSS, which joins the annulus to the cylinder, and the first
+/// failure is reported in `stats.mapping_groups.fallback` (not silent).
+#[test]
+fn uncappable_isolated_annulus_falls_back_without_the_2dss() {
+    let stack = ContourStack {
+        levels: vec![
+            slicer::level(0.0, vec![slicer::circle(0.0, 0.0, 1.0, 16, 0.0)]),
+            slicer::level(
+                1.0,
+                vec![
+                    slicer::circle(0.0, 0.0, 1.0, 16, 0.3),
+                    slicer::circle(4.0, 0.0, 1.0, 16, 0.0),
+                    slicer::circle(4.0, 0.0, 0.5, 12, 0.1),
+                ],
+            ),
+            slicer::level(2.0, vec![slicer::circle(0.0, 0.0, 1.0, 16, 0.1)]),
+        ],
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
+    let why = r
+        .stats
+        .mapping_groups
+        .fallback
+        .as_deref()
+        .unwrap_or_default();
+    assert!(why.contains("is not on the surface"), "{:?}", r.stats);
+    assert_eq!(
+        r.stats.mapping_groups.phi, 0,
+        "{:?}",
+        r.stats.mapping_groups
+    );
 }
 
 /// A departure from the cross-sections that no forced repair caused is reported, not silent.

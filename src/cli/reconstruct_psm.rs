@@ -8,12 +8,14 @@
 //!   for the bundled sample). The path written is printed on stdout (unless `--quiet`).
 //! * The mesh is checked (`mesh::check`) inside the PSM before anything is written; a failed
 //!   check is an error (one line, exit status 2).
+//! * `--overlap-threshold T` (default 0.1; 0: off): the 2DSS threshold of the PSM
+//!   ([`crate::psm::PsmOptions`]); a fallback without the 2DSS is reported by a note.
 //! * A progress bar on stderr (indicatif), hidden when stderr is not a terminal or with
 //!   `--quiet`. `--stats FILE` writes the run statistics ([`crate::psm::stats::Stats`]) as JSON.
 
 use super::{CliResult, ReconstructArgs};
 use crate::io::read::{Format, ReadOptions, read_contours, read_contours_from_bytes};
-use crate::psm::{Stage, reconstruct};
+use crate::psm::{PsmOptions, Stage, reconstruct_with};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -72,7 +74,10 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         bar.set_position(done as u64);
     };
     let cbr: crate::psm::Progress = &cb;
-    let result = reconstruct(stack, Some(cbr));
+    let psm = PsmOptions {
+        overlap_threshold: (args.overlap_threshold != 0.0).then_some(args.overlap_threshold),
+    };
+    let result = reconstruct_with(stack, Some(cbr), &psm);
     bar.finish_and_clear();
     let r = result?;
     // Checked inside the PSM (`r.report`); not checked a second time.
@@ -84,6 +89,13 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         let json = serde_json::to_string_pretty(&r.stats)?;
         std::fs::write(sp, json + "\n")
             .map_err(|e| format!("cannot write statistics to {}: {e}", sp.display()))?;
+    }
+    if let Some(why) = &r.stats.mapping_groups.fallback {
+        // Not silent: the contours that map to nothing were joined to their neighbours.
+        eprintln!(
+            "delone: note: reconstructed without the 2DSS mapping groups, which gave a mesh failing \
+             its checks ({why})"
+        );
     }
     let rp = &r.stats.repairs;
     if rp.forced_places > 0 || rp.t12_bridges > 0 {

@@ -3,6 +3,20 @@
 //! Of the tetrahedra of a slab's Joint Voronoi Diagram (JVD) only those inside the object are
 //! kept. The rules, applied in this order:
 //!
+//! 0. **Unmapped** (chapter 3, 2DSS; ours in this form): the 2DSS of the slab
+//!    (`similarity::mapping_groups`) puts every contour of its two levels into one mapping
+//!    group; a group with Φ on one side is a contour (with its holes) that ends there and must
+//!    be capped, not joined to whatever the Delone tetrahedra reach on the other level (a
+//!    contour far from any other, or a small one beside an unrelated large one). A tetrahedron
+//!    with a vertex on such a contour and a contour vertex of the other level is eliminated; the
+//!    contour is then closed by the other slab's tetrahedra on its triangles, or, if it maps to
+//!    nothing on either side, by an island cap (`assembly`). Internal points belong to no
+//!    contour and do not count. The thesis builds one JVD per group; here the slab has one JVD
+//!    (the levels' triangulations are shared with the neighbouring slabs, see `assembly`), so
+//!    groups with partners on both sides are not separated this way: a contour vertex whose
+//!    Delone neighbours on the other level all lie on another group's contour would be left in
+//!    no tetrahedron (tried on "BODY": a lost arm vertex). Off with
+//!    `PsmOptions::overlap_threshold = None`.
 //! 1. **External** (§5.5): a T1 / T2 whose base Delone triangle is external (its Voronoi vertex
 //!    is an external Voronoi vertex) is eliminated.
 //! 2. **T12 solidity** (§6.4, replacing the T12 part of the non-solid rule of §5.5): a T12 is
@@ -34,7 +48,7 @@
 //! last level) or it was eliminated too, keeping the base would leave a dangling face or a
 //! doubled membrane; the union rule drops it instead, so the result stays closed.
 
-use super::level::RefinedLevel;
+use super::level::{NO_CONTOUR, RefinedLevel};
 use super::slab::{NO_TET, Tet, TetKind};
 
 /// Why a tetrahedron was eliminated (or not).
@@ -50,11 +64,15 @@ pub enum Fate {
     /// Rule 2b: T12 beyond an eliminated T12 in the fan of a contour edge, walked from the
     /// edge's internal Ti.
     Detached,
+    /// Rule 0: joins contours of different 2DSS mapping groups.
+    Unmapped,
 }
 
 /// Counters of the elimination (summed over slabs in the run statistics).
 #[derive(Clone, Copy, Debug, Default, serde::Serialize)]
 pub struct EliminationCounts {
+    /// Rule 0: tetrahedra joining contours of different mapping groups.
+    pub unmapped: usize,
     pub external_t1: usize,
     pub external_t2: usize,
     pub t12_not_solid: usize,
@@ -68,6 +86,7 @@ pub struct EliminationCounts {
 
 impl EliminationCounts {
     pub fn add(&mut self, o: &EliminationCounts) {
+        self.unmapped += o.unmapped;
         self.external_t1 += o.external_t1;
         self.external_t2 += o.external_t2;
         self.t12_not_solid += o.t12_not_solid;
@@ -88,15 +107,54 @@ fn find(p: &mut [u32], mut x: u32) -> u32 {
     x
 }
 
-/// Applies rules 1–3 to the tetrahedra of the slab `lo`–`hi` (vertex ids slab-local).
+/// Which contours of a slab's two levels are in a 2DSS mapping group with Φ on the other side
+/// (`lower[k]`: contour `k` of the lower level maps to nothing on the upper one), for rule 0.
+#[derive(Clone, Debug, Default)]
+pub struct ContourGroups {
+    pub lower: Vec<bool>,
+    pub upper: Vec<bool>,
+}
+
+/// Applies rules 0–3 to the tetrahedra of the slab `lo`–`hi` (vertex ids slab-local); rule 0
+/// only with `groups`.
 pub fn eliminate(
     lo: &RefinedLevel,
     hi: &RefinedLevel,
     tets: &[Tet],
+    groups: Option<&ContourGroups>,
 ) -> (Vec<Fate>, EliminationCounts) {
     let mut fate = Vec::with_capacity(tets.len());
     let mut c = EliminationCounts::default();
+    let n1 = lo.points.len() as u32;
+    // Rule 0: a vertex of a contour mapped to Φ and a contour vertex of the other level.
+    let unmapped = |t: &Tet| -> bool {
+        let Some(g) = groups else {
+            return false;
+        };
+        let (mut lower, mut upper, mut lower_phi, mut upper_phi) = (false, false, false, false);
+        for &x in &t.v {
+            if x < n1 {
+                let k = lo.vertex_contour[x as usize];
+                if k != NO_CONTOUR {
+                    lower = true;
+                    lower_phi |= g.lower.get(k as usize).copied().unwrap_or(false);
+                }
+            } else {
+                let k = hi.vertex_contour[(x - n1) as usize];
+                if k != NO_CONTOUR {
+                    upper = true;
+                    upper_phi |= g.upper.get(k as usize).copied().unwrap_or(false);
+                }
+            }
+        }
+        (lower_phi && upper) || (upper_phi && lower)
+    };
     for t in tets {
+        if unmapped(t) {
+            c.unmapped += 1;
+            fate.push(Fate::Unmapped);
+            continue;
+        }
         let f = match t.kind {
             TetKind::T1 if !lo.internal[t.base as usize] => {
                 c.external_t1 += 1;

@@ -54,7 +54,13 @@ pub struct RefinedLevel {
     pub edge_tri: HashMap<(u32, u32), u32>,
     /// Directed contour edges (material on the left).
     pub contour_edges: HashSet<(u32, u32)>,
+    /// Per vertex: the index of its contour in the level (input order), [`NO_CONTOUR`] for an
+    /// internal point.
+    pub vertex_contour: Vec<u32>,
 }
+
+/// [`RefinedLevel::vertex_contour`] of a vertex on no contour.
+pub const NO_CONTOUR: u32 = u32::MAX;
 
 /// Why a level could not be refined.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -258,6 +264,7 @@ impl LevelBuilder {
                 internal: Vec::new(),
                 edge_tri: HashMap::new(),
                 contour_edges: HashSet::new(),
+                vertex_contour: Vec::new(),
             });
         }
         let cls = skeleton::classify(&self.tree, &self.contours).map_err(skel_err(self.z))?;
@@ -285,6 +292,12 @@ impl LevelBuilder {
             }
         }
         let points = self.tree.points().to_vec();
+        let mut vertex_contour = vec![NO_CONTOUR; points.len()];
+        for (k, c) in contours.iter().enumerate() {
+            for &v in c {
+                vertex_contour[v as usize] = k as u32;
+            }
+        }
         let kinds = (0..points.len() as u32)
             .map(|v| {
                 if (v as usize) < self.n_input {
@@ -305,6 +318,7 @@ impl LevelBuilder {
             internal,
             edge_tri,
             contour_edges,
+            vertex_contour,
         })
     }
 }

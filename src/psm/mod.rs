@@ -7,7 +7,8 @@
 //! IR / ER — internal / external region of a level.
 //!
 //! Submodules and who writes them:
-//! * `similarity` — 2DSS: mapping groups between adjacent levels (§3).
+//! * `similarity` — 2DSS: mapping groups between adjacent levels (§3); a contour mapped to Φ
+//!   is capped, not joined (`elimination`, rule 0; [`PsmOptions`]).
 //! * `conditions` — conditions 0/1 and 2 (§5.1, §5.2, §6.1).
 //! * `skeleton` — Voronoi skeletons and internal points (§5.3, Algorithm 6).
 //! * `jvd` — the Joint Voronoi Diagram of a slab, special cases included (§5.4, §6.3).
@@ -61,6 +62,11 @@ pub enum PsmError {
     Contours(#[from] crate::contour::ContourError),
     #[error("the reconstructed mesh fails the check: {0}")]
     Check(String),
+    #[error("2DSS of slab {slab} (levels {slab} and {}): {source}", slab + 1)]
+    Similarity {
+        slab: usize,
+        source: similarity::SimilarityError,
+    },
 }
 
 /// Stages reported to a progress callback.
@@ -85,7 +91,27 @@ pub struct Reconstruction {
     pub levels: Vec<RefinedLevel>,
 }
 
-/// Reconstructs the closed surface of a stack of parallel contours (levels sorted by z).
+/// Options of [`reconstruct_with`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PsmOptions {
+    /// The 2DSS overlap threshold (`similarity::mapping_groups`, in (0, 0.5)): two regions of
+    /// adjacent levels belong to one mapping group when their projections overlap by at least
+    /// this fraction of the smaller one's area; a contour whose group has Φ on the other side
+    /// is capped there, not joined (`elimination`, rule 0). `None`: no 2DSS, every contour may
+    /// join any.
+    pub overlap_threshold: Option<f64>,
+}
+
+impl Default for PsmOptions {
+    fn default() -> Self {
+        PsmOptions {
+            overlap_threshold: Some(similarity::DEFAULT_THRESHOLD),
+        }
+    }
+}
+
+/// Reconstructs the closed surface of a stack of parallel contours (levels sorted by z), with
+/// the default [`PsmOptions`].
 ///
 /// The stack is validated and oriented first (`ContourStack::prepare`: outer walls
 /// counter-clockwise, holes clockwise, by nesting depth); a readers' stack is already, and this
@@ -94,9 +120,52 @@ pub fn reconstruct(
     stack: &ContourStack,
     progress: Option<Progress>,
 ) -> Result<Reconstruction, PsmError> {
+    reconstruct_with(stack, progress, &PsmOptions::default())
+}
+
+/// [`reconstruct`] with options.
+///
+/// If the result fails its checks (a contour vertex off the surface: an isolated contour whose
+/// cap was refused, typically) after the 2DSS rule eliminated tetrahedra (`elimination`, rule
+/// 0), the stack is reconstructed again without the 2DSS, and the first failure is kept in
+/// `stats.mapping_groups.fallback` (the CLI prints it).
+pub fn reconstruct_with(
+    stack: &ContourStack,
+    progress: Option<Progress>,
+    options: &PsmOptions,
+) -> Result<Reconstruction, PsmError> {
+    let mut unmapped = 0;
+    match reconstruct_once(stack, progress, options, &mut unmapped) {
+        Err(e @ PsmError::Check(_)) if unmapped > 0 => {
+            let off = PsmOptions {
+                overlap_threshold: None,
+            };
+            let mut r = reconstruct_once(stack, progress, &off, &mut unmapped)?;
+            r.stats.mapping_groups.fallback = Some(e.to_string());
+            Ok(r)
+        }
+        other => other,
+    }
+}
+
+/// One reconstruction; `unmapped` receives the number of tetrahedra eliminated by rule 0.
+fn reconstruct_once(
+    stack: &ContourStack,
+    progress: Option<Progress>,
+    options: &PsmOptions,
+    unmapped: &mut usize,
+) -> Result<Reconstruction, PsmError> {
     let t0 = Instant::now();
     let mut prepared = stack.clone();
-    prepared.prepare(&crate::contour::ValidationOptions::default())?;
+    let (forests, _) = prepared.prepare(&crate::contour::ValidationOptions::default())?;
+    if let Some(t) = options.overlap_threshold
+        && !(t > 0.0 && t < 0.5)
+    {
+        return Err(PsmError::Similarity {
+            slab: 0,
+            source: similarity::SimilarityError::Threshold(t),
+        });
+    }
     let stack = &prepared;
     let report = |s: Stage, d: usize, n: usize| {
         if let Some(p) = progress {
@@ -197,13 +266,30 @@ pub fn reconstruct(
     let slabs: Vec<_> = slab_ids
         .par_iter()
         .map(|&i| -> Result<_, PsmError> {
+            let sim = match options.overlap_threshold {
+                Some(t) => Some(slab_similarity(stack, &forests, i, t)?),
+                None => None,
+            };
+            let groups = sim
+                .as_ref()
+                .map(|s| contour_groups(s, &levels[i], &levels[i + 1]));
             let (tets, jc) = slab::build(&levels[i], &levels[i + 1])?;
-            let (fates, ec) = elimination::eliminate(&levels[i], &levels[i + 1], &tets);
+            let (fates, ec) =
+                elimination::eliminate(&levels[i], &levels[i + 1], &tets, groups.as_ref());
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             report(Stage::Slabs, d, slab_ids.len());
-            Ok((i, tets, fates, jc, ec))
+            let mg = sim.map_or(stats::MappingGroupCounts::default(), |s| {
+                stats::MappingGroupCounts {
+                    groups: s.groups.len(),
+                    phi: s.groups.iter().filter(|g| g.phi().is_some()).count(),
+                    filtered: s.filtered.len(),
+                    fallback: None,
+                }
+            });
+            Ok((i, tets, fates, jc, ec, mg))
         })
         .collect::<Result<_, PsmError>>()?;
+    *unmapped = slabs.iter().map(|s| s.4.unmapped).sum();
     let t2 = Instant::now();
     stats.seconds.jvd_and_elimination = (t2 - t1).as_secs_f64();
 
@@ -231,7 +317,10 @@ pub fn reconstruct(
     // (global ids), to link the face adjacency across the level.
     let mut under: Vec<Vec<(u32, u32, u8)>> = vec![Vec::new(); nl];
     let mut over: Vec<Vec<(u32, u32, u8)>> = vec![Vec::new(); nl];
-    for (i, tets, fates, jc, ec) in slabs {
+    for (i, tets, fates, jc, ec, mg) in slabs {
+        stats.mapping_groups.groups += mg.groups;
+        stats.mapping_groups.phi += mg.phi;
+        stats.mapping_groups.filtered += mg.filtered;
         stats.tetrahedra.t1 += jc.t1;
         stats.tetrahedra.t2 += jc.t2;
         stats.tetrahedra.t12 += jc.t12;
@@ -362,6 +451,63 @@ pub fn reconstruct(
         stats,
         levels,
     })
+}
+
+/// The 2DSS of slab `i` (levels `i`, `i + 1` of the prepared `stack`, nesting `forests`).
+fn slab_similarity(
+    stack: &ContourStack,
+    forests: &[crate::contour::NestingForest],
+    i: usize,
+    threshold: f64,
+) -> Result<similarity::Similarity, PsmError> {
+    let shape = |l: usize| -> (Vec<Vec<crate::predicates::Point2>>, Vec<Option<usize>>) {
+        (
+            stack.levels[l]
+                .contours
+                .iter()
+                .map(|c| c.points.clone())
+                .collect(),
+            forests
+                .get(l)
+                .map_or_else(Vec::new, similarity::forest_parents),
+        )
+    };
+    let (lc, lp) = shape(i);
+    let (uc, up) = shape(i + 1);
+    similarity::mapping_groups(
+        similarity::LevelShape {
+            contours: &lc,
+            parent: &lp,
+        },
+        similarity::LevelShape {
+            contours: &uc,
+            parent: &up,
+        },
+        threshold,
+    )
+    .map_err(|source| PsmError::Similarity { slab: i, source })
+}
+
+/// The contours of the slab's levels mapped to Φ (rule 0 of the elimination).
+fn contour_groups(
+    sim: &similarity::Similarity,
+    lo: &RefinedLevel,
+    hi: &RefinedLevel,
+) -> elimination::ContourGroups {
+    let mut g = elimination::ContourGroups {
+        lower: vec![false; lo.contours.len()],
+        upper: vec![false; hi.contours.len()],
+    };
+    for m in sim.groups.iter().filter(|m| m.phi().is_some()) {
+        for (list, flags) in [(&m.lower, &mut g.lower), (&m.upper, &mut g.upper)] {
+            for &c in list {
+                if let Some(x) = flags.get_mut(c) {
+                    *x = true;
+                }
+            }
+        }
+    }
+    g
 }
 
 /// The surface's cross-sections against the refined levels (see [`CrossSections`]), read off

@@ -71,6 +71,17 @@ pub struct CrossSections {
     pub levels_affected: usize,
 }
 
+/// Mapping groups of the 2DSS, summed over the slabs (all 0 with the 2DSS off).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct MappingGroupCounts {
+    pub groups: usize,
+    pub phi: usize,
+    pub filtered: usize,
+    /// Set when the reconstruction with the 2DSS failed its checks and was redone without it
+    /// (`psm::reconstruct_with`): the first failure.
+    pub fallback: Option<String>,
+}
+
 /// Everything `--stats` reports.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Stats {
@@ -84,6 +95,9 @@ pub struct Stats {
     pub points_condition2: usize,
     /// Internal points (EVS vertices of a neighbour level, §5.3).
     pub internal_points: usize,
+    /// 2DSS (chapter 3) over all slabs: kept mapping groups, those with Φ on one side (a
+    /// contour that ends or starts there), and groups dropped by the filters of §3.3.
+    pub mapping_groups: MappingGroupCounts,
     pub tetrahedra: TetCounts,
     pub special_cases: SpecialCases,
     pub elimination: EliminationCounts,
