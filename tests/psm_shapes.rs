@@ -62,10 +62,15 @@ fn hollow_sphere_holding_a_ball() {
 /// circle maps to nothing on either side (its tetrahedra are all eliminated), so the assembly
 /// closes it apart by a pyramid to a Steiner apex (`island_caps`): two genus-0 shells, the
 /// cross-sections reproduced, no forced repair. (Before the caps the circle was lost, or
-/// joined to the cylinder by forced fills.) The 2DSS maps the circle to Φ in both slabs.
+/// joined to the cylinder by forced fills.) The 2DSS maps the circle to Φ in both slabs. Near
+/// the cylinder (1.5–2.5 from its axis) the Delone tetrahedra join the circle to the
+/// cylinder's contours: rule 0 of the elimination removes them (session 7; before, the circle
+/// at 2–3 was joined by forced fills), and the cap is the cone over the tetrahedra on the
+/// circle's triangles alone (the cone over the whole star of its vertices is seen from no
+/// apex there; with it alone the run fell back to no 2DSS).
 #[test]
 fn isolated_contour_beside_a_cylinder_is_capped_apart() {
-    for (d, radius) in [(5.0, 0.3), (4.0, 0.5)] {
+    for (d, radius) in [(5.0, 0.3), (4.0, 0.5), (2.5, 0.5), (2.0, 0.3), (1.5, 0.3)] {
         let stack = ContourStack {
             levels: vec![
                 slicer::level(0.0, vec![slicer::circle(0.0, 0.0, 1.0, 16, 0.0)]),

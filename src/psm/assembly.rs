@@ -74,13 +74,16 @@
 //!
 //! **Isolated contours** (§11.2.1, the Φ groups of 2DSS). A contour whose region kept no
 //! tetrahedron on either side — every Ti on its triangles eliminated for a non-solid
-//! connection, no T12 kept — would vanish from the surface (the thesis keeps the bases: a
-//! zero-thickness membrane, not a solid). Before the repairs, each such face-connected region
-//! of internal triangles that is a disc (V − E + F = 1) is closed by a pyramid: its star in
-//! the slab above (else below) is re-tetrahedralised as the cone from a Steiner point `q`
-//! straight above the region's vertex centroid at ½, ¼, … of the slab's height (rounded once
-//! to f64), accepted only if every new tetrahedron is positively oriented (exact `orient3d`),
-//! and of the cone only the tetrahedra on the region's triangles are kept. The region's
+//! connection or because the 2DSS maps the contour to Φ on both sides (`elimination`, rule 0),
+//! no T12 kept — would vanish from the surface (the thesis keeps the bases: a zero-thickness
+//! membrane, not a solid). Before the repairs, each such face-connected region of internal
+//! triangles that is a disc (V − E + F = 1) is closed by a pyramid: a set of tetrahedra of the
+//! slab above (else below) — first the Ti on the region's triangles alone, then the whole star
+//! of the region's vertices — is re-tetrahedralised as the cone from a Steiner point `q`
+//! straight above the region's vertex centroid (else above the centroid of one of its eight
+//! largest triangles) at ½, ¼, … of the slab's height (rounded once to f64), accepted only if
+//! every new tetrahedron is positively oriented (exact `orient3d`), and of the cone only the
+//! tetrahedra on the region's triangles are kept. The region's
 //! cross-section is then the input contour and the pyramid is a shell of its own
 //! (`island_caps`; regions that are not discs, or that no apex sees, are counted in
 //! `island_caps_refused` and the run refuses the lost vertex).
@@ -1353,6 +1356,7 @@ impl Complex {
         other: u32,
         vt: &mut Vec<Vec<u32>>,
     ) -> bool {
+        let base: HashSet<[u32; 3]> = region.iter().map(|&f| sorted(f)).collect();
         let mut star: Vec<u32> = verts
             .iter()
             .flat_map(|&w| vt[w as usize].iter().copied())
@@ -1363,15 +1367,88 @@ impl Complex {
         if star.is_empty() {
             return false;
         }
-        let shell = self.star_shell(&star);
-        let base: HashSet<[u32; 3]> = region.iter().map(|&f| sorted(f)).collect();
-        let (cx, cy) = {
+        // The tetrahedra on the region's triangles alone first (a smaller set, more often
+        // star-shaped from a point just above the region), then the whole star of its vertices.
+        let on_region: Vec<u32> = star
+            .iter()
+            .copied()
+            .filter(|&t| {
+                tet_faces(self.tets[t as usize].v)
+                    .iter()
+                    .any(|&f| base.contains(&sorted(f)))
+            })
+            .collect();
+        if on_region.len() == region.len()
+            && self.cone_island_over(&on_region, &base, verts, lv, slab, other, vt)
+        {
+            return true;
+        }
+        self.cone_island_over(&star, &base, verts, lv, slab, other, vt)
+    }
+
+    /// One island-cap attempt (see `cone_island`): the tetrahedra `star` are replaced by the
+    /// cone from `q` over their boundary, `q` above the region's vertex centroid, if `q` sees
+    /// the whole boundary.
+    #[allow(clippy::too_many_arguments)]
+    fn cone_island_over(
+        &mut self,
+        star: &[u32],
+        base: &HashSet<[u32; 3]>,
+        verts: &[u32],
+        lv: u32,
+        slab: u32,
+        other: u32,
+        vt: &mut Vec<Vec<u32>>,
+    ) -> bool {
+        let shell = self.star_shell(star);
+        // Where q may stand: above the region's vertex centroid, else above the centroid of
+        // one of its largest triangles (the vertex centroid of a thin, curved region may lie
+        // outside it).
+        let mut xy = vec![{
             let k = verts.len() as f64;
             let sx: f64 = verts.iter().map(|&w| self.positions[w as usize].x).sum();
             let sy: f64 = verts.iter().map(|&w| self.positions[w as usize].y).sum();
             (sx / k, sy / k)
-        };
+        }];
+        let mut tris: Vec<(f64, (f64, f64))> = base
+            .iter()
+            .map(|f| {
+                let [a, b, c] = f.map(|w| self.positions[w as usize]);
+                let area = ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)).abs();
+                (area, ((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0))
+            })
+            .collect();
+        tris.sort_by(|p, q| {
+            q.0.total_cmp(&p.0)
+                .then(p.1.0.total_cmp(&q.1.0))
+                .then(p.1.1.total_cmp(&q.1.1))
+        });
+        xy.extend(tris.iter().take(8).map(|t| t.1));
         let (z, zo) = (self.level_z[lv as usize], self.level_z[other as usize]);
+        for (cx, cy) in xy {
+            if self.cone_island_at(star, &shell, base, cx, cy, z, zo, lv, slab, vt) {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// The island cap from an apex above `(cx, cy)` at ½, ¼, … of the slab's height, the
+    /// first that sees the whole `shell` of `star` (see `cone_island`).
+    #[allow(clippy::too_many_arguments)]
+    fn cone_island_at(
+        &mut self,
+        star: &[u32],
+        shell: &[([u32; 3], u32)],
+        base: &HashSet<[u32; 3]>,
+        cx: f64,
+        cy: f64,
+        z: f64,
+        zo: f64,
+        lv: u32,
+        slab: u32,
+        vt: &mut Vec<Vec<u32>>,
+    ) -> bool {
         let mut frac = 0.5;
         for _ in 0..24 {
             let q = Point3::new(cx, cy, z + frac * (zo - z));
@@ -1379,7 +1456,7 @@ impl Complex {
             if !(q.z != z && q.z != zo) {
                 return false;
             }
-            if !self.sees_shell(&shell, q) {
+            if !self.sees_shell(shell, q) {
                 continue;
             }
             let qid = self.push_steiner(q, vt);
@@ -1399,7 +1476,7 @@ impl Complex {
                     }
                 })
                 .collect();
-            self.swap_tets(&star, &new, vt);
+            self.swap_tets(star, &new, vt);
             return true;
         }
         false
