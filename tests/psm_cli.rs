@@ -49,3 +49,52 @@ fn reconstruct_without_argument_writes_a_checked_mesh() {
     assert_eq!(stats["levels"], 60, "{stats}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--overlap-threshold`: two squares on adjacent levels that do not overlap are two shells
+/// with the 2DSS (the default) and one with `--overlap-threshold 0` (the 2DSS off); a value
+/// outside (0, 0.5) is refused (exit 2, named).
+#[test]
+fn overlap_threshold_zero_turns_the_2dss_off() {
+    let dir = std::env::temp_dir().join(format!("delone-psm-cli-2dss-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("apart.slc"),
+        "SLC 0\nS 2\nv 4 z 0.0\n{\n0 0\n1 0\n1 1\n0 1\n}\nv 4 z 1.0\n{\n5 5\n6 5\n6 6\n5 6\n}\n",
+    )
+    .unwrap();
+    let shells = |extra: &[&str]| -> usize {
+        let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+            .args([
+                "reconstruct",
+                "apart.slc",
+                "-o",
+                "apart.ply",
+                "-q",
+                "--stats",
+                "s.json",
+            ])
+            .args(extra)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let stats: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("s.json")).unwrap()).unwrap();
+        assert!(check(&read_mesh(dir.join("apart.ply")).unwrap()).is_ok());
+        stats["shells"].as_array().map_or(0, |a| a.len())
+    };
+    assert_eq!(shells(&[]), 2);
+    assert_eq!(shells(&["--overlap-threshold", "0"]), 1);
+    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+        .args(["reconstruct", "apart.slc", "--overlap-threshold", "0.7"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("overlap threshold"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -9,7 +9,7 @@
 mod psm_level_common;
 
 use delone::delone_tree::{DeloneTree, VertexId};
-use delone::predicates::{Point2, Sign, dot_sign};
+use delone::predicates::{Point2, Sign, dot_diff_sign, dot_sign};
 use delone::psm::conditions::{
     AddedBy, ConditionError, DEFAULT_MAX_ROUNDS, check_conditions, midpoint, projection,
     satisfy_condition01, satisfy_conditions,
@@ -400,4 +400,53 @@ fn invalid_contours_are_typed_errors() {
         Err(ConditionError::InvalidContour { contour: 1, .. })
     ));
     let _ = DeloneTree::new();
+}
+
+/// `dot_diff_sign(a, b, c, d)` = sign of (a − b)·(c − d), the general form behind `dot_sign`
+/// and `cmp_along`, against exact rationals: random points, and perpendicular integer
+/// directions at random scales nudged by one ulp (zeros and near-zeros).
+#[test]
+fn dot_diff_sign_matches_rationals() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(12);
+    let mut zeros = 0;
+    for i in 0..20000 {
+        let (a, b, c, d) = if i % 2 == 0 {
+            let mut q = || p(rng.random_range(-1e3..1e3), rng.random_range(-1e3..1e3));
+            (q(), q(), q(), q())
+        } else {
+            let s: f64 = rng.random_range(1e-3..1e3);
+            let u = (
+                rng.random_range(-20i32..20) as f64,
+                rng.random_range(-20i32..20) as f64,
+            );
+            let b = p(s * 0.25, -s * 0.5);
+            let d = p(-s * 0.75, s * 0.125);
+            let a = p(b.x + s * u.0, b.y + s * u.1);
+            let nudge = |v: f64, k: i64| f64::from_bits((v.to_bits() as i64 + k) as u64);
+            let k = rng.random_range(-1i64..=1);
+            let c = p(nudge(d.x - s * u.1, k), d.y + s * u.0);
+            (a, b, c, d)
+        };
+        let r = |q: Point2| {
+            (
+                rug::Rational::from_f64(q.x).unwrap(),
+                rug::Rational::from_f64(q.y).unwrap(),
+            )
+        };
+        let (ra, rb, rc, rd) = (r(a), r(b), r(c), r(d));
+        let exact = rug::Rational::from(&ra.0 - &rb.0) * rug::Rational::from(&rc.0 - &rd.0)
+            + rug::Rational::from(&ra.1 - &rb.1) * rug::Rational::from(&rc.1 - &rd.1);
+        let want = match exact.cmp0() {
+            std::cmp::Ordering::Less => Sign::Negative,
+            std::cmp::Ordering::Equal => Sign::Zero,
+            std::cmp::Ordering::Greater => Sign::Positive,
+        };
+        zeros += usize::from(want == Sign::Zero);
+        assert_eq!(
+            dot_diff_sign(a, b, c, d),
+            want,
+            "case {i}: {a:?} {b:?} {c:?} {d:?}"
+        );
+    }
+    assert!(zeros > 100, "degenerate cases exercised: {zeros}");
 }

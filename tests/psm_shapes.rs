@@ -14,6 +14,12 @@ fn run(stack: &ContourStack) -> Reconstruction {
     let r = reconstruct(stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
     check_cross_sections(stack, &r);
     assert_lifted(&r);
+    // The result is the 2DSS's, not the fallback without it.
+    assert!(
+        r.stats.mapping_groups.fallback.is_none(),
+        "{:?}",
+        r.stats.mapping_groups
+    );
     r
 }
 
@@ -164,11 +170,30 @@ fn uncappable_isolated_annulus_falls_back_without_the_2dss() {
         .as_deref()
         .unwrap_or_default();
     assert!(why.contains("is not on the surface"), "{:?}", r.stats);
+    // The statistics are those of the run without the 2DSS: no groups, nothing unmapped, and
+    // the annulus joined to the cylinder (one shell).
     assert_eq!(
-        r.stats.mapping_groups.phi, 0,
+        r.stats.mapping_groups.groups, 0,
         "{:?}",
         r.stats.mapping_groups
     );
+    assert_eq!(r.stats.elimination.unmapped, 0);
+    assert_eq!(r.stats.shells.len(), 1, "{:?}", r.stats.shells);
+}
+
+/// The 2DSS threshold must lie in (0, 0.5); anything else is refused by name before any work.
+#[test]
+fn overlap_threshold_out_of_range_is_refused() {
+    let stack = slicer::sphere(1.0, 4, 12);
+    for t in [0.0, 0.5, 0.7, -0.1, f64::NAN] {
+        let o = delone::psm::PsmOptions {
+            overlap_threshold: Some(t),
+        };
+        match delone::psm::reconstruct_with(&stack, None, &o) {
+            Err(delone::psm::PsmError::Threshold(x)) => assert!(x.is_nan() || x == t),
+            other => panic!("threshold {t}: {:?}", other.map(|r| r.stats.shells)),
+        }
+    }
 }
 
 /// A departure from the cross-sections that no forced repair caused is reported, not silent.
@@ -303,7 +328,8 @@ fn noisy_torso(seed: u64) -> (ContourStack, Reconstruction) {
 /// Seed 4: the forced phase filled one of the empty wedges of an internal point, pinching the
 /// contour vertex beside it, whose fan removal undid the fill, round after round until the 320
 /// rounds ran out (refused with a non-manifold vertex after 44 s, release, before commit
-/// 3aad9d8); an internal point need not stay on the surface, so its wedges are filled now.
+/// 3aad9d8); an internal point need not stay on the surface, so its closed wedges are filled
+/// now, all but the crack (the one with external bases).
 #[test]
 fn noisy_scan_like_torso_stack() {
     let (stack, r) = noisy_torso(4);
@@ -330,6 +356,6 @@ fn noisy_scan_like_torso_stack_needing_a_chain() {
     assert_genus(&r, &[0]);
     assert!(r.stats.repairs.forced_chains > 0, "{:?}", r.stats.repairs);
     let d = support::common::assert_cross_section_stats(&stack, &r);
-    // No contour edge is lost there (the chain fills, it removes nothing).
+    // No contour edge is lost on this stack (a fan removal could lose some; none does here).
     assert!(d.contour_edges_missing.is_empty(), "{d:?}");
 }

@@ -83,9 +83,9 @@ pub struct ReconstructArgs {
     /// Write run statistics as JSON.
     #[arg(long)]
     pub stats: Option<PathBuf>,
-    /// PSM: 2DSS overlap threshold in (0, 0.5): regions of adjacent levels overlapping by less
-    /// than this fraction of the smaller one's area are not joined (a contour with no partner
-    /// is capped). 0 turns the 2DSS off: any contour may join any.
+    /// PSM: 2DSS overlap threshold in (0, 0.5): a region whose overlap with every region of the
+    /// adjacent level is below this fraction of the smaller one's area maps to nothing there
+    /// and is capped, not joined. 0 turns the 2DSS off: any contour may join any.
     #[arg(long, default_value_t = crate::psm::similarity::DEFAULT_THRESHOLD)]
     pub overlap_threshold: f64,
     /// ISM: polygoniser cell size (default: derived from the data's extent).

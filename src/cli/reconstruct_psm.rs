@@ -93,8 +93,8 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     if let Some(why) = &r.stats.mapping_groups.fallback {
         // Not silent: the contours that map to nothing were joined to their neighbours.
         eprintln!(
-            "delone: note: reconstructed without the 2DSS mapping groups, which gave a mesh failing \
-             its checks ({why})"
+            "delone: note: reconstructed without the 2DSS mapping groups: with them the \
+             reconstruction failed ({why})"
         );
     }
     let rp = &r.stats.repairs;

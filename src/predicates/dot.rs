@@ -10,8 +10,8 @@
 //! double-double constructions `Dd` of `psm::conditions`) and a growing expansion whose most
 //! significant component has the sign of the exact result. Exact as long as no product
 //! overflows or has a subnormal round-off term, which holds for coordinates in
-//! [`ORIENT2D_RANGE`](super::ORIENT2D_RANGE) (degree 2, like orient2d); tested against exact
-//! rationals in `tests/psm_level_conditions.rs`.
+//! [`ORIENT2D_RANGE`](super::ORIENT2D_RANGE) (degree 2, like orient2d); `dot_sign` and
+//! `dot_diff_sign` are tested against exact rationals in `tests/psm_level_conditions.rs`.
 
 use super::{Point2, Sign, lex_cmp2};
 

@@ -50,8 +50,8 @@
 //!    gap but the largest (or the one open to the outside of the complex) is filled, at a
 //!    vertex every empty wedge of its star not open to the outside but one, then the rest. The
 //!    wedge left is the largest at a contour vertex; at an internal or Steiner point (which may
-//!    leave the surface) it is the one holding the most tetrahedra with an external base, so
-//!    the crack from the other level's notch stays and the pocket of T12 beside it is filled,
+//!    leave the surface) it is the one holding the most tetrahedra with an external base (or
+//!    eliminated by the 2DSS rule), so the crack from the other level's notch stays and the pocket of T12 beside it is filled,
 //!    not the crack (filling that adds material outside the contours). A fill that would *bury*
 //!    a contour vertex (every tetrahedron around it kept, none on the hull: the vertex would
 //!    leave the surface) is passed over; at a vertex pinched between kept fans around one
@@ -59,7 +59,8 @@
 //!    contour vertex is left in no kept tetrahedron (`forced_removals`). A vertex still pinched
 //!    between kept fans is then joined by a *chain*: the cheapest sequence of eliminated
 //!    tetrahedra of its star, consecutive ones sharing a face through the vertex, from its
-//!    smallest fan to another (a T12 or non-solid Ti costs 1, an external Ti 4), is filled
+//!    smallest fan to another (a T12 or non-solid Ti costs 1, any other Ti 4, one eliminated by
+//!    the 2DSS rule 16), is filled
 //!    (`forced_chains`) — a bridge instead of a whole wedge; without it a fan removal at one
 //!    vertex and the refill of the wedge it opened at the next undid each other until the phase
 //!    gave up (a noisy torso seed was refused so). When nothing is left to do that way, a last
@@ -297,7 +298,8 @@ impl Complex {
     /// zero-width contact with that level (counted in `t12_bridges`).
     fn bridgeable(&self, i: usize) -> bool {
         let t = &self.tets[i];
-        !t.kept && t.kind == TetKind::T12
+        // Not one that the 2DSS eliminated (rule 0): that would join a contour mapped to Φ.
+        !t.kept && t.kind == TetKind::T12 && t.fate != Fate::Unmapped
     }
 
     /// Whether the tetrahedra `drop` may all be removed together: each is removable, and a Ti
@@ -491,8 +493,11 @@ impl Complex {
     }
 
     /// Last resort at a non-manifold vertex (module docs): the empty wedges of its star not open
-    /// to the outside of the complex are filled, all but the largest if none is; if the vertex is
-    /// still pinched between solids, the last one too. Only fills, so the forced phase ends.
+    /// to the outside of the complex are filled, all but one if none is (the largest at a
+    /// contour vertex, the one with the most external bases elsewhere); if the vertex is still
+    /// pinched between solids, its fans but the largest are removed (once per vertex), or a
+    /// chain joins them (`force_path_fill`), else the last wedges are filled. Bounded by the
+    /// per-place visits of `repair`, so the forced phase ends.
     fn force_vertex(
         &mut self,
         v: u32,
@@ -519,7 +524,7 @@ impl Complex {
         // a pocket of T12 beside it is filled.
         let external = |c: &Vec<u32>| {
             c.iter()
-                .filter(|&&t| self.tets[t as usize].fate == Fate::External)
+                .filter(|&&t| matches!(self.tets[t as usize].fate, Fate::External | Fate::Unmapped))
                 .count()
         };
         if self.is_contour_vertex(v) {
@@ -578,8 +583,9 @@ impl Complex {
     /// chain of eliminated tetrahedra of its star, consecutive ones sharing a face through `v`,
     /// from its smallest kept fan to another fan is filled, so the fans become one. A T12 or a
     /// Ti eliminated for a non-solid connection costs 1 (no level's material changes, or only
-    /// inside a contour), an external Ti 4 (it adds material outside a contour). Passed over if
-    /// it would bury a contour vertex (unless `bury`). Counted as a forced place.
+    /// inside a contour), any other Ti 4 (an external one adds material outside a contour), a
+    /// tetrahedron eliminated by the 2DSS rule 16 (it joins a contour mapped to Φ). Passed over
+    /// if it would bury a contour vertex (unless `bury`). Counted as a forced place.
     fn force_path_fill(
         &mut self,
         v: u32,
@@ -603,8 +609,10 @@ impl Complex {
         let dst: HashSet<u32> = fans[1..].iter().flatten().copied().collect();
         let cost = |t: u32| {
             let t = &self.tets[t as usize];
-            if t.kind == TetKind::T12 || t.fate == Fate::NonSolidConnection {
-                1u32
+            if t.fate == Fate::Unmapped {
+                16u32
+            } else if t.kind == TetKind::T12 || t.fate == Fate::NonSolidConnection {
+                1
             } else {
                 4
             }

@@ -5,13 +5,14 @@
 //!
 //! 0. **Unmapped** (chapter 3, 2DSS; ours in this form): the 2DSS of the slab
 //!    (`similarity::mapping_groups`) puts every contour of its two levels into one mapping
-//!    group; a group with Φ on one side is a contour (with its holes) that ends there and must
-//!    be capped, not joined to whatever the Delone tetrahedra reach on the other level (a
-//!    contour far from any other, or a small one beside an unrelated large one). A tetrahedron
-//!    with a vertex on such a contour and a contour vertex of the other level is eliminated; the
-//!    contour is then closed by the other slab's tetrahedra on its triangles, or, if it maps to
-//!    nothing on either side, by an island cap (`assembly`). Internal points belong to no
-//!    contour and do not count. The thesis builds one JVD per group; here the slab has one JVD
+//!    group; a group with Φ on one side is a region (a contour with its holes) that overlaps
+//!    nothing on the other level by at least the threshold: it ends there and must be capped,
+//!    not joined to whatever the Delone tetrahedra reach on the other level (a contour far from
+//!    any other, or a small one beside an unrelated large one). Every tetrahedron of the slab
+//!    with a vertex in such a region (its contour vertices, and the vertices of its internal
+//!    triangles, internal points included) is eliminated; the region is then closed by the
+//!    other slab's tetrahedra on its triangles, or, if it maps to nothing on either side, by an
+//!    island cap (`assembly`). The thesis builds one JVD per group; here the slab has one JVD
 //!    (the levels' triangulations are shared with the neighbouring slabs, see `assembly`), so
 //!    groups with partners on both sides are not separated this way: a contour vertex whose
 //!    Delone neighbours on the other level all lie on another group's contour would be left in
@@ -48,7 +49,7 @@
 //! last level) or it was eliminated too, keeping the base would leave a dangling face or a
 //! doubled membrane; the union rule drops it instead, so the result stays closed.
 
-use super::level::{NO_CONTOUR, RefinedLevel};
+use super::level::RefinedLevel;
 use super::slab::{NO_TET, Tet, TetKind};
 
 /// Why a tetrahedron was eliminated (or not).
@@ -64,14 +65,14 @@ pub enum Fate {
     /// Rule 2b: T12 beyond an eliminated T12 in the fan of a contour edge, walked from the
     /// edge's internal Ti.
     Detached,
-    /// Rule 0: joins contours of different 2DSS mapping groups.
+    /// Rule 0: has a vertex in a region that the 2DSS maps to Φ on the slab's other level.
     Unmapped,
 }
 
 /// Counters of the elimination (summed over slabs in the run statistics).
 #[derive(Clone, Copy, Debug, Default, serde::Serialize)]
 pub struct EliminationCounts {
-    /// Rule 0: tetrahedra joining contours of different mapping groups.
+    /// Rule 0: tetrahedra with a vertex in a region mapped to Φ.
     pub unmapped: usize,
     pub external_t1: usize,
     pub external_t2: usize,
@@ -107,47 +108,39 @@ fn find(p: &mut [u32], mut x: u32) -> u32 {
     x
 }
 
-/// Which contours of a slab's two levels are in a 2DSS mapping group with Φ on the other side
-/// (`lower[k]`: contour `k` of the lower level maps to nothing on the upper one), for rule 0.
+/// The vertices of a slab's two levels that lie in a region mapped to Φ by the 2DSS on the
+/// other side (`lower[v]`: vertex `v` of the lower level; the region's contour vertices and
+/// the vertices of its internal triangles, internal points included), for rule 0.
 #[derive(Clone, Debug, Default)]
-pub struct ContourGroups {
+pub struct PhiVertices {
     pub lower: Vec<bool>,
     pub upper: Vec<bool>,
 }
 
 /// Applies rules 0–3 to the tetrahedra of the slab `lo`–`hi` (vertex ids slab-local); rule 0
-/// only with `groups`.
+/// only with `phi`.
 pub fn eliminate(
     lo: &RefinedLevel,
     hi: &RefinedLevel,
     tets: &[Tet],
-    groups: Option<&ContourGroups>,
+    phi: Option<&PhiVertices>,
 ) -> (Vec<Fate>, EliminationCounts) {
     let mut fate = Vec::with_capacity(tets.len());
     let mut c = EliminationCounts::default();
     let n1 = lo.points.len() as u32;
-    // Rule 0: a vertex of a contour mapped to Φ and a contour vertex of the other level.
+    // Rule 0: a tetrahedron with a vertex in a region mapped to Φ (every tetrahedron of the
+    // slab reaches the other level).
     let unmapped = |t: &Tet| -> bool {
-        let Some(g) = groups else {
+        let Some(p) = phi else {
             return false;
         };
-        let (mut lower, mut upper, mut lower_phi, mut upper_phi) = (false, false, false, false);
-        for &x in &t.v {
+        t.v.iter().any(|&x| {
             if x < n1 {
-                let k = lo.vertex_contour[x as usize];
-                if k != NO_CONTOUR {
-                    lower = true;
-                    lower_phi |= g.lower.get(k as usize).copied().unwrap_or(false);
-                }
+                p.lower.get(x as usize).copied().unwrap_or(false)
             } else {
-                let k = hi.vertex_contour[(x - n1) as usize];
-                if k != NO_CONTOUR {
-                    upper = true;
-                    upper_phi |= g.upper.get(k as usize).copied().unwrap_or(false);
-                }
+                p.upper.get((x - n1) as usize).copied().unwrap_or(false)
             }
-        }
-        (lower_phi && upper) || (upper_phi && lower)
+        })
     };
     for t in tets {
         if unmapped(t) {

@@ -62,6 +62,8 @@ pub enum PsmError {
     Contours(#[from] crate::contour::ContourError),
     #[error("the reconstructed mesh fails the check: {0}")]
     Check(String),
+    #[error("the 2DSS overlap threshold must be in (0, 0.5) (0 turns the 2DSS off), got {0}")]
+    Threshold(f64),
     #[error("2DSS of slab {slab} (levels {slab} and {}): {source}", slab + 1)]
     Similarity {
         slab: usize,
@@ -127,22 +129,39 @@ pub fn reconstruct(
 ///
 /// If the result fails its checks (a contour vertex off the surface: an isolated contour whose
 /// cap was refused, typically) after the 2DSS rule eliminated tetrahedra (`elimination`, rule
-/// 0), the stack is reconstructed again without the 2DSS, and the first failure is kept in
-/// `stats.mapping_groups.fallback` (the CLI prints it).
+/// 0), or the 2DSS itself fails on a slab, the stack is reconstructed again without the 2DSS
+/// (for every slab), and the first failure is kept in `stats.mapping_groups.fallback` (the
+/// CLI prints it). If that fails too, its error names both.
 pub fn reconstruct_with(
     stack: &ContourStack,
     progress: Option<Progress>,
     options: &PsmOptions,
 ) -> Result<Reconstruction, PsmError> {
+    if let Some(t) = options.overlap_threshold
+        && !(t > 0.0 && t < 0.5)
+    {
+        return Err(PsmError::Threshold(t));
+    }
     let mut unmapped = 0;
     match reconstruct_once(stack, progress, options, &mut unmapped) {
-        Err(e @ PsmError::Check(_)) if unmapped > 0 => {
+        Err(e)
+            if options.overlap_threshold.is_some()
+                && (matches!(e, PsmError::Similarity { .. })
+                    || matches!(e, PsmError::Check(_)) && unmapped > 0) =>
+        {
             let off = PsmOptions {
                 overlap_threshold: None,
             };
-            let mut r = reconstruct_once(stack, progress, &off, &mut unmapped)?;
-            r.stats.mapping_groups.fallback = Some(e.to_string());
-            Ok(r)
+            match reconstruct_once(stack, progress, &off, &mut unmapped) {
+                Ok(mut r) => {
+                    r.stats.mapping_groups.fallback = Some(e.to_string());
+                    Ok(r)
+                }
+                Err(PsmError::Check(second)) => Err(PsmError::Check(format!(
+                    "{second}; with the 2DSS mapping groups too: {e}"
+                ))),
+                Err(other) => Err(other),
+            }
         }
         other => other,
     }
@@ -158,14 +177,6 @@ fn reconstruct_once(
     let t0 = Instant::now();
     let mut prepared = stack.clone();
     let (forests, _) = prepared.prepare(&crate::contour::ValidationOptions::default())?;
-    if let Some(t) = options.overlap_threshold
-        && !(t > 0.0 && t < 0.5)
-    {
-        return Err(PsmError::Similarity {
-            slab: 0,
-            source: similarity::SimilarityError::Threshold(t),
-        });
-    }
     let stack = &prepared;
     let report = |s: Stage, d: usize, n: usize| {
         if let Some(p) = progress {
@@ -270,12 +281,12 @@ fn reconstruct_once(
                 Some(t) => Some(slab_similarity(stack, &forests, i, t)?),
                 None => None,
             };
-            let groups = sim
+            let phi = sim
                 .as_ref()
-                .map(|s| contour_groups(s, &levels[i], &levels[i + 1]));
+                .map(|s| phi_vertices(s, &levels[i], &levels[i + 1]));
             let (tets, jc) = slab::build(&levels[i], &levels[i + 1])?;
             let (fates, ec) =
-                elimination::eliminate(&levels[i], &levels[i + 1], &tets, groups.as_ref());
+                elimination::eliminate(&levels[i], &levels[i + 1], &tets, phi.as_ref());
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             report(Stage::Slabs, d, slab_ids.len());
             let mg = sim.map_or(stats::MappingGroupCounts::default(), |s| {
@@ -488,26 +499,63 @@ fn slab_similarity(
     .map_err(|source| PsmError::Similarity { slab: i, source })
 }
 
-/// The contours of the slab's levels mapped to Φ (rule 0 of the elimination).
-fn contour_groups(
+/// The vertices of the slab's levels in regions mapped to Φ (rule 0 of the elimination): the
+/// vertices of the Φ groups' contours, and of the internal triangles face-connected (across
+/// non-contour edges) to a triangle with such a vertex — the regions those contours bound.
+fn phi_vertices(
     sim: &similarity::Similarity,
     lo: &RefinedLevel,
     hi: &RefinedLevel,
-) -> elimination::ContourGroups {
-    let mut g = elimination::ContourGroups {
-        lower: vec![false; lo.contours.len()],
-        upper: vec![false; hi.contours.len()],
-    };
-    for m in sim.groups.iter().filter(|m| m.phi().is_some()) {
-        for (list, flags) in [(&m.lower, &mut g.lower), (&m.upper, &mut g.upper)] {
-            for &c in list {
-                if let Some(x) = flags.get_mut(c) {
-                    *x = true;
+) -> elimination::PhiVertices {
+    let mark = |lv: &RefinedLevel, contours: &mut dyn Iterator<Item = usize>| -> Vec<bool> {
+        let mut on = vec![false; lv.points.len()];
+        let mut phi_contour = vec![false; lv.contours.len()];
+        for c in contours {
+            if let Some(x) = phi_contour.get_mut(c) {
+                *x = true;
+            }
+        }
+        if !phi_contour.iter().any(|&x| x) {
+            return on;
+        }
+        let is_phi = |v: u32| {
+            let k = lv.vertex_contour[v as usize];
+            k != level::NO_CONTOUR && phi_contour.get(k as usize).copied().unwrap_or(false)
+        };
+        let mut seen = vec![false; lv.triangles.len()];
+        let mut stack: Vec<usize> = (0..lv.triangles.len())
+            .filter(|&t| lv.internal[t] && lv.triangles[t].iter().any(|&v| is_phi(v)))
+            .collect();
+        for &t in &stack {
+            seen[t] = true;
+        }
+        while let Some(t) = stack.pop() {
+            let tri = lv.triangles[t];
+            for k in 0..3 {
+                on[tri[k] as usize] = true;
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                if lv.contour_edges.contains(&(a, b)) || lv.contour_edges.contains(&(b, a)) {
+                    continue;
+                }
+                if let Some(&o) = lv.edge_tri.get(&(b, a))
+                    && lv.internal[o as usize]
+                    && !seen[o as usize]
+                {
+                    seen[o as usize] = true;
+                    stack.push(o as usize);
                 }
             }
         }
+        for (v, x) in on.iter_mut().enumerate() {
+            *x |= is_phi(v as u32);
+        }
+        on
+    };
+    let phi = || sim.groups.iter().filter(|m| m.phi().is_some());
+    elimination::PhiVertices {
+        lower: mark(lo, &mut phi().flat_map(|m| m.lower.iter().copied())),
+        upper: mark(hi, &mut phi().flat_map(|m| m.upper.iter().copied())),
     }
-    g
 }
 
 /// The surface's cross-sections against the refined levels (see [`CrossSections`]), read off
