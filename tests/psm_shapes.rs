@@ -64,6 +64,20 @@ fn hollow_sphere_holding_a_ball() {
     assert_eq!(r.stats.repairs.forced_places, 0, "{:?}", r.stats.repairs);
 }
 
+/// A unit cylinder on three levels (z = 0, 1, 2) with the contours `extra` beside it on the
+/// middle level only.
+fn cylinder_with_middle(extra: Vec<Vec<delone::predicates::Point2>>) -> ContourStack {
+    let mut middle = vec![slicer::circle(0.0, 0.0, 1.0, 16, 0.3)];
+    middle.extend(extra);
+    ContourStack {
+        levels: vec![
+            slicer::level(0.0, vec![slicer::circle(0.0, 0.0, 1.0, 16, 0.0)]),
+            slicer::level(1.0, middle),
+            slicer::level(2.0, vec![slicer::circle(0.0, 0.0, 1.0, 16, 0.1)]),
+        ],
+    }
+}
+
 /// A cylinder of three levels with a small circle beside it on the middle level only: the
 /// circle maps to nothing on either side (its tetrahedra are all eliminated), so the assembly
 /// closes it apart by a pyramid to a Steiner apex (`island_caps`): two genus-0 shells, the
@@ -77,19 +91,7 @@ fn hollow_sphere_holding_a_ball() {
 #[test]
 fn isolated_contour_beside_a_cylinder_is_capped_apart() {
     for (d, radius) in [(5.0, 0.3), (4.0, 0.5), (2.5, 0.5), (2.0, 0.3), (1.5, 0.3)] {
-        let stack = ContourStack {
-            levels: vec![
-                slicer::level(0.0, vec![slicer::circle(0.0, 0.0, 1.0, 16, 0.0)]),
-                slicer::level(
-                    1.0,
-                    vec![
-                        slicer::circle(0.0, 0.0, 1.0, 16, 0.3),
-                        slicer::circle(d, 0.0, radius, 8, 0.0),
-                    ],
-                ),
-                slicer::level(2.0, vec![slicer::circle(0.0, 0.0, 1.0, 16, 0.1)]),
-            ],
-        };
+        let stack = cylinder_with_middle(vec![slicer::circle(d, 0.0, radius, 8, 0.0)]);
         let r = run(&stack);
         assert_genus(&r, &[0, 0]);
         assert_eq!(r.stats.repairs.island_caps, 1, "{:?}", r.stats.repairs);
@@ -148,20 +150,10 @@ fn squares_that_do_not_overlap_are_not_joined() {
 /// failure is reported in `stats.mapping_groups.fallback` (not silent).
 #[test]
 fn uncappable_isolated_annulus_falls_back_without_the_2dss() {
-    let stack = ContourStack {
-        levels: vec![
-            slicer::level(0.0, vec![slicer::circle(0.0, 0.0, 1.0, 16, 0.0)]),
-            slicer::level(
-                1.0,
-                vec![
-                    slicer::circle(0.0, 0.0, 1.0, 16, 0.3),
-                    slicer::circle(4.0, 0.0, 1.0, 16, 0.0),
-                    slicer::circle(4.0, 0.0, 0.5, 12, 0.1),
-                ],
-            ),
-            slicer::level(2.0, vec![slicer::circle(0.0, 0.0, 1.0, 16, 0.1)]),
-        ],
-    };
+    let stack = cylinder_with_middle(vec![
+        slicer::circle(4.0, 0.0, 1.0, 16, 0.0),
+        slicer::circle(4.0, 0.0, 0.5, 12, 0.1),
+    ]);
     let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
     let why = r
         .stats

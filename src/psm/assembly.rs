@@ -595,13 +595,7 @@ impl Complex {
     ) -> bool {
         use std::cmp::Reverse;
         use std::collections::BinaryHeap;
-        let star = &vt[v as usize];
-        let kept: Vec<u32> = star
-            .iter()
-            .copied()
-            .filter(|&t| self.tets[t as usize].kept)
-            .collect();
-        let mut fans = components(&kept, v, &self.tets);
+        let mut fans = self.kept_fans(v, vt);
         if fans.len() < 2 {
             return false;
         }
@@ -749,16 +743,21 @@ impl Complex {
         })
     }
 
-    /// Forced removal at a pinched vertex `v`: every kept fan of its star but the largest is
-    /// eliminated, provided each contour vertex of those tetrahedra keeps a kept tetrahedron
-    /// outside them (so it stays on the surface). Counted as a forced place.
-    fn force_remove_fans(&mut self, v: u32, vt: &[Vec<u32>], counts: &mut RepairCounts) -> bool {
+    /// The kept fans of the star of `v`: its kept tetrahedra, face-connected around `v`.
+    fn kept_fans(&self, v: u32, vt: &[Vec<u32>]) -> Vec<Vec<u32>> {
         let kept: Vec<u32> = vt[v as usize]
             .iter()
             .copied()
             .filter(|&t| self.tets[t as usize].kept)
             .collect();
-        let mut fans = components(&kept, v, &self.tets);
+        components(&kept, v, &self.tets)
+    }
+
+    /// Forced removal at a pinched vertex `v`: every kept fan of its star but the largest is
+    /// eliminated, provided each contour vertex of those tetrahedra keeps a kept tetrahedron
+    /// outside them (so it stays on the surface). Counted as a forced place.
+    fn force_remove_fans(&mut self, v: u32, vt: &[Vec<u32>], counts: &mut RepairCounts) -> bool {
+        let mut fans = self.kept_fans(v, vt);
         if fans.len() < 2 {
             return false;
         }
