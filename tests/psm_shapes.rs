@@ -145,30 +145,24 @@ fn squares_that_do_not_overlap_are_not_joined() {
 
 /// An annulus (a contour with a hole) on the middle level only, beside a cylinder: mapped to
 /// Φ on both sides, its tetrahedra all go (rule 0), and an island cap cannot close a region
-/// that is not a disc, so that reconstruction fails its checks (a lost contour vertex). It is
-/// then redone without the 2DSS, which joins the annulus to the cylinder, and the first
-/// failure is reported in `stats.mapping_groups.fallback` (not silent).
+/// that is not a disc, so that reconstruction loses the annulus's vertices. Rule 0 is then
+/// turned off in the two slabs beside it, which joins it to the cylinder (one shell), and the
+/// contour is listed in `stats.mapping_groups.joined` (not silent); no whole-stack fallback.
 #[test]
-fn uncappable_isolated_annulus_falls_back_without_the_2dss() {
+fn uncappable_isolated_annulus_is_joined_and_reported() {
     let stack = cylinder_with_middle(vec![
         slicer::circle(4.0, 0.0, 1.0, 16, 0.0),
         slicer::circle(4.0, 0.0, 0.5, 12, 0.1),
     ]);
     let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
-    let why = r
-        .stats
-        .mapping_groups
-        .fallback
-        .as_deref()
-        .unwrap_or_default();
-    assert!(why.contains("is not on the surface"), "{:?}", r.stats);
-    // The statistics are those of the run without the 2DSS: no groups, nothing unmapped, and
-    // the annulus joined to the cylinder (one shell).
-    assert_eq!(
-        r.stats.mapping_groups.groups, 0,
-        "{:?}",
-        r.stats.mapping_groups
+    let m = &r.stats.mapping_groups;
+    // Level 1, the annulus's outer wall (contour 1) or its hole (contour 2).
+    assert!(
+        m.joined.len() == 1 && m.joined[0][0] == 1 && (1..=2).contains(&m.joined[0][1]),
+        "{m:?}"
     );
+    assert!(m.fallback.is_none() && m.phi == 2, "{m:?}");
+    // Both slabs are beside it: nothing is eliminated by the rule in this run.
     assert_eq!(r.stats.elimination.unmapped, 0);
     assert_eq!(r.stats.shells.len(), 1, "{:?}", r.stats.shells);
 }

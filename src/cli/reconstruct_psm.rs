@@ -90,6 +90,20 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         std::fs::write(sp, json + "\n")
             .map_err(|e| format!("cannot write statistics to {}: {e}", sp.display()))?;
     }
+    let joined = &r.stats.mapping_groups.joined;
+    if !joined.is_empty() {
+        // Not silent: these contours map to nothing, yet were joined.
+        let list: Vec<String> = joined
+            .iter()
+            .map(|[l, c]| format!("level {l} contour {c}"))
+            .collect();
+        eprintln!(
+            "delone: note: {} contour(s) that the 2DSS maps to nothing could not be capped and \
+             were joined to their neighbours instead: {}",
+            joined.len(),
+            list.join(", ")
+        );
+    }
     if let Some(why) = &r.stats.mapping_groups.fallback {
         // Not silent: the contours that map to nothing were joined to their neighbours.
         eprintln!(

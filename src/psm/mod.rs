@@ -62,6 +62,14 @@ pub enum PsmError {
     Contours(#[from] crate::contour::ContourError),
     #[error("the reconstructed mesh fails the check: {0}")]
     Check(String),
+    /// An input contour vertex is not on the surface (its region kept no tetrahedron, or the
+    /// repairs buried it): level and contour index in the stack, and the whole message.
+    #[error("the reconstructed mesh fails the check: {what}")]
+    LostVertex {
+        level: usize,
+        contour: usize,
+        what: String,
+    },
     #[error("the 2DSS overlap threshold must be in (0, 0.5) (0 turns the 2DSS off), got {0}")]
     Threshold(f64),
     #[error("2DSS of slab {slab} (levels {slab} and {}): {source}", slab + 1)]
@@ -127,11 +135,15 @@ pub fn reconstruct(
 
 /// [`reconstruct`] with options.
 ///
-/// If the result fails its checks (a contour vertex off the surface: an isolated contour whose
-/// cap was refused, typically) after the 2DSS rule eliminated tetrahedra (`elimination`, rule
-/// 0), or the 2DSS itself fails on a slab, the stack is reconstructed again without the 2DSS
-/// (for every slab), and the first failure is kept in `stats.mapping_groups.fallback` (the
-/// CLI prints it). If that fails too, its error names both.
+/// With the 2DSS on, a region mapped to Φ whose cap cannot be built loses its contour's
+/// vertices (a typed [`PsmError::LostVertex`] naming the contour): rule 0 is then turned off
+/// in the two slabs beside that contour (which joins it to its neighbours, as without the
+/// 2DSS, and keeps the rule everywhere else) and the stack reconstructed again, up to
+/// [`MAX_JOINED`] contours, listed in `stats.mapping_groups.joined`. If the result
+/// still fails its checks after rule 0 acted, or the 2DSS itself fails on a slab, the stack is
+/// reconstructed without the 2DSS (for every slab), and the first failure is kept in
+/// `stats.mapping_groups.fallback`; if that fails too, its error names both. The CLI prints
+/// both lists.
 pub fn reconstruct_with(
     stack: &ContourStack,
     progress: Option<Progress>,
@@ -143,35 +155,56 @@ pub fn reconstruct_with(
         return Err(PsmError::Threshold(t));
     }
     let mut unmapped = 0;
-    match reconstruct_once(stack, progress, options, &mut unmapped) {
-        Err(e)
-            if options.overlap_threshold.is_some()
-                && (matches!(e, PsmError::Similarity { .. })
-                    || matches!(e, PsmError::Check(_)) && unmapped > 0) =>
-        {
-            let off = PsmOptions {
-                overlap_threshold: None,
-            };
-            match reconstruct_once(stack, progress, &off, &mut unmapped) {
-                Ok(mut r) => {
-                    r.stats.mapping_groups.fallback = Some(e.to_string());
-                    Ok(r)
-                }
-                Err(PsmError::Check(second)) => Err(PsmError::Check(format!(
-                    "{second}; with the 2DSS mapping groups too: {e}"
-                ))),
-                Err(other) => Err(other),
+    let mut joined: Vec<[usize; 2]> = Vec::new();
+    let e = loop {
+        match reconstruct_once(stack, progress, options, &joined, &mut unmapped) {
+            Ok(mut r) => {
+                r.stats.mapping_groups.joined = joined;
+                return Ok(r);
             }
+            Err(PsmError::LostVertex { level, contour, .. })
+                if options.overlap_threshold.is_some()
+                    && unmapped > 0
+                    && joined.len() < MAX_JOINED
+                    && !joined.contains(&[level, contour]) =>
+            {
+                joined.push([level, contour]);
+            }
+            Err(e) => break e,
         }
-        other => other,
+    };
+    let two_dss = matches!(e, PsmError::Similarity { .. })
+        || matches!(e, PsmError::Check(_) | PsmError::LostVertex { .. }) && unmapped > 0;
+    if options.overlap_threshold.is_none() || !two_dss {
+        return Err(e);
+    }
+    let off = PsmOptions {
+        overlap_threshold: None,
+    };
+    match reconstruct_once(stack, progress, &off, &[], &mut unmapped) {
+        Ok(mut r) => {
+            r.stats.mapping_groups.fallback = Some(e.to_string());
+            Ok(r)
+        }
+        Err(PsmError::Check(second) | PsmError::LostVertex { what: second, .. }) => Err(
+            PsmError::Check(format!("{second}; with the 2DSS mapping groups too: {e}")),
+        ),
+        Err(other) => Err(other),
     }
 }
 
-/// One reconstruction; `unmapped` receives the number of tetrahedra eliminated by rule 0.
+/// How many contours [`reconstruct_with`] exempts from the 2DSS rule one by one before it
+/// reconstructs without the 2DSS.
+pub const MAX_JOINED: usize = 4;
+
+/// One reconstruction; rule 0 is off in the slabs beside the contours `joined`
+/// (`[level, contour]`);
+/// `unmapped` receives the number of tetrahedra eliminated by rule 0.
 fn reconstruct_once(
     stack: &ContourStack,
     progress: Option<Progress>,
     options: &PsmOptions,
+    joined: &[[usize; 2]],
     unmapped: &mut usize,
 ) -> Result<Reconstruction, PsmError> {
     let t0 = Instant::now();
@@ -281,8 +314,11 @@ fn reconstruct_once(
                 Some(t) => Some(slab_similarity(stack, &forests, i, t)?),
                 None => None,
             };
+            // Rule 0 is off in the two slabs beside a contour that could not be capped.
+            let exempt = joined.iter().any(|&[l, _]| l == i || l == i + 1);
             let phi = sim
                 .as_ref()
+                .filter(|_| !exempt)
                 .map(|s| phi_vertices(s, &levels[i], &levels[i + 1]));
             let (tets, jc) = slab::build(&levels[i], &levels[i + 1])?;
             let (fates, ec) =
@@ -294,6 +330,7 @@ fn reconstruct_once(
                     groups: s.groups.len(),
                     phi: s.groups.iter().filter(|g| g.phi().is_some()).count(),
                     filtered: s.filtered.len(),
+                    joined: Vec::new(),
                     fallback: None,
                 }
             });
@@ -439,16 +476,20 @@ fn reconstruct_once(
                 .enumerate()
                 .find(|(_, p)| !on_mesh.contains(&bits3(p.x, p.y, l.z)))
             {
-                return Err(PsmError::Check(format!(
-                    "level {li} (z = {}), contour {ci} (input contour {}): vertex {vi} ({}, {}) \
-                     is not on the surface (its region kept no tetrahedron, or the repairs \
-                     buried it; repairs: {})",
-                    l.z,
-                    c.source.contour_index,
-                    p.x,
-                    p.y,
-                    serde_json::to_string(&stats.repairs).unwrap_or_default()
-                )));
+                return Err(PsmError::LostVertex {
+                    level: li,
+                    contour: ci,
+                    what: format!(
+                        "level {li} (z = {}), contour {ci} (input contour {}): vertex {vi} ({}, \
+                         {}) is not on the surface (its region kept no tetrahedron, or the \
+                         repairs buried it; repairs: {})",
+                        l.z,
+                        c.source.contour_index,
+                        p.x,
+                        p.y,
+                        serde_json::to_string(&stats.repairs).unwrap_or_default()
+                    ),
+                });
             }
         }
     }

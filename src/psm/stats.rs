@@ -77,6 +77,10 @@ pub struct MappingGroupCounts {
     pub groups: usize,
     pub phi: usize,
     pub filtered: usize,
+    /// Contours `[level, contour]` mapped to Φ whose cap could not be built: the 2DSS rule is
+    /// off in the two slabs beside each, so they are joined to their neighbours
+    /// (`psm::reconstruct_with`).
+    pub joined: Vec<[usize; 2]>,
     /// Set when the reconstruction with the 2DSS failed its checks and was redone without it
     /// (`psm::reconstruct_with`): the first failure.
     pub fallback: Option<String>,
