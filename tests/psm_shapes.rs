@@ -167,6 +167,30 @@ fn uncappable_isolated_annulus_is_joined_and_reported() {
     assert_eq!(r.stats.shells.len(), 1, "{:?}", r.stats.shells);
 }
 
+/// Uncappable isolated annuli on five levels of an eleven-level cylinder (levels 1, 3, 5, 7, 9):
+/// each costs one retry with the rule off beside it; after `MAX_JOINED` (4) the fifth makes
+/// the whole stack be redone without the 2DSS, and `fallback` names the failure.
+#[test]
+fn too_many_uncappable_regions_fall_back_without_the_2dss() {
+    let levels = (0..11)
+        .map(|k| {
+            let mut cs = vec![slicer::circle(0.0, 0.0, 1.0, 16, 0.1 * k as f64)];
+            if k % 2 == 1 {
+                cs.push(slicer::circle(4.0, 0.0, 1.0, 16, 0.0));
+                cs.push(slicer::circle(4.0, 0.0, 0.5, 12, 0.1));
+            }
+            slicer::level(k as f64, cs)
+        })
+        .collect();
+    let stack = ContourStack { levels };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
+    let m = &r.stats.mapping_groups;
+    let why = m.fallback.as_deref().unwrap_or_default();
+    assert!(why.contains("is not on the surface"), "{m:?}");
+    // The statistics are those of the run without the 2DSS.
+    assert!(m.groups == 0 && m.joined.is_empty(), "{m:?}");
+}
+
 /// The 2DSS threshold must lie in (0, 0.5); anything else is refused by name before any work.
 #[test]
 fn overlap_threshold_out_of_range_is_refused() {
