@@ -41,9 +41,7 @@ use crate::delone_tree::{DeloneError, DeloneTree, VertexId};
 use crate::predicates::Point2;
 use crate::psm::conditions::{AddedBy, ConditionError, DEFAULT_MAX_ROUNDS, satisfy_conditions};
 use crate::psm::jvd::{Jvd, JvdError};
-use crate::psm::similarity::{
-    DEFAULT_THRESHOLD, LevelShape, Similarity, SimilarityError, forest_parents, mapping_groups,
-};
+use crate::psm::similarity::{DEFAULT_THRESHOLD, Similarity, SimilarityError, of_slab};
 use crate::psm::skeleton::{
     Classification, InternalPointPolicy, SkeletonError, VoronoiSkeletons, classify, skeletons,
     slab_internal_points,
@@ -276,30 +274,8 @@ pub fn level_plot(
     let sk = skeletons(&drawn.tree, &classification);
     let slab_plot = match (slab, other) {
         (Some(s), Some(other)) => {
-            let shape = |l: usize| -> (Vec<Vec<Point2>>, Vec<Option<usize>>) {
-                (
-                    stack.levels[l]
-                        .contours
-                        .iter()
-                        .map(|c| c.points.clone())
-                        .collect(),
-                    forest_parents(&forests[l]),
-                )
-            };
-            let (lc, lp) = shape(s);
-            let (uc, up) = shape(s + 1);
-            let similarity = mapping_groups(
-                LevelShape {
-                    contours: &lc,
-                    parent: &lp,
-                },
-                LevelShape {
-                    contours: &uc,
-                    parent: &up,
-                },
-                DEFAULT_THRESHOLD,
-            )
-            .map_err(|source| PlotError::Similarity { slab: s, source })?;
+            let similarity = of_slab(stack, forests, s, DEFAULT_THRESHOLD)
+                .map_err(|source| PlotError::Similarity { slab: s, source })?;
             let drawn_is_lower = level == s;
             let (lo, hi) = if drawn_is_lower {
                 (&drawn, &other)

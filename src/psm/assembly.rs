@@ -51,8 +51,9 @@
 //!    vertex every empty wedge of its star not open to the outside but one, then the rest. The
 //!    wedge left is the largest at a contour vertex; at an internal or Steiner point (which may
 //!    leave the surface) it is the one holding the most tetrahedra with an external base (or
-//!    eliminated by the 2DSS rule), so the crack from the other level's notch stays and the pocket of T12 beside it is filled,
-//!    not the crack (filling that adds material outside the contours). A fill that would *bury*
+//!    eliminated by the 2DSS rule), so the crack from the other level's notch stays and the
+//!    pocket of T12 beside it is filled, not the crack (filling that adds material outside the
+//!    contours). A fill that would *bury*
 //!    a contour vertex (every tetrahedron around it kept, none on the hull: the vertex would
 //!    leave the surface) is passed over; at a vertex pinched between kept fans around one
 //!    closed empty wedge the fans but the largest are removed instead, once per vertex, if no
@@ -60,8 +61,7 @@
 //!    between kept fans is then joined by a *chain*: the cheapest sequence of eliminated
 //!    tetrahedra of its star, consecutive ones sharing a face through the vertex, from its
 //!    smallest fan to another (a T12 or non-solid Ti costs 1, any other Ti 4, one eliminated by
-//!    the 2DSS rule 16), is filled
-//!    (`forced_chains`) — a bridge instead of a whole wedge; without it a fan removal at one
+//!    the 2DSS rule 16), is filled (`forced_chains`) — a bridge instead of a whole wedge; without it a fan removal at one
 //!    vertex and the refill of the wedge it opened at the next undid each other until the phase
 //!    gave up (a noisy torso seed was refused so). When nothing is left to do that way, a last
 //!    stage allows the burying fills and repeats the fan removals; a vertex buried there makes
@@ -618,7 +618,6 @@ impl Complex {
             for o in self.link_neighbours(s, v) {
                 if !self.tets[o as usize].kept && dist.get(&o).is_none_or(|&d| cost(o) < d) {
                     dist.insert(o, cost(o));
-                    prev.remove(&o);
                     heap.push(Reverse((cost(o), o)));
                 }
             }
@@ -1374,8 +1373,9 @@ impl Complex {
         if star.is_empty() {
             return false;
         }
-        // The tetrahedra on the region's triangles alone first (a smaller set, more often
-        // star-shaped from a point just above the region), then the whole star of its vertices.
+        // The cone replaces the tetrahedra on the region's triangles alone first (a smaller set,
+        // more often star-shaped from a point just above the region), then the whole star of
+        // its vertices.
         let on_region: Vec<u32> = star
             .iter()
             .copied()
@@ -1385,29 +1385,6 @@ impl Complex {
                     .any(|&f| base.contains(&sorted(f)))
             })
             .collect();
-        if on_region.len() == region.len()
-            && self.cone_island_over(&on_region, &base, verts, lv, slab, other, vt)
-        {
-            return true;
-        }
-        self.cone_island_over(&star, &base, verts, lv, slab, other, vt)
-    }
-
-    /// One island-cap attempt (see `cone_island`): the tetrahedra `star` are replaced by the
-    /// cone from `q` over their boundary, `q` above the region's vertex centroid, if `q` sees
-    /// the whole boundary.
-    #[allow(clippy::too_many_arguments)]
-    fn cone_island_over(
-        &mut self,
-        star: &[u32],
-        base: &HashSet<[u32; 3]>,
-        verts: &[u32],
-        lv: u32,
-        slab: u32,
-        other: u32,
-        vt: &mut Vec<Vec<u32>>,
-    ) -> bool {
-        let shell = self.star_shell(star);
         // Where q may stand: above the region's vertex centroid, else above the centroid of
         // one of its largest triangles (the vertex centroid of a thin, curved region may lie
         // outside it).
@@ -1432,16 +1409,25 @@ impl Complex {
         });
         xy.extend(tris.iter().take(8).map(|t| t.1));
         let (z, zo) = (self.level_z[lv as usize], self.level_z[other as usize]);
-        for (cx, cy) in xy {
-            if self.cone_island_at(star, &shell, base, cx, cy, z, zo, lv, slab, vt) {
-                return true;
+        let mut sets: Vec<&[u32]> = Vec::with_capacity(2);
+        if on_region.len() == region.len() {
+            sets.push(&on_region);
+        }
+        sets.push(&star);
+        for set in sets {
+            let shell = self.star_shell(set);
+            for &(cx, cy) in &xy {
+                if self.cone_island_at(set, &shell, &base, cx, cy, z, zo, lv, slab, vt) {
+                    return true;
+                }
             }
         }
         false
     }
 
     /// The island cap from an apex above `(cx, cy)` at ½, ¼, … of the slab's height, the
-    /// first that sees the whole `shell` of `star` (see `cone_island`).
+    /// first that sees the whole `shell` of `star`: the tetrahedra `star` are replaced by the
+    /// cone from it over their boundary (see `cone_island`).
     #[allow(clippy::too_many_arguments)]
     fn cone_island_at(
         &mut self,

@@ -311,7 +311,10 @@ fn reconstruct_once(
         .par_iter()
         .map(|&i| -> Result<_, PsmError> {
             let sim = match options.overlap_threshold {
-                Some(t) => Some(slab_similarity(stack, &forests, i, t)?),
+                Some(t) => Some(
+                    similarity::of_slab(stack, &forests, i, t)
+                        .map_err(|source| PsmError::Similarity { slab: i, source })?,
+                ),
                 None => None,
             };
             // Rule 0 is off in the two slabs beside a contour that could not be capped.
@@ -330,8 +333,7 @@ fn reconstruct_once(
                     groups: s.groups.len(),
                     phi: s.groups.iter().filter(|g| g.phi().is_some()).count(),
                     filtered: s.filtered.len(),
-                    joined: Vec::new(),
-                    fallback: None,
+                    ..Default::default()
                 }
             });
             Ok((i, tets, fates, jc, ec, mg))
@@ -503,41 +505,6 @@ fn reconstruct_once(
         stats,
         levels,
     })
-}
-
-/// The 2DSS of slab `i` (levels `i`, `i + 1` of the prepared `stack`, nesting `forests`).
-fn slab_similarity(
-    stack: &ContourStack,
-    forests: &[crate::contour::NestingForest],
-    i: usize,
-    threshold: f64,
-) -> Result<similarity::Similarity, PsmError> {
-    let shape = |l: usize| -> (Vec<Vec<crate::predicates::Point2>>, Vec<Option<usize>>) {
-        (
-            stack.levels[l]
-                .contours
-                .iter()
-                .map(|c| c.points.clone())
-                .collect(),
-            forests
-                .get(l)
-                .map_or_else(Vec::new, similarity::forest_parents),
-        )
-    };
-    let (lc, lp) = shape(i);
-    let (uc, up) = shape(i + 1);
-    similarity::mapping_groups(
-        similarity::LevelShape {
-            contours: &lc,
-            parent: &lp,
-        },
-        similarity::LevelShape {
-            contours: &uc,
-            parent: &up,
-        },
-        threshold,
-    )
-    .map_err(|source| PsmError::Similarity { slab: i, source })
 }
 
 /// The vertices of the slab's levels in regions mapped to Φ (rule 0 of the elimination): the

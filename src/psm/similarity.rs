@@ -750,3 +750,36 @@ pub fn forest_parents(forest: &crate::contour::NestingForest) -> Vec<Option<usiz
         .map(|n| n.parent.map(|c| c.index()))
         .collect()
 }
+
+/// The 2DSS of slab `slab` of a prepared stack (levels `slab` and `slab + 1`, with their nesting
+/// `forests`, one per level as `ContourStack::prepare` returns them).
+pub fn of_slab(
+    stack: &crate::contour::ContourStack,
+    forests: &[crate::contour::NestingForest],
+    slab: usize,
+    threshold: f64,
+) -> Result<Similarity, SimilarityError> {
+    let shape = |l: usize| -> (Vec<Vec<Point2>>, Vec<Option<usize>>) {
+        (
+            stack.levels[l]
+                .contours
+                .iter()
+                .map(|c| c.points.clone())
+                .collect(),
+            forests.get(l).map_or_else(Vec::new, forest_parents),
+        )
+    };
+    let (lc, lp) = shape(slab);
+    let (uc, up) = shape(slab + 1);
+    mapping_groups(
+        LevelShape {
+            contours: &lc,
+            parent: &lp,
+        },
+        LevelShape {
+            contours: &uc,
+            parent: &up,
+        },
+        threshold,
+    )
+}
