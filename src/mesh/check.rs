@@ -39,9 +39,11 @@
 
 use super::bvh::Bvh;
 use super::halfedge::{EdgeKind, HalfEdges, UnionFind};
-use super::tritri::{faces_intersect, is_degenerate, segment_meets_triangle};
+use super::tritri::{
+    faces_apart_by_planes, faces_intersect, is_degenerate, segment_meets_triangle,
+};
 use super::{Aabb, FaceId, TriMesh, VertexId};
-use crate::predicates::{ExactSum, ORIENT3D_RANGE, Point3, Sign, orient3d};
+use crate::predicates::{ExactSum, ORIENT3D_RANGE, PlaneFilter, Point3, Sign, orient3d};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::fmt;
@@ -575,6 +577,16 @@ fn self_intersections(mesh: &TriMesh, testable: &[bool]) -> Vec<[FaceId; 2]> {
         })
         .collect();
     let bvh = Bvh::build(boxes, |f| testable[f]);
+    // Most candidate pairs of a fine mesh (long thin faces between contour levels have large
+    // boxes) are cleared by the planes' certified float filters before any exact test.
+    let planes: Vec<PlaneFilter> = (0..tris.len())
+        .into_par_iter()
+        .map(|f| match mesh.face_points(f) {
+            // Untestable faces are not in the hierarchy; their filter is never asked.
+            Some([a, b, c]) if testable[f] => PlaneFilter::new(a, b, c),
+            _ => PlaneFilter::new(Point3::default(), Point3::default(), Point3::default()),
+        })
+        .collect();
     let mut pairs: Vec<[FaceId; 2]> = (0..tris.len())
         .into_par_iter()
         .filter(|&f| testable[f])
@@ -596,6 +608,9 @@ fn self_intersections(mesh: &TriMesh, testable: &[bool]) -> Vec<[FaceId; 2]> {
                     return; // duplicate face, reported as such
                 }
                 let up = ui.map(|i| mesh.vertices[i as usize]);
+                if faces_apart_by_planes(ti, tp, &planes[f], ui, up, &planes[g]) {
+                    return;
+                }
                 if faces_intersect(ti, tp, ui, up) {
                     found.push([FaceId(f as u32), FaceId(g as u32)]);
                 }

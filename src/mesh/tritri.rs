@@ -25,7 +25,7 @@
 //!   coplanar ones overlap iff `c` and `f` lie on the same side of the line `u v`.
 
 use crate::predicates::{
-    Point2, Point3, Sign, on_segment, orient2d, orient3d, segment_intersection,
+    PlaneFilter, Point2, Point3, Sign, on_segment, orient2d, orient3d, segment_intersection,
 };
 
 /// Projection onto a coordinate plane: drop axis 0 (x), 1 (y) or 2 (z).
@@ -238,6 +238,41 @@ fn triangles_meet_general(t: [Point3; 3], u: [Point3; 3]) -> bool {
     })
 }
 
+/// A quick certificate that two faces of a mesh do **not** meet beyond the element they share
+/// by index: `true` only when the certified float filters of the two planes ([`PlaneFilter`],
+/// built on `tp` and `up` in that order) prove it — the vertices of one face not shared with
+/// the other lie strictly on one side of the other's plane. With no shared vertex that keeps the
+/// faces apart; with one shared vertex `v` the far face meets the plane in `{v}` alone. `false`
+/// means "not proved" (always so for faces sharing two or more vertices): ask
+/// [`faces_intersect`]. Never `true` for a pair [`faces_intersect`] reports.
+pub fn faces_apart_by_planes(
+    ti: [u32; 3],
+    tp: [Point3; 3],
+    ft: &PlaneFilter,
+    ui: [u32; 3],
+    up: [Point3; 3],
+    fu: &PlaneFilter,
+) -> bool {
+    let mut shared = None;
+    for (i, &a) in ti.iter().enumerate() {
+        for (j, &b) in ui.iter().enumerate() {
+            if a == b {
+                if shared.is_some() {
+                    return false;
+                }
+                shared = Some((i, j));
+            }
+        }
+    }
+    match shared {
+        None => ft.strictly_one_side(up) || fu.strictly_one_side(tp),
+        Some((i, j)) => {
+            ft.strictly_one_side2(up[(j + 1) % 3], up[(j + 2) % 3])
+                || fu.strictly_one_side2(tp[(i + 1) % 3], tp[(i + 2) % 3])
+        }
+    }
+}
+
 /// Whether two non-degenerate faces of a mesh, given by vertex indices and points, meet beyond
 /// the element (vertex or edge) they share by index. Faces with the same three indices are
 /// duplicates and are not decided here (returns `false`; the checker reports them).
@@ -390,6 +425,44 @@ mod tests {
             met > 1000 && apart > 1000 && shortcut > 10_000,
             "{met} {apart} {shortcut}"
         );
+    }
+
+    /// The plane certificate never clears a pair the exact test reports, on pairs built to be
+    /// close: small integer coordinates (many coplanar and touching configurations) and shared
+    /// vertices or edges by index.
+    #[test]
+    fn plane_certificate_never_clears_a_meeting_pair() {
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = |m: u64| (crate::mesh::xorshift64(&mut s) % m) as f64;
+        let (mut cleared, mut met) = (0, 0);
+        for case in 0..60_000 {
+            let mut pt = || p(rnd(4) - 1.5, rnd(4) - 1.5, rnd(3) - 1.0);
+            let t = [pt(), pt(), pt()];
+            let mut u = [pt(), pt(), pt()];
+            let ti = [0, 1, 2];
+            // 0, 1 or 2 shared vertices (by index and position).
+            let share = case % 3;
+            let mut ui = [3, 4, 5];
+            u[..share].copy_from_slice(&t[..share]);
+            ui[..share].copy_from_slice(&ti[..share]);
+            // The shared vertices in any slots of `u`.
+            u.rotate_left((case / 3) % 3);
+            ui.rotate_left((case / 3) % 3);
+            if is_degenerate(t[0], t[1], t[2]) || is_degenerate(u[0], u[1], u[2]) {
+                continue;
+            }
+            let (ft, fu) = (
+                PlaneFilter::new(t[0], t[1], t[2]),
+                PlaneFilter::new(u[0], u[1], u[2]),
+            );
+            let exact = faces_intersect(ti, t, ui, u);
+            let apart = faces_apart_by_planes(ti, t, &ft, ui, u, &fu);
+            assert!(!(apart && exact), "{t:?} {u:?} share {share}");
+            assert_eq!(apart, faces_apart_by_planes(ui, u, &fu, ti, t, &ft));
+            cleared += usize::from(apart);
+            met += usize::from(exact);
+        }
+        assert!(cleared > 5000 && met > 5000, "{cleared} {met}");
     }
 
     #[test]

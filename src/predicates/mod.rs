@@ -5,13 +5,16 @@
 //! Shewchuk's adaptive-precision expansion arithmetic as implemented by the `robust` crate and
 //! return a [`Sign`], never an `f64`, so that no caller is tempted to compare against an epsilon.
 //!
-//! Two exact helpers that `robust` does not provide live in submodules, with their own
-//! expansion arithmetic:
+//! Three helpers that `robust` does not provide live in submodules (the first two with their
+//! own expansion arithmetic):
 //! * [`dot`] — the exact sign of a dot product of differences ([`dot_sign`],
 //!   [`dot_diff_sign`]), hence "is this angle obtuse" ([`is_obtuse_at`]) and the exact order of
 //!   points along a direction ([`cmp_along`]); degree 2, exact inside [`ORIENT2D_RANGE`];
 //! * [`exact_sum`] — an exact superaccumulator of f64 values ([`ExactSum`]), for the exact sign
-//!   of a mesh's volume; exact for triple products of coordinates inside [`ORIENT3D_RANGE`].
+//!   of a mesh's volume; exact for triple products of coordinates inside [`ORIENT3D_RANGE`];
+//! * [`plane_filter`] — [`PlaneFilter`], a certified floating-point filter for many `orient3d`
+//!   queries against one plane (it answers only when the float value proves the sign, else the
+//!   caller asks [`orient3d`]); used by the mesh checker's self-intersection pairs.
 //!
 //! # Exactness range
 //!
@@ -41,9 +44,11 @@ use thiserror::Error;
 
 pub mod dot;
 pub mod exact_sum;
+pub mod plane_filter;
 
 pub use dot::{cmp_along, dot_diff_sign, dot_sign, is_obtuse_at};
 pub use exact_sum::ExactSum;
+pub use plane_filter::PlaneFilter;
 
 /// A point of the plane. Coordinates are plain `f64` input values (or constructed values rounded
 /// once to `f64`, which from then on count as input).

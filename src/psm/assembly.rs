@@ -1810,31 +1810,18 @@ pub struct ShellInfo {
     pub genus: i64,
 }
 
-/// Splits a closed mesh into its edge-connected shells and computes each one's genus from
-/// Euler's relation (V − E + F = 2 − 2g).
-pub fn shells(mesh: &TriMesh) -> Vec<ShellInfo> {
-    let mut out: Vec<ShellInfo> = triangle_components(&mesh.triangles)
+/// The shells of a checked mesh (its components, as the mesh check counted them: for a
+/// closed 2-manifold mesh the vertex-connected components are the edge-connected ones), largest
+/// first, each with its genus from Euler's relation (V − E + F = 2 − 2g).
+pub fn shells(report: &crate::mesh::MeshReport) -> Vec<ShellInfo> {
+    let mut out: Vec<ShellInfo> = report
+        .components
         .iter()
-        .map(|fs| {
-            let mut vs: Vec<u32> = fs.iter().flat_map(|&i| mesh.triangles[i]).collect();
-            vs.sort_unstable();
-            vs.dedup();
-            let mut es: Vec<(u32, u32)> = fs
-                .iter()
-                .flat_map(|&i| {
-                    let f = mesh.triangles[i];
-                    (0..3).map(move |k| (f[k].min(f[(k + 1) % 3]), f[k].max(f[(k + 1) % 3])))
-                })
-                .collect();
-            es.sort_unstable();
-            es.dedup();
-            let chi = vs.len() as i64 - es.len() as i64 + fs.len() as i64;
-            ShellInfo {
-                faces: fs.len(),
-                vertices: vs.len(),
-                edges: es.len(),
-                genus: (2 - chi) / 2,
-            }
+        .map(|c| ShellInfo {
+            faces: c.faces,
+            vertices: c.vertices,
+            edges: c.edges,
+            genus: (2 - c.euler_characteristic) / 2,
         })
         .collect();
     out.sort_by_key(|o| std::cmp::Reverse(o.faces));

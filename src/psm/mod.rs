@@ -468,15 +468,15 @@ fn reconstruct_once(
     })?;
     // Nothing dropped silently: every input contour vertex must be a surface vertex (a contour
     // whose region got no kept tetrahedron on either side would vanish).
-    let on_mesh: std::collections::HashSet<[u64; 3]> =
-        mesh.vertices.iter().map(|p| bits3(p.x, p.y, p.z)).collect();
+    let mut on_mesh: Vec<[u64; 3]> = mesh.vertices.iter().map(|p| bits3(p.x, p.y, p.z)).collect();
+    on_mesh.par_sort_unstable();
     for (li, l) in stack.levels.iter().enumerate() {
         for (ci, c) in l.contours.iter().enumerate() {
             if let Some((vi, p)) = c
                 .points
                 .iter()
                 .enumerate()
-                .find(|(_, p)| !on_mesh.contains(&bits3(p.x, p.y, l.z)))
+                .find(|(_, p)| on_mesh.binary_search(&bits3(p.x, p.y, l.z)).is_err())
             {
                 return Err(PsmError::LostVertex {
                     level: li,
@@ -495,7 +495,7 @@ fn reconstruct_once(
             }
         }
     }
-    stats.shells = assembly::shells(&mesh);
+    stats.shells = assembly::shells(&report);
     let t4 = Instant::now();
     stats.seconds.check = (t4 - t3).as_secs_f64();
     stats.seconds.total = (t4 - t0).as_secs_f64();
