@@ -52,7 +52,8 @@ fn reconstruct_without_argument_writes_a_checked_mesh() {
 
 /// `--overlap-threshold`: two squares on adjacent levels that do not overlap are two shells
 /// with the 2DSS (the default) and one with `--overlap-threshold 0` (the 2DSS off); a value
-/// outside (0, 0.5) is refused (exit 2, named).
+/// outside (0, 0.5) is refused (exit 2, named), and so is an option of the other method (the
+/// ISM has no 2DSS; the PSM no polygoniser cell or solver).
 #[test]
 fn overlap_threshold_zero_turns_the_2dss_off() {
     let dir = std::env::temp_dir().join(format!("delone-psm-cli-2dss-{}", std::process::id()));
@@ -96,5 +97,29 @@ fn overlap_threshold_zero_turns_the_2dss_off() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("overlap threshold"));
+    // An option of the other method is refused, not ignored, and no mesh is written.
+    for (args, named) in [
+        (
+            &["--method", "ism", "--overlap-threshold", "0.2"][..],
+            "--overlap-threshold",
+        ),
+        (&["--cell", "0.1"][..], "--cell"),
+        (&["--method", "psm", "--solver", "dense"][..], "--solver"),
+    ] {
+        let _ = std::fs::remove_file(dir.join("foreign.ply"));
+        let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+            .args(["reconstruct", "apart.slc", "-o", "foreign.ply", "-q"])
+            .args(args)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(named) && stderr.contains("only"),
+            "{args:?}: {stderr}"
+        );
+        assert!(!dir.join("foreign.ply").exists(), "{args:?}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

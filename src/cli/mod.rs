@@ -85,15 +85,16 @@ pub struct ReconstructArgs {
     pub stats: Option<PathBuf>,
     /// PSM: 2DSS overlap threshold in (0, 0.5): a region whose overlap with every region of the
     /// adjacent level is below this fraction of the smaller one's area maps to nothing there
-    /// and is capped, not joined. 0 turns the 2DSS off: any contour may join any.
-    #[arg(long, default_value_t = crate::psm::similarity::DEFAULT_THRESHOLD)]
-    pub overlap_threshold: f64,
+    /// and is capped, not joined. 0 turns the 2DSS off: any contour may join any. [default:
+    /// 0.1]
+    #[arg(long)]
+    pub overlap_threshold: Option<f64>,
     /// ISM: polygoniser cell size (default: derived from the data's extent).
     #[arg(long)]
     pub cell: Option<f64>,
-    /// ISM: linear solver.
-    #[arg(long, value_enum, default_value_t = SolverArg::Auto)]
-    pub solver: SolverArg,
+    /// ISM: linear solver. [default: auto]
+    #[arg(long, value_enum)]
+    pub solver: Option<SolverArg>,
     /// Render the result to this PNG after writing it.
     #[arg(long)]
     pub preview: Option<PathBuf>,

@@ -80,7 +80,7 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             cell: args.cell,
             ..PolygoniseOptions::default()
         },
-        solver: match args.solver {
+        solver: match args.solver.unwrap_or(SolverArg::Auto) {
             SolverArg::Auto => Solver::Auto,
             SolverArg::Dense => Solver::Dense,
             SolverArg::Scalable => Solver::Scalable,

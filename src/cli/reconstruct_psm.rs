@@ -75,7 +75,11 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     };
     let cbr: crate::psm::Progress = &cb;
     let psm = PsmOptions {
-        overlap_threshold: (args.overlap_threshold != 0.0).then_some(args.overlap_threshold),
+        overlap_threshold: Some(
+            args.overlap_threshold
+                .unwrap_or(crate::psm::similarity::DEFAULT_THRESHOLD),
+        )
+        .filter(|&t| t != 0.0),
     };
     let result = reconstruct_with(stack, Some(cbr), &psm);
     bar.finish_and_clear();
