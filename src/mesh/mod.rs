@@ -25,6 +25,8 @@ pub mod hausdorff;
 pub mod slice;
 pub mod tritri;
 
+/// Moved to [`crate::predicates::exact_sum`]; re-exported so the old path still builds.
+pub use crate::predicates::exact_sum;
 pub use check::{ComponentReport, MeshCheckError, MeshReport, check, require_ok};
 pub use hausdorff::{HausdorffDistance, hausdorff};
 pub use slice::{SliceError, slice_z, write_slc0};

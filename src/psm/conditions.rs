@@ -49,8 +49,11 @@
 
 use crate::delone_tree::{DeloneError, DeloneTree, Location, VertexId};
 use crate::predicates::dot::{two_diff, two_prod, two_sum};
-use crate::predicates::{Point2, Sign, cmp_along, is_obtuse_at, orient2d};
+use crate::predicates::{Point2, Sign, orient2d};
 use thiserror::Error;
+
+/// Moved to [`crate::predicates::dot`]; re-exported so the old paths still build.
+pub use crate::predicates::{cmp_along, dot_diff_sign, dot_sign, is_obtuse_at};
 
 /// Default cap on the rounds of [`satisfy_conditions`] (one round = condition 0/1 to fixpoint,
 /// then one pass of condition 2). Every round at least halves some contour edge, and an f64
