@@ -19,6 +19,8 @@ struct Node {
     count: u32,
     left: u32,
     right: u32,
+    /// Items in the subtree.
+    size: u32,
 }
 
 /// A BVH over items with boxes (item `i` is the caller's index `ids[i]`).
@@ -87,6 +89,137 @@ impl Bvh {
         }
     }
 
+    /// Every unordered pair of distinct items whose closed boxes overlap, each pair once, by a
+    /// traversal of the tree against itself (node pairs whose boxes are apart are skipped as a
+    /// whole), in parallel: `test(i, j)` (with `i < j`) is called once per such pair and its
+    /// `Some` results are collected, in no particular order.
+    pub fn par_self_overlaps<T: Send>(
+        &self,
+        test: impl Fn(u32, u32) -> Option<T> + Sync,
+    ) -> Vec<T> {
+        use rayon::prelude::*;
+        if self.nodes.is_empty() {
+            return Vec::new();
+        }
+        // Split the traversal into independent node pairs, then walk each on its own.
+        let mut tasks = Vec::new();
+        self.split_pairs(0, 0, 10, &mut tasks);
+        tasks
+            .into_par_iter()
+            .flat_map_iter(|(a, b)| {
+                let mut out = Vec::new();
+                self.walk_pair(a, b, &mut |i, j| {
+                    let (i, j) = if i < j { (i, j) } else { (j, i) };
+                    if let Some(t) = test(i, j) {
+                        out.push(t);
+                    }
+                });
+                out
+            })
+            .collect()
+    }
+
+    /// The children of node `n`, or `None` for a leaf.
+    fn children(&self, n: u32) -> Option<(u32, u32)> {
+        let node = &self.nodes[n as usize];
+        (node.count == 0).then_some((node.left, node.right))
+    }
+
+    /// The node pairs (of the traversal of `(a, b)`) down to `depth` more levels.
+    fn split_pairs(&self, a: u32, b: u32, depth: u32, tasks: &mut Vec<(u32, u32)>) {
+        if a != b
+            && !self.nodes[a as usize]
+                .bbox
+                .overlaps(&self.nodes[b as usize].bbox)
+        {
+            return;
+        }
+        if depth == 0 {
+            tasks.push((a, b));
+            return;
+        }
+        if a == b {
+            match self.children(a) {
+                Some((l, r)) => {
+                    self.split_pairs(l, l, depth - 1, tasks);
+                    self.split_pairs(r, r, depth - 1, tasks);
+                    self.split_pairs(l, r, depth - 1, tasks);
+                }
+                None => tasks.push((a, b)),
+            }
+            return;
+        }
+        match (self.children(a), self.children(b)) {
+            (Some((l, r)), _) => {
+                self.split_pairs(l, b, depth - 1, tasks);
+                self.split_pairs(r, b, depth - 1, tasks);
+            }
+            (None, Some((l, r))) => {
+                self.split_pairs(a, l, depth - 1, tasks);
+                self.split_pairs(a, r, depth - 1, tasks);
+            }
+            (None, None) => tasks.push((a, b)),
+        }
+    }
+
+    /// Calls `f(i, j)` for the overlapping item pairs of node pair `(a, b)`: within node `a`
+    /// when `a == b` (each unordered pair once), else one item of each.
+    fn walk_pair(&self, a: u32, b: u32, f: &mut impl FnMut(u32, u32)) {
+        let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        if a != b && !na.bbox.overlaps(&nb.bbox) {
+            return;
+        }
+        let items = |n: &Node| &self.items[n.start as usize..(n.start + n.count) as usize];
+        match (self.children(a), self.children(b)) {
+            (None, None) if a == b => {
+                let it = items(na);
+                for (k, &i) in it.iter().enumerate() {
+                    for &j in &it[k + 1..] {
+                        if self.boxes[i as usize].overlaps(&self.boxes[j as usize]) {
+                            f(i, j);
+                        }
+                    }
+                }
+            }
+            (None, None) => {
+                for &i in items(na) {
+                    let bi = &self.boxes[i as usize];
+                    if !bi.overlaps(&nb.bbox) {
+                        continue;
+                    }
+                    for &j in items(nb) {
+                        if bi.overlaps(&self.boxes[j as usize]) {
+                            f(i, j);
+                        }
+                    }
+                }
+            }
+            (Some((l, r)), _) if a == b => {
+                self.walk_pair(l, l, f);
+                self.walk_pair(r, r, f);
+                self.walk_pair(l, r, f);
+            }
+            // Split the inner node, or of two inner nodes the one with more items.
+            (Some((l, r)), Some((bl, br))) => {
+                if na.size >= nb.size {
+                    self.walk_pair(l, b, f);
+                    self.walk_pair(r, b, f);
+                } else {
+                    self.walk_pair(a, bl, f);
+                    self.walk_pair(a, br, f);
+                }
+            }
+            (Some((l, r)), None) => {
+                self.walk_pair(l, b, f);
+                self.walk_pair(r, b, f);
+            }
+            (None, Some((l, r))) => {
+                self.walk_pair(a, l, f);
+                self.walk_pair(a, r, f);
+            }
+        }
+    }
+
     /// The item minimising `dist2(p, id)` (a squared distance that the item's box bounds from
     /// below, as [`Aabb::dist2`] does for any point of the box), with that distance. `None`
     /// when empty.
@@ -146,6 +279,7 @@ fn build_rec(
         count: len as u32,
         left: 0,
         right: 0,
+        size: len as u32,
     });
     if len <= LEAF_SIZE {
         return me;
@@ -179,6 +313,36 @@ fn build_rec(
 mod tests {
     use super::*;
     use crate::predicates::Point3;
+
+    #[test]
+    fn self_overlaps_match_brute_force() {
+        let mut s = 777u64;
+        let mut rnd = || (crate::mesh::xorshift64(&mut s) % 1000) as f64 / 100.0;
+        for n in [0usize, 1, 2, 5, 40, 700, 6000] {
+            let mut boxes = Vec::new();
+            for _ in 0..n {
+                let p = Point3::new(rnd(), rnd(), rnd());
+                let q = Point3::new(p.x + rnd() / 5.0, p.y + rnd() / 5.0, p.z + rnd() / 5.0);
+                boxes.push(Aabb::of_point(p).with_point(q));
+            }
+            let include = |i: usize| i % 5 != 2;
+            let bvh = Bvh::build(boxes.clone(), include);
+            let mut got = bvh.par_self_overlaps(|i, j| Some((i, j)));
+            got.sort();
+            let mut want = Vec::new();
+            for i in (0..n).filter(|&i| include(i)) {
+                for j in (i + 1..n).filter(|&j| include(j)) {
+                    if boxes[i].overlaps(&boxes[j]) {
+                        want.push((i as u32, j as u32));
+                    }
+                }
+            }
+            assert_eq!(got, want, "{n} boxes");
+            if n == 700 {
+                assert!(want.len() > 100, "{}", want.len());
+            }
+        }
+    }
 
     #[test]
     fn overlap_query_matches_brute_force() {

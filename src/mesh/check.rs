@@ -40,7 +40,8 @@
 use super::bvh::Bvh;
 use super::halfedge::{EdgeKind, HalfEdges, UnionFind};
 use super::tritri::{
-    faces_apart_by_planes, faces_intersect, is_degenerate, segment_meets_triangle,
+    faces_apart_by_planes, faces_apart_in_projection, faces_intersect, is_degenerate,
+    segment_meets_triangle,
 };
 use super::{Aabb, FaceId, TriMesh, VertexId};
 use crate::predicates::{ExactSum, ORIENT3D_RANGE, PlaneFilter, Point3, Sign, orient3d};
@@ -587,37 +588,24 @@ fn self_intersections(mesh: &TriMesh, testable: &[bool]) -> Vec<[FaceId; 2]> {
             _ => PlaneFilter::new(Point3::default(), Point3::default(), Point3::default()),
         })
         .collect();
-    let mut pairs: Vec<[FaceId; 2]> = (0..tris.len())
-        .into_par_iter()
-        .filter(|&f| testable[f])
-        .flat_map_iter(|f| {
-            let mut found = Vec::new();
-            let ti = tris[f];
-            let tp = ti.map(|i| mesh.vertices[i as usize]);
-            let mut key = ti;
-            key.sort_unstable();
-            bvh.for_each_overlap(bvh.item_box(f), |g| {
-                let g = g as usize;
-                if g <= f {
-                    return;
-                }
-                let ui = tris[g];
-                let mut k2 = ui;
-                k2.sort_unstable();
-                if k2 == key {
-                    return; // duplicate face, reported as such
-                }
-                let up = ui.map(|i| mesh.vertices[i as usize]);
-                if faces_apart_by_planes(ti, tp, &planes[f], ui, up, &planes[g]) {
-                    return;
-                }
-                if faces_intersect(ti, tp, ui, up) {
-                    found.push([FaceId(f as u32), FaceId(g as u32)]);
-                }
-            });
-            found
-        })
-        .collect();
+    let mut pairs: Vec<[FaceId; 2]> = bvh.par_self_overlaps(|f, g| {
+        let (ti, ui) = (tris[f as usize], tris[g as usize]);
+        let (mut k1, mut k2) = (ti, ui);
+        k1.sort_unstable();
+        k2.sort_unstable();
+        if k1 == k2 {
+            return None; // duplicate face, reported as such
+        }
+        let tp = ti.map(|i| mesh.vertices[i as usize]);
+        let up = ui.map(|i| mesh.vertices[i as usize]);
+        let (pf, pg) = (&planes[f as usize], &planes[g as usize]);
+        if faces_apart_by_planes(ti, tp, pf, ui, up, pg)
+            || faces_apart_in_projection(ti, tp, ui, up, pf.dominant_axis())
+        {
+            return None;
+        }
+        faces_intersect(ti, tp, ui, up).then_some([FaceId(f), FaceId(g)])
+    });
     pairs.sort();
     pairs
 }
@@ -684,4 +672,59 @@ fn point_inside(mesh: &TriMesh, faces: &[u32], bbox: &Aabb, q: Point3) -> Option
         return Some(crossings % 2 == 1);
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The filtered, tree-against-itself pair search finds exactly the pairs of the plain
+    /// all-pairs exact test, on triangle soups dense in touching, coplanar and crossing faces
+    /// (few distinct small-integer vertices, so faces share vertices and edges by index).
+    #[test]
+    fn self_intersections_equal_all_pairs_exact() {
+        let mut s = 0x51ed_270b_1a2c_3d4eu64;
+        for round in 0..6 {
+            let mut rnd = |m: u64| crate::mesh::xorshift64(&mut s) % m;
+            let vertices: Vec<Point3> = (0..40)
+                .map(|_| {
+                    let z = if round % 2 == 0 { 0.0 } else { rnd(3) as f64 };
+                    Point3::new(rnd(7) as f64, rnd(7) as f64, z)
+                })
+                .collect();
+            let triangles: Vec<[u32; 3]> = (0..300)
+                .map(|_| [rnd(40) as u32, rnd(40) as u32, rnd(40) as u32])
+                .collect();
+            let mesh = TriMesh {
+                vertices,
+                triangles,
+            };
+            let testable: Vec<bool> = (0..mesh.triangles.len())
+                .map(|f| {
+                    let [a, b, c] = mesh.face_points(f).unwrap();
+                    !is_degenerate(a, b, c)
+                })
+                .collect();
+            let got = self_intersections(&mesh, &testable);
+            let mut want = Vec::new();
+            for f in 0..mesh.triangles.len() {
+                for g in f + 1..mesh.triangles.len() {
+                    if !(testable[f] && testable[g]) {
+                        continue;
+                    }
+                    let (ti, ui) = (mesh.triangles[f], mesh.triangles[g]);
+                    let (mut k1, mut k2) = (ti, ui);
+                    k1.sort_unstable();
+                    k2.sort_unstable();
+                    let tp = mesh.face_points(f).unwrap();
+                    let up = mesh.face_points(g).unwrap();
+                    if k1 != k2 && faces_intersect(ti, tp, ui, up) {
+                        want.push([FaceId(f as u32), FaceId(g as u32)]);
+                    }
+                }
+            }
+            assert_eq!(got, want, "round {round}");
+            assert!(want.len() > 100, "round {round}: {}", want.len());
+        }
+    }
 }

@@ -273,6 +273,56 @@ pub fn faces_apart_by_planes(
     }
 }
 
+/// A second quick certificate, exact: the faces projected along the coordinate axis `k` on
+/// which the first face's projection is not flat (then the projection is one-to-one on its
+/// plane) are kept apart by the line of an edge of either projection — the other face's
+/// vertices not shared with it lie strictly outside. Projections apart means faces apart; with
+/// a shared vertex `v` on that edge, the projections meet in `v` alone, hence so do the faces.
+/// `k` is a hint (the float normal's largest component, say); any axis is correct. `false`
+/// means "not proved" (always so for two or more shared vertices).
+pub fn faces_apart_in_projection(
+    ti: [u32; 3],
+    tp: [Point3; 3],
+    ui: [u32; 3],
+    up: [Point3; 3],
+    k: usize,
+) -> bool {
+    let mut shared = None;
+    for (i, &a) in ti.iter().enumerate() {
+        for (j, &b) in ui.iter().enumerate() {
+            if a == b {
+                if shared.is_some() {
+                    return false;
+                }
+                shared = Some((i, j));
+            }
+        }
+    }
+    let t = tp.map(|p| proj(p, k));
+    let u = up.map(|p| proj(p, k));
+    let st = orient2d(t[0], t[1], t[2]);
+    if st == Sign::Zero {
+        return false;
+    }
+    let su = orient2d(u[0], u[1], u[2]);
+    // An edge (i, i+1) of `x` (orientation `s`) separates `y` when every vertex of `y` except
+    // the shared one lies strictly on its outer side; the shared vertex must be on the edge.
+    let separates =
+        |x: &[Point2; 3], s: Sign, xs: Option<usize>, y: &[Point2; 3], ys: Option<usize>| {
+            (0..3).any(|i| {
+                let j = (i + 1) % 3;
+                if xs.is_some_and(|v| v != i && v != j) {
+                    return false;
+                }
+                (0..3)
+                    .filter(|&m| Some(m) != ys)
+                    .all(|m| orient2d(x[i], x[j], y[m]) == s.reversed())
+            })
+        };
+    let (sa, sb) = (shared.map(|p| p.0), shared.map(|p| p.1));
+    separates(&t, st, sa, &u, sb) || (su != Sign::Zero && separates(&u, su, sb, &t, sa))
+}
+
 /// Whether two non-degenerate faces of a mesh, given by vertex indices and points, meet beyond
 /// the element (vertex or edge) they share by index. Faces with the same three indices are
 /// duplicates and are not decided here (returns `false`; the checker reports them).
@@ -427,14 +477,14 @@ mod tests {
         );
     }
 
-    /// The plane certificate never clears a pair the exact test reports, on pairs built to be
+    /// The plane and projection certificates never clear a pair the exact test reports, on pairs built to be
     /// close: small integer coordinates (many coplanar and touching configurations) and shared
     /// vertices or edges by index.
     #[test]
     fn plane_certificate_never_clears_a_meeting_pair() {
         let mut s = 0x2545_f491_4f6c_dd1du64;
         let mut rnd = |m: u64| (crate::mesh::xorshift64(&mut s) % m) as f64;
-        let (mut cleared, mut met) = (0, 0);
+        let (mut cleared, mut met, mut projected) = (0, 0, 0);
         for case in 0..60_000 {
             let mut pt = || p(rnd(4) - 1.5, rnd(4) - 1.5, rnd(3) - 1.0);
             let t = [pt(), pt(), pt()];
@@ -459,10 +509,18 @@ mod tests {
             let apart = faces_apart_by_planes(ti, t, &ft, ui, u, &fu);
             assert!(!(apart && exact), "{t:?} {u:?} share {share}");
             assert_eq!(apart, faces_apart_by_planes(ui, u, &fu, ti, t, &ft));
+            for k in 0..3 {
+                let apart2 = faces_apart_in_projection(ti, t, ui, u, k);
+                assert!(!(apart2 && exact), "{t:?} {u:?} share {share} axis {k}");
+                projected += usize::from(apart2 && !apart);
+            }
             cleared += usize::from(apart);
             met += usize::from(exact);
         }
-        assert!(cleared > 5000 && met > 5000, "{cleared} {met}");
+        assert!(
+            cleared > 5000 && met > 5000 && projected > 1000,
+            "{cleared} {met} {projected}"
+        );
     }
 
     #[test]

@@ -77,6 +77,19 @@ impl PlaneFilter {
         }
     }
 
+    /// The coordinate axis (0, 1, 2) of the float normal's largest component: the axis to
+    /// project along for the least foreshortening (a hint; nothing depends on it exactly).
+    pub fn dominant_axis(&self) -> usize {
+        let a = self.n.map(f64::abs);
+        if a[0] >= a[1] && a[0] >= a[2] {
+            0
+        } else if a[1] >= a[2] {
+            1
+        } else {
+            2
+        }
+    }
+
     /// Whether the three points are certified to lie strictly on one side of the plane
     /// (then a triangle on them cannot meet the plane).
     #[inline]
