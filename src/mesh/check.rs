@@ -8,8 +8,16 @@
 //! * zero-area faces are collinear corner triples (all three coordinate-plane `orient2d`s are
 //!   zero);
 //! * self-intersections are exact triangle–triangle tests ([`super::tritri`]) on the candidate
-//!   pairs of a BVH, in parallel (rayon); faces sharing vertices are reported only when they
-//!   meet beyond the shared vertex or edge;
+//!   pairs of a BVH (closed boxes that overlap, each pair once: the tree traversed against
+//!   itself, in parallel with rayon); faces sharing vertices are reported only when they meet
+//!   beyond the shared vertex or edge. Before the full test two certificates clear a pair:
+//!   the faces' planes ([`crate::predicates::PlaneFilter`]: a float value of `orient3d` with
+//!   Shewchuk's error bound, trusted only when it proves the sign) putting one face's unshared
+//!   vertices strictly on one side of the other's plane, then an exact `orient2d` separating
+//!   edge of the faces projected along the first one's dominant normal axis. Both only ever say
+//!   "apart"; undecided pairs get the exact test. Long thin faces (contours with many more
+//!   points than levels) have large boxes — 48 candidate pairs per face on the 1e6 torso —
+//!   and these certificates clear all but ~4 % of them;
 //! * the sign of each component's volume is exact ([`crate::predicates::exact_sum`]).
 //!
 //! # Design choices (the issue is silent on these)
