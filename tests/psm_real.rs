@@ -12,9 +12,10 @@ use delone::contour::{Contour, ContourStack, Level, SourceRef};
 use delone::io::mesh_formats::read_mesh;
 use delone::io::read::{ReadOptions, read_contours};
 use delone::mesh::{TriMesh, hausdorff, slice::even_planes, slice_z};
+use delone::predicates::Point3;
 use delone::psm::{Reconstruction, reconstruct, signed_volume};
 use std::path::{Path, PathBuf};
-use support::common::{assert_lifted, check_cross_sections};
+use support::common::{assert_cross_section_stats, assert_lifted, check_cross_sections};
 
 fn data(rel: &str) -> PathBuf {
     let local = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -263,4 +264,34 @@ fn knot_sliced_60() {
 #[test]
 fn knot_sliced_40() {
     compare("meshes/knot1.off", 40, &[1]);
+}
+
+/// The knot cut across another axis (x the slicing axis: coordinates (y, z, x)) at 13 planes:
+/// between adjacent levels its tube passes close to another pass of itself without
+/// overlapping it, and the slab's Delone tetrahedra joining the two gave extra handles (genus
+/// 3) until rule 0 eliminated tetrahedra joining two mapping groups. The knot's genus is
+/// asserted; the departures from the cross-sections (this coarse stack needs a forced
+/// repair) are matched against the stats, not required to be none.
+#[test]
+fn knot_cut_across_at_13_planes_keeps_its_genus() {
+    let orig = read_mesh(data("meshes/knot1.off")).unwrap();
+    let across = TriMesh {
+        vertices: orig
+            .vertices
+            .iter()
+            .map(|p| Point3::new(p.y, p.z, p.x))
+            .collect(),
+        triangles: orig.triangles.clone(),
+    };
+    let (stack, _) = sliced(&across, 13);
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
+    assert_cross_section_stats(&stack, &r);
+    cgal_agrees(&r.mesh);
+    assert!(
+        r.stats.elimination.cross_group > 0,
+        "{:?}",
+        r.stats.elimination
+    );
+    let g: Vec<i64> = r.stats.shells.iter().map(|s| s.genus).collect();
+    assert_eq!(g, [1], "{:?}", r.stats.repairs);
 }

@@ -96,14 +96,15 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     }
     let joined = &r.stats.mapping_groups.joined;
     if !joined.is_empty() {
-        // Not silent: these contours map to nothing, yet were joined.
+        // Not silent: beside these contours the 2DSS does not act.
         let list: Vec<String> = joined
             .iter()
             .map(|[l, c]| format!("level {l} contour {c}"))
             .collect();
         eprintln!(
-            "delone: note: {} contour(s) that the 2DSS maps to nothing could not be capped and \
-             were joined to their neighbours instead: {}",
+            "delone: note: beside {} contour(s) the 2DSS rule was turned off (capping a contour \
+             that maps to nothing, or keeping mapping groups apart, would have taken a vertex off \
+             the surface), so there contours may join any neighbour: {}",
             joined.len(),
             list.join(", ")
         );

@@ -5,19 +5,27 @@
 //!
 //! 0. **Unmapped** (chapter 3, 2DSS; ours in this form): the 2DSS of the slab
 //!    (`similarity::mapping_groups`) puts every contour of its two levels into one mapping
-//!    group; a group with Φ on one side is a region (a contour with its holes) that overlaps
-//!    nothing on the other level by at least the threshold: it ends there and must be capped,
-//!    not joined to whatever the Delone tetrahedra reach on the other level (a contour far from
-//!    any other, or a small one beside an unrelated large one). Every tetrahedron of the slab
-//!    with a vertex in such a region (its contour vertices, and the vertices of its internal
-//!    triangles, internal points included) is eliminated; the region is then closed by the
-//!    other slab's tetrahedra on its triangles, or, if it maps to nothing on either side, by an
-//!    island cap (`assembly`). The thesis builds one JVD per group; here the slab has one JVD
-//!    (the levels' triangulations are shared with the neighbouring slabs, see `assembly`), so
-//!    groups with partners on both sides are not separated this way: a contour vertex whose
-//!    Delone neighbours on the other level all lie on another group's contour would be left in
-//!    no tetrahedron (tried on "BODY": a lost arm vertex). Off with
-//!    `PsmOptions::overlap_threshold = None`.
+//!    group; each group is a skin of its own (or, with Φ on one side, a cap). Two triggers:
+//!    * **Φ**: a group with Φ on one side is a region (a contour with its holes) that overlaps
+//!      nothing on the other level by at least the threshold: it ends there and must be
+//!      capped, not joined to whatever the Delone tetrahedra reach on the other level (a
+//!      contour far from any other, or a small one beside an unrelated large one). Every
+//!      tetrahedron of the slab with a vertex in such a region (its contour vertices, and the
+//!      vertices of its internal triangles, internal points included) is eliminated; the
+//!      region is then closed by the other slab's tetrahedra on its triangles, or, if it maps
+//!      to nothing on either side, by an island cap (`assembly`).
+//!    * **Cross-group**: a tetrahedron whose vertices lie in the regions of two different
+//!      solid groups is eliminated (`cross_group`). The thesis builds one JVD per group, so
+//!      no tetrahedron joins two skins; here the slab has one JVD (the levels' triangulations
+//!      are shared with the neighbouring slabs, see `assembly`), and without this two tubes
+//!      that pass close to each other without overlapping (a knot sliced across, 13 levels)
+//!      were joined by Delone tetrahedra into extra handles. Where a contour vertex's Delone
+//!      neighbours on the other level all lie in another group, the vertex is left in no
+//!      tetrahedron; the reconstruction then names it (`PsmError::LostVertex`) and
+//!      `psm::reconstruct_with` turns rule 0 off in the two slabs beside that contour ("BODY":
+//!      one contour).
+//!
+//!    Off with `PsmOptions::overlap_threshold = None`.
 //! 1. **External** (§5.5): a T1 / T2 whose base Delone triangle is external (its Voronoi vertex
 //!    is an external Voronoi vertex) is eliminated.
 //! 2. **T12 solidity** (§6.4, replacing the T12 part of the non-solid rule of §5.5): a T12 is
@@ -65,7 +73,8 @@ pub enum Fate {
     /// Rule 2b: T12 beyond an eliminated T12 in the fan of a contour edge, walked from the
     /// edge's internal Ti.
     Detached,
-    /// Rule 0: has a vertex in a region that the 2DSS maps to Φ on the slab's other level.
+    /// Rule 0: has a vertex in a region that the 2DSS maps to Φ on the slab's other level, or
+    /// vertices in regions of two different mapping groups.
     Unmapped,
 }
 
@@ -74,6 +83,8 @@ pub enum Fate {
 pub struct EliminationCounts {
     /// Rule 0: tetrahedra with a vertex in a region mapped to Φ.
     pub unmapped: usize,
+    /// Rule 0: tetrahedra joining regions of two different mapping groups.
+    pub cross_group: usize,
     pub external_t1: usize,
     pub external_t2: usize,
     pub t12_not_solid: usize,
@@ -88,6 +99,7 @@ pub struct EliminationCounts {
 impl EliminationCounts {
     pub fn add(&mut self, o: &EliminationCounts) {
         self.unmapped += o.unmapped;
+        self.cross_group += o.cross_group;
         self.external_t1 += o.external_t1;
         self.external_t2 += o.external_t2;
         self.t12_not_solid += o.t12_not_solid;
@@ -108,13 +120,17 @@ fn find(p: &mut [u32], mut x: u32) -> u32 {
     x
 }
 
-/// The vertices of a slab's two levels that lie in a region mapped to Φ by the 2DSS on the
-/// other side (`lower[v]`: vertex `v` of the lower level; the region's contour vertices and
-/// the vertices of its internal triangles, internal points included), for rule 0.
+/// What rule 0 needs of the 2DSS of a slab, per vertex of its two levels (`lower[v]`: vertex
+/// `v` of the lower level): whether it lies in a region mapped to Φ on the other side (the
+/// region's contour vertices and the vertices of its internal triangles, internal points
+/// included), and the index of the solid mapping group of its region (`u32::MAX`: none, e.g.
+/// a contour dropped by a filter).
 #[derive(Clone, Debug, Default)]
 pub struct PhiVertices {
     pub lower: Vec<bool>,
     pub upper: Vec<bool>,
+    pub lower_group: Vec<u32>,
+    pub upper_group: Vec<u32>,
 }
 
 /// Applies rules 0–3 to the tetrahedra of the slab `lo`–`hi` (vertex ids slab-local); rule 0
@@ -129,7 +145,7 @@ pub fn eliminate(
     let mut c = EliminationCounts::default();
     let n1 = lo.points.len() as u32;
     // Rule 0: a tetrahedron with a vertex in a region mapped to Φ (every tetrahedron of the
-    // slab reaches the other level).
+    // slab reaches the other level), or with vertices in two groups' regions.
     let unmapped = |t: &Tet| -> bool {
         let Some(p) = phi else {
             return false;
@@ -142,9 +158,38 @@ pub fn eliminate(
             }
         })
     };
+    let cross = |t: &Tet| -> bool {
+        let Some(p) = phi else {
+            return false;
+        };
+        let mut g = u32::MAX;
+        for &x in &t.v {
+            let h = if x < n1 {
+                p.lower_group.get(x as usize).copied().unwrap_or(u32::MAX)
+            } else {
+                p.upper_group
+                    .get((x - n1) as usize)
+                    .copied()
+                    .unwrap_or(u32::MAX)
+            };
+            if h == u32::MAX {
+                continue;
+            }
+            if g != u32::MAX && g != h {
+                return true;
+            }
+            g = h;
+        }
+        false
+    };
     for t in tets {
         if unmapped(t) {
             c.unmapped += 1;
+            fate.push(Fate::Unmapped);
+            continue;
+        }
+        if cross(t) {
+            c.cross_group += 1;
             fate.push(Fate::Unmapped);
             continue;
         }

@@ -8,7 +8,8 @@
 //!
 //! Submodules and who writes them:
 //! * `similarity` — 2DSS: mapping groups between adjacent levels (§3); a contour mapped to Φ
-//!   is capped, not joined (`elimination`, rule 0; [`PsmOptions`]).
+//!   is capped, not joined, and no tetrahedron joins two groups (`elimination`, rule 0;
+//!   [`PsmOptions`]).
 //! * `conditions` — conditions 0/1 and 2 (§5.1, §5.2, §6.1).
 //! * `skeleton` — Voronoi skeletons and internal points (§5.3, Algorithm 6).
 //! * `jvd` — the Joint Voronoi Diagram of a slab, special cases included (§5.4, §6.3).
@@ -107,8 +108,8 @@ pub struct PsmOptions {
     /// The 2DSS overlap threshold (`similarity::mapping_groups`, in (0, 0.5)): two regions of
     /// adjacent levels belong to one mapping group when their projections overlap by at least
     /// this fraction of the smaller one's area; a contour whose group has Φ on the other side
-    /// is capped there, not joined (`elimination`, rule 0). `None`: no 2DSS, every contour may
-    /// join any.
+    /// is capped there, not joined, and no tetrahedron joins two groups (`elimination`, rule
+    /// 0). `None`: no 2DSS, every contour may join any.
     pub overlap_threshold: Option<f64>,
 }
 
@@ -136,7 +137,9 @@ pub fn reconstruct(
 /// [`reconstruct`] with options.
 ///
 /// With the 2DSS on, a region mapped to Φ whose cap cannot be built loses its contour's
-/// vertices (a typed [`PsmError::LostVertex`] naming the contour): rule 0 is then turned off
+/// vertices, and a vertex whose Delone neighbours on the other level all lie in another
+/// mapping group loses its tetrahedra (a typed [`PsmError::LostVertex`] naming the contour):
+/// rule 0 is then turned off
 /// in the two slabs beside that contour (which joins it to its neighbours, as without the
 /// 2DSS, and keeps the rule everywhere else) and the stack reconstructed again, up to
 /// [`MAX_JOINED`] contours, listed in `stats.mapping_groups.joined`. If the result
@@ -317,7 +320,7 @@ fn reconstruct_once(
                 ),
                 None => None,
             };
-            // Rule 0 is off in the two slabs beside a contour that could not be capped.
+            // Rule 0 is off in the two slabs beside a contour that lost a vertex with it.
             let exempt = joined.iter().any(|&[l, _]| l == i || l == i + 1);
             let phi = sim
                 .as_ref()
@@ -339,7 +342,7 @@ fn reconstruct_once(
             Ok((i, tets, fates, jc, ec, mg))
         })
         .collect::<Result<_, PsmError>>()?;
-    *unmapped = slabs.iter().map(|s| s.4.unmapped).sum();
+    *unmapped = slabs.iter().map(|s| s.4.unmapped + s.4.cross_group).sum();
     let t2 = Instant::now();
     stats.seconds.jvd_and_elimination = (t2 - t1).as_secs_f64();
 
@@ -507,9 +510,13 @@ fn reconstruct_once(
     })
 }
 
-/// The vertices of the slab's levels in regions mapped to Φ (rule 0 of the elimination): the
-/// vertices of the Φ groups' contours, and of the internal triangles face-connected (across
-/// non-contour edges) to a triangle with such a vertex — the regions those contours bound.
+/// [`elimination::PhiVertices::lower_group`] of a vertex in no solid mapping group.
+const NO_GROUP: u32 = u32::MAX;
+
+/// What rule 0 of the elimination needs of the slab's 2DSS: the vertices of its levels in
+/// regions mapped to Φ (the vertices of the Φ groups' contours, and of the internal triangles
+/// face-connected across non-contour edges to a triangle with such a vertex — the regions those
+/// contours bound), and every vertex's solid mapping group.
 fn phi_vertices(
     sim: &similarity::Similarity,
     lo: &RefinedLevel,
@@ -560,9 +567,76 @@ fn phi_vertices(
         on
     };
     let phi = || sim.groups.iter().filter(|m| m.phi().is_some());
+    // Per vertex, the solid mapping group of its region (rule 0, cross-group part): contour
+    // vertices by their contour; internal points by the region's internal triangles, flooded
+    // from those with a contour vertex across non-contour edges (an internal triangle joins
+    // vertices of one solid region only).
+    let label = |lv: &RefinedLevel, lower: bool| -> Vec<u32> {
+        let mut of_contour = vec![NO_GROUP; lv.contours.len()];
+        for (gi, m) in sim.groups.iter().enumerate() {
+            if m.kind != similarity::RegionKind::Solid {
+                continue;
+            }
+            for &c in if lower { &m.lower } else { &m.upper } {
+                if let Some(x) = of_contour.get_mut(c) {
+                    *x = gi as u32;
+                }
+            }
+        }
+        let mut g: Vec<u32> = lv
+            .vertex_contour
+            .iter()
+            .map(|&k| {
+                if k == level::NO_CONTOUR {
+                    NO_GROUP
+                } else {
+                    of_contour.get(k as usize).copied().unwrap_or(NO_GROUP)
+                }
+            })
+            .collect();
+        let mut tri_group = vec![NO_GROUP; lv.triangles.len()];
+        let mut stack: Vec<usize> = Vec::new();
+        for (t, tri) in lv.triangles.iter().enumerate() {
+            if let Some(&x) = tri
+                .iter()
+                .map(|&v| &g[v as usize])
+                .find(|&&x| x != NO_GROUP)
+                && lv.internal[t]
+            {
+                tri_group[t] = x;
+                stack.push(t);
+            }
+        }
+        while let Some(t) = stack.pop() {
+            let tri = lv.triangles[t];
+            for k in 0..3 {
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                if lv.contour_edges.contains(&(a, b)) || lv.contour_edges.contains(&(b, a)) {
+                    continue;
+                }
+                if let Some(&o) = lv.edge_tri.get(&(b, a))
+                    && lv.internal[o as usize]
+                    && tri_group[o as usize] == NO_GROUP
+                {
+                    tri_group[o as usize] = tri_group[t];
+                    stack.push(o as usize);
+                }
+            }
+        }
+        for (tri, &x) in lv.triangles.iter().zip(&tri_group) {
+            for &v in tri {
+                if x != NO_GROUP && g[v as usize] == NO_GROUP {
+                    g[v as usize] = x;
+                }
+            }
+        }
+        g
+    };
     elimination::PhiVertices {
         lower: mark(lo, &mut phi().flat_map(|m| m.lower.iter().copied())),
         upper: mark(hi, &mut phi().flat_map(|m| m.upper.iter().copied())),
+        lower_group: label(lo, true),
+        upper_group: label(hi, false),
     }
 }
 

@@ -77,9 +77,10 @@ pub struct MappingGroupCounts {
     pub groups: usize,
     pub phi: usize,
     pub filtered: usize,
-    /// Contours `[level, contour]` mapped to Φ whose cap could not be built: the 2DSS rule is
-    /// off in the two slabs beside each, so they are joined to their neighbours
-    /// (`psm::reconstruct_with`).
+    /// Contours `[level, contour]` that lost a vertex with the 2DSS rule on (a region mapped to
+    /// Φ whose cap could not be built, or a vertex whose only Delone neighbours on the other
+    /// level lie in another mapping group): the rule is off in the two slabs beside each, so
+    /// there contours join their neighbours as without the 2DSS (`psm::reconstruct_with`).
     pub joined: Vec<[usize; 2]>,
     /// Set when the reconstruction with the 2DSS failed its checks and was redone without it
     /// (`psm::reconstruct_with`): the first failure.
