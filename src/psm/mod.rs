@@ -35,7 +35,7 @@ pub mod skeleton;
 pub mod slab;
 pub mod stats;
 
-use crate::contour::ContourStack;
+use crate::contour::{ContourStack, Level};
 use crate::mesh::TriMesh;
 use crate::predicates::Point3;
 use assembly::{CTet, Complex, RepairCounts};
@@ -465,7 +465,8 @@ fn reconstruct_once(
 
     let report = crate::mesh::require_ok(&mesh).map_err(|e| {
         PsmError::Check(format!(
-            "{e} (repairs: {})",
+            "{e}{} (repairs: {})",
+            defect_places(&mesh, e.report(), &stack.levels),
             serde_json::to_string(&stats.repairs).unwrap_or_default()
         ))
     })?;
@@ -707,6 +708,47 @@ fn cross_sections(
     cs
 }
 
+/// Where the first defects of a failed mesh check lie, for the error message: up to three
+/// non-manifold vertices (or ends of non-manifold or boundary edges, or corners of
+/// self-intersecting faces) with their coordinates and the input level they are on (or the two
+/// levels they lie between: Steiner and lifted points). Empty when the report names none.
+fn defect_places(mesh: &TriMesh, r: &crate::mesh::MeshReport, levels: &[Level]) -> String {
+    let mut vs: Vec<u32> = r.non_manifold_vertices.iter().map(|v| v.0).collect();
+    vs.extend(r.non_manifold_edges.iter().map(|e| e[0].0));
+    vs.extend(r.boundary_edges.iter().map(|e| e[0].0));
+    vs.extend(r.inconsistent_edges.iter().map(|e| e[0].0));
+    vs.extend(
+        r.self_intersections
+            .iter()
+            .filter_map(|p| mesh.triangles.get(p[0].0 as usize).map(|t| t[0])),
+    );
+    let mut seen = HashSet::new();
+    let places: Vec<String> = vs
+        .into_iter()
+        .filter(|v| seen.insert(*v))
+        .filter_map(|v| mesh.vertices.get(v as usize))
+        .take(3)
+        .map(|p| {
+            let at = match levels.iter().position(|l| l.z == p.z) {
+                Some(li) => format!("on level {li}"),
+                None => {
+                    let above = levels.iter().position(|l| l.z > p.z);
+                    match above {
+                        Some(k) if k > 0 => format!("between levels {} and {k}", k - 1),
+                        _ => "off the levels".to_string(),
+                    }
+                }
+            };
+            format!("({}, {}, {}) {at}", p.x, p.y, p.z)
+        })
+        .collect();
+    if places.is_empty() {
+        String::new()
+    } else {
+        format!("; first at {}", places.join(", "))
+    }
+}
+
 /// The bit patterns of a point with −0 read as +0 (the same point; a reader may keep the
 /// sign of a zero that the refinement does not).
 fn bits3(x: f64, y: f64, z: f64) -> [u64; 3] {
@@ -726,4 +768,60 @@ pub fn signed_volume(mesh: &TriMesh) -> f64 {
             + a.z * (b.x * c.y - b.y * c.x);
     }
     v / 6.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::predicates::Point3;
+
+    /// A failed check names where: two tetrahedra touching at one vertex (non-manifold) on
+    /// level 1, or between levels when the vertex is off them.
+    #[test]
+    fn defect_places_name_the_vertex_and_its_level() {
+        let tet = |apex: Point3, o: f64| -> (Vec<Point3>, Vec<[u32; 3]>) {
+            let s = if apex.z > 0.5 { -1.0 } else { 1.0 };
+            (
+                vec![
+                    apex,
+                    Point3::new(o, 0.0, 1.0 + s),
+                    Point3::new(o + 1.0, 0.0, 1.0 + s),
+                    Point3::new(o, 1.0, 1.0 + s),
+                ],
+                vec![[0, 2, 1], [0, 3, 2], [0, 1, 3], [1, 2, 3]],
+            )
+        };
+        for (z, want) in [(1.0, "on level 1"), (1.5, "between levels 1 and 2")] {
+            let p = Point3::new(0.25, 0.25, z);
+            let (v1, f1) = tet(p, 0.0);
+            let (mut v2, f2) = tet(p, 0.0);
+            for q in &mut v2[1..] {
+                q.z = 2.0 * z - q.z; // mirror the second tetrahedron through the shared vertex
+            }
+            let mut vertices = v1;
+            vertices.extend_from_slice(&v2[1..]);
+            let mut triangles = f1;
+            // The second tetrahedron's apex is vertex 0 (shared), its base vertices 4..7,
+            // reversed for the mirror.
+            for t in f2 {
+                let m = t.map(|i| if i == 0 { 0 } else { i + 3 });
+                triangles.push([m[0], m[2], m[1]]);
+            }
+            let mesh = TriMesh {
+                vertices,
+                triangles,
+            };
+            let r = crate::mesh::check(&mesh);
+            assert!(!r.non_manifold_vertices.is_empty(), "{r}");
+            let levels: Vec<Level> = [0.0, 1.0, 2.0, 3.0]
+                .iter()
+                .map(|&z| Level {
+                    z,
+                    contours: Vec::new(),
+                })
+                .collect();
+            let msg = defect_places(&mesh, &r, &levels);
+            assert!(msg.contains(&format!("(0.25, 0.25, {z}) {want}")), "{msg}");
+        }
+    }
 }
