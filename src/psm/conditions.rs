@@ -69,6 +69,17 @@ pub enum AddedBy {
     Condition2,
 }
 
+impl std::fmt::Display for AddedBy {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            AddedBy::Condition01 => "condition 0/1: it is not a Delone edge, split at its midpoint",
+            AddedBy::Condition2 => {
+                "condition 2: an obtuse Delone triangle faces it, split at the apex's projection"
+            }
+        })
+    }
+}
+
 /// What [`satisfy_conditions`] (or [`satisfy_condition01`]) did.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ConditionStats {
@@ -118,7 +129,8 @@ pub enum ConditionError {
     /// The rounded split point of the contour edge `(a, b)` coincides with an existing vertex:
     /// the edge cannot be split in f64 (it is a few ulps long, or a vertex lies on it).
     #[error(
-        "contour {contour}: the {by:?} point ({x}, {y}) of edge ({a:?}, {b:?}) coincides with the existing vertex {existing:?}"
+        "contour {contour}: its edge from vertex {} to vertex {} must be split ({by}), but the split point ({x}, {y}), rounded to f64, is vertex {} itself: the edge is too short for f64 at these coordinates (or a vertex lies on it)",
+        a.0, b.0, existing.0
     )]
     SplitPointExists {
         contour: usize,
@@ -132,7 +144,8 @@ pub enum ConditionError {
     /// The rounded split point of the contour edge `(a, b)` lies on another contour edge
     /// `(u, v)`: the contours would touch.
     #[error(
-        "contour {contour}: the {by:?} point ({x}, {y}) of edge ({a:?}, {b:?}) lies on the contour edge ({u:?}, {v:?}) of contour {other}"
+        "contour {contour}: its edge from vertex {} to vertex {} must be split ({by}), but the split point ({x}, {y}), rounded to f64, lies on the edge from vertex {} to vertex {} of contour {other}: the contours would touch",
+        a.0, b.0, u.0, v.0
     )]
     SplitPointOnContour {
         contour: usize,
@@ -154,6 +167,19 @@ pub enum ConditionError {
         pending01: usize,
         pending2: usize,
     },
+}
+
+impl ConditionError {
+    /// The level's contour the error is about, if it names one.
+    pub fn contour(&self) -> Option<usize> {
+        match self {
+            ConditionError::Delone { contour, .. }
+            | ConditionError::InvalidContour { contour, .. }
+            | ConditionError::SplitPointExists { contour, .. }
+            | ConditionError::SplitPointOnContour { contour, .. } => Some(*contour),
+            ConditionError::RoundLimit { .. } => None,
+        }
+    }
 }
 
 /// A violation found by [`check_conditions`].

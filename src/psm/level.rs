@@ -21,7 +21,7 @@
 
 use super::conditions::{ConditionError, DEFAULT_MAX_ROUNDS, satisfy_conditions};
 use super::skeleton::{self, Side, SkeletonError};
-use crate::contour::Level;
+use crate::contour::{Level, SourceRef};
 use crate::delone_tree::{DeloneTree, VertexId};
 use crate::predicates::{Point2, Sign, orient2d};
 use std::collections::{HashMap, HashSet};
@@ -171,12 +171,32 @@ pub struct LevelBuilder {
     n_input: usize,
     internal_ids: HashSet<u32>,
     pub counts: LevelCounts,
+    /// Where each contour came from (file, line, index in the file), for errors.
+    sources: Vec<SourceRef>,
 }
 
-fn cond_err(z: f64) -> impl Fn(ConditionError) -> LevelError {
-    move |e| LevelError::Conditions {
-        z,
-        what: e.to_string(),
+impl LevelBuilder {
+    /// A condition error with the input contour it is about (the level's contour index alone
+    /// does not find it in the file).
+    fn cond_err(&self, e: ConditionError) -> LevelError {
+        let whence = e
+            .contour()
+            .and_then(|c| self.sources.get(c))
+            .map(|s| {
+                let mut w = format!(" [input contour {}", s.contour_index);
+                if let Some(f) = &s.file {
+                    w += &format!(", {}", f.display());
+                }
+                if let Some(l) = s.line {
+                    w += &format!(" line {l}");
+                }
+                w + "]"
+            })
+            .unwrap_or_default();
+        LevelError::Conditions {
+            z: self.z,
+            what: format!("{e}{whence}"),
+        }
     }
 }
 
@@ -216,6 +236,7 @@ impl LevelBuilder {
             n_input: pts.len(),
             internal_ids: HashSet::new(),
             counts: LevelCounts::default(),
+            sources: level.contours.iter().map(|c| c.source.clone()).collect(),
         })
     }
 
@@ -223,7 +244,7 @@ impl LevelBuilder {
     /// Algorithm 5 around Algorithm 4).
     pub fn satisfy_conditions(&mut self) -> Result<(), LevelError> {
         let st = satisfy_conditions(&mut self.tree, &mut self.contours, DEFAULT_MAX_ROUNDS)
-            .map_err(cond_err(self.z))?;
+            .map_err(|e| self.cond_err(e))?;
         self.counts.condition01 += st.condition01_points;
         self.counts.condition2 += st.condition2_points;
         Ok(())
@@ -365,5 +386,43 @@ impl RefinedLevel {
             l.dedup();
         }
         adj
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contour::Contour;
+
+    /// A condition error names the input contour (index, file, line), not only the level's
+    /// own contour number: the thin wedge's obtuse apex faces an edge whose split point is not
+    /// representable (see `tests/psm_level_conditions.rs::very_thin_polygons`).
+    #[test]
+    fn condition_errors_name_the_input_contour() {
+        let p = Point2::new;
+        let level = Level {
+            z: 2.5,
+            contours: vec![Contour {
+                points: vec![p(0.0, 0.0), p(1.0, 1e-9), p(1e6, 0.5), p(1.0, 2e-9)],
+                source: SourceRef {
+                    file: Some("stack.slc".into()),
+                    line: Some(12),
+                    contour_index: 7,
+                },
+            }],
+        };
+        let mut b = LevelBuilder::new(&level).unwrap();
+        match b.satisfy_conditions() {
+            Err(LevelError::Conditions { z, what }) => {
+                assert_eq!(z, 2.5);
+                assert!(
+                    what.contains("[input contour 7, stack.slc line 12]")
+                        && what.contains("is vertex")
+                        && what.contains("condition 2"),
+                    "{what}"
+                );
+            }
+            other => panic!("expected a condition error, got {other:?}"),
+        }
     }
 }
