@@ -238,6 +238,23 @@ fn triangles_meet_general(t: [Point3; 3], u: [Point3; 3]) -> bool {
     })
 }
 
+/// The slots `(i, j)` with `ti[i] == ui[j]` when the faces share at most one vertex by index
+/// (`Some(None)`: none), `None` when they share two or more.
+fn at_most_one_shared(ti: [u32; 3], ui: [u32; 3]) -> Option<Option<(usize, usize)>> {
+    let mut shared = None;
+    for (i, &a) in ti.iter().enumerate() {
+        for (j, &b) in ui.iter().enumerate() {
+            if a == b {
+                if shared.is_some() {
+                    return None;
+                }
+                shared = Some((i, j));
+            }
+        }
+    }
+    Some(shared)
+}
+
 /// A quick certificate that two faces of a mesh do **not** meet beyond the element they share
 /// by index: `true` only when the certified float filters of the two planes ([`PlaneFilter`],
 /// built on `tp` and `up` in that order) prove it — the vertices of one face not shared with
@@ -253,17 +270,9 @@ pub fn faces_apart_by_planes(
     up: [Point3; 3],
     fu: &PlaneFilter,
 ) -> bool {
-    let mut shared = None;
-    for (i, &a) in ti.iter().enumerate() {
-        for (j, &b) in ui.iter().enumerate() {
-            if a == b {
-                if shared.is_some() {
-                    return false;
-                }
-                shared = Some((i, j));
-            }
-        }
-    }
+    let Some(shared) = at_most_one_shared(ti, ui) else {
+        return false;
+    };
     match shared {
         None => ft.strictly_one_side(up) || fu.strictly_one_side(tp),
         Some((i, j)) => {
@@ -287,17 +296,9 @@ pub fn faces_apart_in_projection(
     up: [Point3; 3],
     k: usize,
 ) -> bool {
-    let mut shared = None;
-    for (i, &a) in ti.iter().enumerate() {
-        for (j, &b) in ui.iter().enumerate() {
-            if a == b {
-                if shared.is_some() {
-                    return false;
-                }
-                shared = Some((i, j));
-            }
-        }
-    }
+    let Some(shared) = at_most_one_shared(ti, ui) else {
+        return false;
+    };
     let t = tp.map(|p| proj(p, k));
     let u = up.map(|p| proj(p, k));
     let st = orient2d(t[0], t[1], t[2]);
