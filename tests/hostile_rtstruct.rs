@@ -100,14 +100,20 @@ fn rt_missing_roi() {
 
 #[test]
 fn rt_no_roi_given() {
+    // Two ROIs with contours: one must be chosen (a single one is read: rtstruct_probe_defects).
+    let other = roi(
+        2,
+        "Other",
+        vec![Item::closed(&square(4.0)), Item::closed(&square(6.0))],
+    );
     let e = read_contours_from_bytes(
-        &rtstruct(&[body()]),
+        &rtstruct(&[body(), other]),
         Format::RtStruct,
         &ReadOptions::default(),
     )
     .unwrap_err();
     assert!(
-        matches!(&e.kind, ReadErrorKind::NoSuchRoi { available, .. } if available.len() == 1),
+        matches!(&e.kind, ReadErrorKind::NoSuchRoi { available, .. } if available.len() == 2),
         "{e}"
     );
 }
@@ -124,7 +130,7 @@ fn rt_open_planar() {
     );
     let e = err(&rtstruct(&[body(), r]), "Line");
     assert!(
-        matches!(&e.kind, ReadErrorKind::NotClosedPlanar { roi, geometric_type }
+        matches!(&e.kind, ReadErrorKind::NotClosedPlanar { roi, geometric_type, count: 1, total: 2 }
             if roi == "Line" && geometric_type == "OPEN_PLANAR"),
         "{e}"
     );
@@ -225,7 +231,11 @@ fn rt_contour_data_wrong_value_representation() {
     );
     let bytes = hostile_common::explicit_bytes(&hostile_common::dataset(&[r]));
     let e = err(&bytes, "Body");
-    assert!(matches!(e.kind, ReadErrorKind::Dicom(_)), "{e}");
+    assert!(
+        matches!(&e.kind, ReadErrorKind::BadValue { element, index: 0, text, .. }
+            if *element == "ContourData" && text == "a"),
+        "{e}"
+    );
     assert_eq!(e.contour, Some(1));
 }
 
@@ -234,7 +244,11 @@ fn rt_roi_number_not_a_number() {
     let mut r = body();
     r.number = "abc".into();
     let e = err(&rtstruct(&[r]), "Body");
-    assert!(matches!(e.kind, ReadErrorKind::Dicom(_)), "{e}");
+    assert!(
+        matches!(&e.kind, ReadErrorKind::Dicom(m)
+            if m.contains("ROINumber") && m.contains("\"abc\"")),
+        "{e}"
+    );
 }
 
 #[test]

@@ -297,7 +297,9 @@ fn rt_typed_refusals() {
         e.kind,
         ReadErrorKind::NotClosedPlanar {
             roi: "Isocenter 1".into(),
-            geometric_type: "POINT".into()
+            geometric_type: "POINT".into(),
+            count: 1,
+            total: 1,
         }
     );
     let e = read(

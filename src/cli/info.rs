@@ -227,9 +227,23 @@ pub fn run(args: InfoArgs) -> CliResult {
                     .iter()
                     .map(|(t, n)| format!("{t} ×{n}"))
                     .collect();
+                let mut notes = String::new();
+                if !r.in_structure_set {
+                    notes.push_str("  (not in StructureSetROISequence: choose it by number)");
+                }
+                if r.number_shared {
+                    notes.push_str("  (number shared with another ROI: unreadable)");
+                }
+                if r.roi_contour_items > 1 {
+                    let _ = write!(
+                        notes,
+                        "  ({} ROIContourSequence items)",
+                        r.roi_contour_items
+                    );
+                }
                 let _ = writeln!(
                     out,
-                    "  {:>4}  {:<24} {:>5} contours {:>7} points  {}",
+                    "  {:>4}  {:<24} {:>5} contours {:>7} points  {}{notes}",
                     r.number,
                     format!("{:?}", r.name),
                     r.contours,

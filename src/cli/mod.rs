@@ -78,7 +78,7 @@ pub struct ReconstructArgs {
     #[arg(long, value_enum, default_value_t = Method::Psm)]
     pub method: Method,
     /// ROI name or number (RT Structure Sets).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub roi: Option<String>,
     /// Write run statistics as JSON.
     #[arg(long)]
@@ -109,7 +109,7 @@ pub struct ReconstructArgs {
 #[derive(Args, Debug)]
 pub struct InfoArgs {
     pub input: PathBuf,
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub roi: Option<String>,
     #[arg(long)]
     pub json: bool,
@@ -145,7 +145,7 @@ pub struct PlotArgs {
     /// Also draw the mapping groups and projected Joint Voronoi Diagram of slab K (levels K, K+1).
     #[arg(long)]
     pub slab: Option<usize>,
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub roi: Option<String>,
     #[arg(short, long)]
     pub output: PathBuf,

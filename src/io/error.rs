@@ -69,9 +69,35 @@ pub enum ReadErrorKind {
     },
     /// DICOM RT: the ROI has contours of a geometric type that cannot bound a surface
     /// (OPEN_PLANAR, POINT, …), and a surface was asked for.
-    NotClosedPlanar { roi: String, geometric_type: String },
+    /// `count` of its `total` contours have that type; the error's `contour` is the first.
+    NotClosedPlanar {
+        roi: String,
+        geometric_type: String,
+        count: u32,
+        total: u32,
+    },
     /// DICOM RT: the ROI has no contours.
     EmptyRoi { roi: String },
+    /// DICOM RT: several ROIs of StructureSetROISequence have the same ROINumber, so the
+    /// ROIContourSequence items referencing that number cannot be attributed to one of them.
+    /// `rois` lists them as `number "name"`.
+    DuplicateRoiNumber { number: i64, rois: Vec<String> },
+    /// DICOM RT: the requested ROI matches several ROIs (the same name, several names equal
+    /// up to case, or one ROI's name and another's number); `candidates` as `number "name"`.
+    AmbiguousRoi {
+        requested: String,
+        candidates: Vec<String>,
+    },
+    /// A value that is not what its element requires (a decimal string for ContourData, a
+    /// non-negative integer string for NumberOfContourPoints): the element, the 0-based index
+    /// of the value in it, and the value as written.
+    BadValue {
+        element: &'static str,
+        index: usize,
+        text: String,
+    },
+    /// DICOM: the file's transfer syntax (its UID and name) is not one this reader decodes.
+    UnsupportedTransferSyntax { uid: String, name: String },
 }
 
 impl ReadError {
@@ -161,12 +187,51 @@ impl fmt::Display for ReadErrorKind {
             NotClosedPlanar {
                 roi,
                 geometric_type,
+                count,
+                total,
             } => write!(
                 f,
-                "ROI {roi:?} has {} contours, which cannot bound a surface",
+                "ROI {roi:?}: {count} of its {total} contours {} {} (this one is the first), \
+                 which cannot bound a surface (a surface needs CLOSED_PLANAR contours)",
+                if *count == 1 { "is" } else { "are" },
                 one_line(geometric_type)
             ),
             EmptyRoi { roi } => write!(f, "ROI {roi:?} has no contours"),
+            DuplicateRoiNumber { number, rois } => write!(
+                f,
+                "ROI number {number} is shared by {} in StructureSetROISequence: the \
+                 ROIContourSequence items referencing {number} cannot be attributed to one of them",
+                one_line(&rois.join(", "))
+            ),
+            AmbiguousRoi {
+                requested,
+                candidates,
+            } => write!(
+                f,
+                "ROI {:?} is ambiguous: it matches {}; choose one by number",
+                one_line(requested),
+                one_line(&candidates.join(", "))
+            ),
+            BadValue {
+                element,
+                index,
+                text,
+            } => write!(
+                f,
+                "{element} value {index} is {:?}, not {}",
+                one_line(text),
+                match *element {
+                    "ContourData" => "a decimal string (DS)",
+                    "NumberOfContourPoints" => "a non-negative integer string (IS)",
+                    _ => "a valid value",
+                }
+            ),
+            UnsupportedTransferSyntax { uid, name } => write!(
+                f,
+                "unsupported transfer syntax {} ({})",
+                one_line(uid),
+                one_line(name)
+            ),
         }
     }
 }

@@ -7,24 +7,48 @@
 //! x\y\z list in patient millimetres. Closure is implicit.
 //!
 //! * The file may have the 128-byte preamble and `DICM` magic, only the magic, or neither (a
-//!   bare data set, as pydicom writes with `write_like_original`): the reader tries those
-//!   layouts in that order; a bare data set is read in explicit VR little endian when its
-//!   first element header carries a VR, in implicit VR little endian otherwise.
+//!   bare data set, as pydicom writes with `write_like_original`). With the magic, the file
+//!   meta group's TransferSyntaxUID decides: implicit VR little endian, explicit VR little or
+//!   big endian, deflated explicit VR little endian (inflated here, at most 256 MiB, then
+//!   read as explicit little endian), and the encapsulated-pixel-data syntaxes the DICOM
+//!   registry knows (their data set is explicit VR little endian); any other UID is refused
+//!   with [`ReadErrorKind::UnsupportedTransferSyntax`]. A bare data set is read in explicit VR
+//!   little endian when its first element header carries a VR, in implicit VR little endian
+//!   otherwise.
 //! * Element lengths are trusted by `dicom-parser` (it reserves and zero-fills what a length
 //!   declares before reading): a corrupted length in a 12-byte file would cost 4 GiB. Before
 //!   any layout is handed to the parser, [`lengths`] walks its element headers the way the
-//!   parser does (file meta group, then the data set in its transfer syntax; sequences, items
-//!   and encapsulated pixel fragments) and refuses a defined length larger than the bytes left
-//!   with a [`ReadErrorKind::Dicom`] error naming the element, its byte offset and both sizes.
+//!   parser does (file meta group, then the data set in its transfer syntax, the inflated one
+//!   for a deflated file; sequences, items and encapsulated pixel fragments) and refuses a
+//!   defined length larger than the bytes left with a [`ReadErrorKind::Dicom`] error naming
+//!   the element, its byte offset and both sizes (a truncated file or a corrupted length).
+//! * ROIs: every item of StructureSetROISequence (ROINumber must be an integer), then every
+//!   number that ROIContourSequence references and StructureSetROISequence lacks (listed with
+//!   an empty name and `in_structure_set: false`, selected by number). An ROIContourSequence
+//!   item without ReferencedROINumber is refused (its contours belong to no ROI). All the
+//!   ROIContourSequence items that reference an ROI are read, in file order.
+//! * The ROI is chosen by exact name or number; when neither matches, by case-insensitive
+//!   name. A request matching several ROIs (two ROIs of that name, one ROI's name and another's
+//!   number, several names equal up to case) is [`ReadErrorKind::AmbiguousRoi`]; an ROI whose
+//!   number another ROI of StructureSetROISequence shares is refused with
+//!   [`ReadErrorKind::DuplicateRoiNumber`] (its contours cannot be attributed). Without a
+//!   request, the only ROI with contours is read; with several the refusal lists them.
 //! * A surface needs CLOSED_PLANAR contours: an ROI with any other geometric type (OPEN_PLANAR,
-//!   POINT, …) is refused with [`ReadErrorKind::NotClosedPlanar`], an ROI without contours with
+//!   POINT, …) is refused with [`ReadErrorKind::NotClosedPlanar`] at its first such contour
+//!   (with how many there are), a contour without ContourGeometricType with a
+//!   [`ReadErrorKind::Dicom`] error naming it, an ROI without contours with
 //!   [`ReadErrorKind::EmptyRoi`].
+//! * ContourData values are decimal strings (DS; padding spaces and NULs allowed); a value
+//!   that is not is [`ReadErrorKind::BadValue`] with its index and text. NumberOfContourPoints
+//!   must agree with ContourData when present, and be a non-negative integer
+//!   ([`ReadErrorKind::BadValue`] otherwise); when absent the data counts itself.
 //! * Contours are grouped into levels by their z, exactly (equal f64 values after the DS
 //!   decimal strings are parsed); every point of a contour must have its first point's z.
 //!   Holes are separate contours on the same slice, whatever their winding: the nesting forest
 //!   decides (SPEC.md §1).
-//! * The ROI is chosen by exact name, then by number, then by case-insensitive name.
-//! * Contour indices in errors are the 0-based item indices in the ROI's ContourSequence.
+//! * Contour indices in errors are 0-based over the ROI's ContourSequence items, counted on
+//!   across its ROIContourSequence items in file order (the second item's first contour
+//!   follows the first item's last).
 
 use super::error::{ReadError, ReadErrorKind};
 use super::read::{Raw, RawInput};
@@ -43,16 +67,31 @@ const CONTOUR_GEOMETRIC_TYPE: Tag = Tag(0x3006, 0x0042);
 const NUMBER_OF_CONTOUR_POINTS: Tag = Tag(0x3006, 0x0046);
 const CONTOUR_DATA: Tag = Tag(0x3006, 0x0050);
 
-/// One ROI of a structure set, as listed by [`list_rois`].
+/// One ROI of a structure set, as listed by [`list_rois`]: every ROI of
+/// StructureSetROISequence in file order, then every number referenced in ROIContourSequence
+/// that StructureSetROISequence lacks (in the order of first reference).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct RoiInfo {
     pub number: i64,
+    /// ROIName (empty when the ROI is not in StructureSetROISequence).
     pub name: String,
-    /// Number of ContourSequence items.
+    /// `false`: ROIContourSequence items reference this number but StructureSetROISequence has
+    /// no ROI of it (the ROI has no name; it is selected by number).
+    pub in_structure_set: bool,
+    /// Another ROI of StructureSetROISequence has the same number: the ROIContourSequence items
+    /// of that number cannot be attributed, selecting either ROI is refused
+    /// ([`ReadErrorKind::DuplicateRoiNumber`]), and the counts below are those of all the items
+    /// of the number.
+    pub number_shared: bool,
+    /// Number of ROIContourSequence items referencing the ROI's number (normally 1).
+    pub roi_contour_items: usize,
+    /// Number of ContourSequence items, over all those ROIContourSequence items.
     pub contours: usize,
-    /// Sum of NumberOfContourPoints.
+    /// Number of points in ContourData (its values / 3, rounded down, summed over the
+    /// contours), whatever NumberOfContourPoints declares.
     pub points: usize,
-    /// Each geometric type present with its number of contours, sorted by type.
+    /// Each geometric type present with its number of contours, sorted by type (`(none)` for
+    /// contours without ContourGeometricType).
     pub geometric_types: Vec<(String, usize)>,
 }
 
@@ -60,22 +99,17 @@ fn dicom_err(m: impl Into<String>) -> ReadError {
     ReadError::new(ReadErrorKind::Dicom(m.into()))
 }
 
+/// The deflated data set is inflated in memory, up to this many bytes (256 MiB; larger is
+/// refused, as a decompression bomb would be).
+const MAX_INFLATED: u64 = 256 << 20;
+
 /// Parses the bytes of a DICOM file in any of the layouts of the module docs.
 pub fn open_bytes(bytes: &[u8]) -> Result<InMemDicomObject, ReadError> {
-    let mut errors = Vec::new();
     if bytes.len() >= 132 && &bytes[128..132] == b"DICM" {
-        lengths::check_file(bytes, 128)?;
-        match OpenFileOptions::new().from_reader(&bytes[128..]) {
-            Ok(o) => return Ok(o.into_inner()),
-            Err(e) => errors.push(format!("with preamble: {e}")),
-        }
+        return open_file(bytes, 128);
     }
     if bytes.len() >= 4 && &bytes[..4] == b"DICM" {
-        lengths::check_file(bytes, 0)?;
-        match OpenFileOptions::new().from_reader(bytes) {
-            Ok(o) => return Ok(o.into_inner()),
-            Err(e) => errors.push(format!("with magic: {e}")),
-        }
+        return open_file(bytes, 0);
     }
     use dicom_transfer_syntax_registry::entries::{
         EXPLICIT_VR_LITTLE_ENDIAN, IMPLICIT_VR_LITTLE_ENDIAN,
@@ -100,7 +134,7 @@ pub fn open_bytes(bytes: &[u8]) -> Result<InMemDicomObject, ReadError> {
             lengths::Encoding::ImplicitLe
         },
     )?;
-    match InMemDicomObject::read_dataset_with_ts(bytes, &ts.erased()) {
+    let why = match InMemDicomObject::read_dataset_with_ts(bytes, &ts.erased()) {
         Ok(o)
             if o.element_opt(STRUCTURE_SET_ROI_SEQUENCE)
                 .ok()
@@ -109,13 +143,106 @@ pub fn open_bytes(bytes: &[u8]) -> Result<InMemDicomObject, ReadError> {
         {
             return Ok(o);
         }
-        Ok(_) => errors.push(format!("as a bare {name} data set: no structure set")),
-        Err(e) => errors.push(format!("as a bare {name} data set: {e}")),
-    }
+        Ok(_) => "no structure set".to_string(),
+        Err(e) => e.to_string(),
+    };
     Err(dicom_err(format!(
-        "not a readable DICOM file ({})",
-        errors.join("; ")
+        "not a readable DICOM file (as a bare {name} data set: {why})"
     )))
+}
+
+/// A file with the `DICM` magic at `magic`: the transfer syntax its meta group names decides
+/// how the data set is read (module docs).
+fn open_file(bytes: &[u8], magic: usize) -> Result<InMemDicomObject, ReadError> {
+    use dicom_transfer_syntax_registry::entries::EXPLICIT_VR_LITTLE_ENDIAN;
+    use dicom_transfer_syntax_registry::{TransferSyntaxIndex, TransferSyntaxRegistry};
+    let unreadable = |e: &dyn std::fmt::Display| {
+        let layout = if magic == 0 {
+            "with magic"
+        } else {
+            "with preamble"
+        };
+        dicom_err(format!("not a readable DICOM file ({layout}: {e})"))
+    };
+    let parse = || {
+        OpenFileOptions::new()
+            .from_reader(&bytes[magic..])
+            .map(|o| o.into_inner())
+            .map_err(|e| unreadable(&e))
+    };
+    let Some((uid, start)) = lengths::check_meta(bytes, magic)? else {
+        // No meta group the walk can follow: the parser says what is wrong with it.
+        return parse();
+    };
+    let enc = match uid.as_str() {
+        "1.2.840.10008.1.2" => lengths::Encoding::ImplicitLe,
+        "1.2.840.10008.1.2.1" => lengths::Encoding::ExplicitLe,
+        "1.2.840.10008.1.2.2" => lengths::Encoding::ExplicitBe,
+        "1.2.840.10008.1.2.1.99" => {
+            // Deflated explicit VR little endian: inflated here, so that the length guard
+            // walks the inflated data set before the parser sees it.
+            let inflated = inflate(&bytes[start..])?;
+            let in_inflated = |e: ReadError| match e.kind {
+                ReadErrorKind::Dicom(m) => dicom_err(format!("in the inflated data set: {m}")),
+                _ => e,
+            };
+            lengths::check_data_set(&inflated, 0, lengths::Encoding::ExplicitLe)
+                .map_err(in_inflated)?;
+            return InMemDicomObject::read_dataset_with_ts(
+                &inflated[..],
+                &EXPLICIT_VR_LITTLE_ENDIAN.erased(),
+            )
+            .map_err(|e| {
+                dicom_err(format!(
+                    "not a readable DICOM file (inflated data set: {e})"
+                ))
+            });
+        }
+        other => match TransferSyntaxRegistry.get(other) {
+            // Encapsulated pixel data (JPEG, RLE, …) leaves the rest of the data set in
+            // explicit VR little endian; a structure set has no pixel data.
+            Some(ts)
+                if ts.is_encapsulated_pixel_data()
+                    && ts.endianness() == EXPLICIT_VR_LITTLE_ENDIAN.endianness() =>
+            {
+                lengths::Encoding::ExplicitLe
+            }
+            known => {
+                return Err(ReadError::new(ReadErrorKind::UnsupportedTransferSyntax {
+                    uid: other.to_string(),
+                    name: known.map_or("not a transfer syntax this reader knows".into(), |ts| {
+                        ts.name().to_string()
+                    }),
+                }));
+            }
+        },
+    };
+    lengths::check_data_set(bytes, start, enc)?;
+    parse()
+}
+
+/// The raw deflate stream of a deflated data set, inflated (at most [`MAX_INFLATED`] bytes).
+fn inflate(b: &[u8]) -> Result<Vec<u8>, ReadError> {
+    use std::io::Read;
+    let mut out = Vec::new();
+    let mut decoder = flate2::read::DeflateDecoder::new(b);
+    decoder
+        .by_ref()
+        .take(MAX_INFLATED + 1)
+        .read_to_end(&mut out)
+        .map_err(|e| {
+            dicom_err(format!(
+                "the deflated data set cannot be inflated ({e}): the file is truncated or corrupted"
+            ))
+        })?;
+    if out.len() as u64 > MAX_INFLATED {
+        return Err(ReadError::new(ReadErrorKind::CountTooLarge {
+            what: "bytes of the inflated data set".into(),
+            count: out.len() as u64,
+            limit: MAX_INFLATED,
+        }));
+    }
+    Ok(out)
 }
 
 fn seq<'a>(
@@ -131,48 +258,130 @@ fn seq<'a>(
         .ok_or_else(|| dicom_err(format!("{what} {tag} is not a sequence")))
 }
 
+/// DICOM text without its padding (spaces, and the NUL some writers use).
+fn unpad(s: &str) -> &str {
+    s.trim_matches([' ', '\0'])
+}
+
 fn opt_str(obj: &InMemDicomObject, tag: Tag) -> Option<String> {
     obj.element_opt(tag)
         .ok()
         .flatten()
         .and_then(|e| e.to_str().ok())
-        .map(|s| s.trim().trim_end_matches('\0').trim().to_string())
+        .map(|s| unpad(s.trim()).to_string())
 }
 
-fn opt_int(obj: &InMemDicomObject, tag: Tag) -> Option<i64> {
-    obj.element_opt(tag)
-        .ok()
-        .flatten()
-        .and_then(|e| e.to_int::<i64>().ok())
+/// The text of an element (`None` when absent), padding removed.
+fn text(obj: &InMemDicomObject, tag: Tag) -> Option<String> {
+    obj.element_opt(tag).ok().flatten().map(|e| {
+        e.to_str()
+            .map(|s| unpad(&s).to_string())
+            .unwrap_or_default()
+    })
+}
+
+/// An integer element (IS, or a binary integer): `None` when absent, a
+/// [`ReadErrorKind::Dicom`] error naming `element` and the text when it is not one integer.
+fn int_element(
+    obj: &InMemDicomObject,
+    tag: Tag,
+    element: impl FnOnce() -> String,
+) -> Result<Option<i64>, ReadError> {
+    let Some(t) = text(obj, tag) else {
+        return Ok(None);
+    };
+    match t.parse::<i64>() {
+        Ok(v) => Ok(Some(v)),
+        Err(_) => Err(dicom_err(format!(
+            "{} is {t:?}, not an integer string (IS)",
+            element()
+        ))),
+    }
+}
+
+/// `number "name"`, as ROIs are listed in errors.
+fn label(info: &RoiInfo) -> String {
+    if info.in_structure_set {
+        format!("{} {:?}", info.number, info.name)
+    } else {
+        format!("{} (not in StructureSetROISequence)", info.number)
+    }
 }
 
 struct Roi<'a> {
     info: RoiInfo,
-    contours: &'a [InMemDicomObject],
+    /// The ContourSequence items of every ROIContourSequence item referencing the number, in
+    /// file order.
+    contours: Vec<&'a InMemDicomObject>,
 }
 
 fn rois(obj: &InMemDicomObject) -> Result<Vec<Roi<'_>>, ReadError> {
     let set = seq(obj, STRUCTURE_SET_ROI_SEQUENCE, "StructureSetROISequence")?;
     let contour_items: &[InMemDicomObject] = match obj.element_opt(ROI_CONTOUR_SEQUENCE) {
-        Ok(Some(e)) => e.items().unwrap_or(&[]),
+        Ok(Some(e)) => e.items().ok_or_else(|| {
+            dicom_err(format!(
+                "ROIContourSequence {ROI_CONTOUR_SEQUENCE} is not a sequence"
+            ))
+        })?,
         _ => &[],
     };
-    let mut out = Vec::with_capacity(set.len());
+    let mut listed: Vec<(i64, String)> = Vec::with_capacity(set.len());
     for (k, item) in set.iter().enumerate() {
-        let number = opt_int(item, ROI_NUMBER)
-            .ok_or_else(|| dicom_err(format!("StructureSetROISequence item {k}: no ROINumber")))?;
-        let name = opt_str(item, ROI_NAME).unwrap_or_default();
-        let contours: &[InMemDicomObject] = contour_items
-            .iter()
-            .find(|c| opt_int(c, REFERENCED_ROI_NUMBER) == Some(number))
-            .and_then(|c| c.element_opt(CONTOUR_SEQUENCE).ok().flatten())
-            .and_then(|e| e.items())
-            .unwrap_or(&[]);
+        let number = int_element(item, ROI_NUMBER, || {
+            format!("ROINumber (3006,0022) of StructureSetROISequence item {k}")
+        })?
+        .ok_or_else(|| dicom_err(format!("StructureSetROISequence item {k}: no ROINumber")))?;
+        listed.push((number, opt_str(item, ROI_NAME).unwrap_or_default()));
+    }
+    // ROIContourSequence item indices by referenced number; numbers in order of first use.
+    let mut by_number: std::collections::HashMap<i64, Vec<usize>> = Default::default();
+    let mut referenced: Vec<i64> = Vec::new();
+    for (j, item) in contour_items.iter().enumerate() {
+        let number = int_element(item, REFERENCED_ROI_NUMBER, || {
+            format!("ReferencedROINumber (3006,0084) of ROIContourSequence item {j}")
+        })?
+        .ok_or_else(|| {
+            dicom_err(format!(
+                "ROIContourSequence item {j} has no ReferencedROINumber (3006,0084): its \
+                 contours cannot be attributed to an ROI"
+            ))
+        })?;
+        let v = by_number.entry(number).or_default();
+        if v.is_empty() {
+            referenced.push(number);
+        }
+        v.push(j);
+    }
+    let mut in_set: std::collections::HashMap<i64, usize> = Default::default();
+    for (n, _) in &listed {
+        *in_set.entry(*n).or_default() += 1;
+    }
+    let build = |number: i64, name: String, in_structure_set: bool| -> Result<Roi<'_>, ReadError> {
+        let items = by_number.get(&number).map_or(&[][..], |v| &v[..]);
+        let mut contours: Vec<&InMemDicomObject> = Vec::new();
+        for &j in items {
+            if let Some(e) = contour_items[j]
+                .element_opt(CONTOUR_SEQUENCE)
+                .ok()
+                .flatten()
+            {
+                contours.extend(e.items().ok_or_else(|| {
+                    dicom_err(format!(
+                        "ContourSequence {CONTOUR_SEQUENCE} of ROIContourSequence item {j} is \
+                         not a sequence"
+                    ))
+                })?);
+            }
+        }
         let mut points = 0usize;
         let mut types: Vec<(String, usize)> = Vec::new();
-        for c in contours {
-            points = points
-                .saturating_add(opt_int(c, NUMBER_OF_CONTOUR_POINTS).unwrap_or(0).max(0) as usize);
+        for c in &contours {
+            let values = c
+                .element_opt(CONTOUR_DATA)
+                .ok()
+                .flatten()
+                .map_or(0, |e| e.value().multiplicity() as usize);
+            points = points.saturating_add(values / 3);
             let t = opt_str(c, CONTOUR_GEOMETRIC_TYPE).unwrap_or_else(|| "(none)".into());
             match types.iter_mut().find(|(n, _)| *n == t) {
                 Some(e) => e.1 += 1,
@@ -180,79 +389,211 @@ fn rois(obj: &InMemDicomObject) -> Result<Vec<Roi<'_>>, ReadError> {
             }
         }
         types.sort();
-        out.push(Roi {
+        Ok(Roi {
             info: RoiInfo {
                 number,
                 name,
+                in_structure_set,
+                number_shared: in_set.get(&number).is_some_and(|&c| c > 1),
+                roi_contour_items: items.len(),
                 contours: contours.len(),
                 points,
                 geometric_types: types,
             },
             contours,
-        });
+        })
+    };
+    let mut out = Vec::with_capacity(listed.len());
+    for (number, name) in listed.iter().cloned() {
+        out.push(build(number, name, true)?);
+    }
+    for &number in referenced.iter().filter(|n| !in_set.contains_key(n)) {
+        out.push(build(number, String::new(), false)?);
     }
     Ok(out)
 }
 
-/// Lists the ROIs of a structure set (bytes of a `.dcm` file).
+/// Lists the ROIs of a structure set (bytes of a `.dcm` file); see [`RoiInfo`].
 pub fn list_rois(bytes: &[u8]) -> Result<Vec<RoiInfo>, ReadError> {
     let obj = open_bytes(bytes)?;
     Ok(rois(&obj)?.into_iter().map(|r| r.info).collect())
 }
 
-fn find<'r, 'a>(rois: &'r [Roi<'a>], wanted: &str) -> Option<&'r Roi<'a>> {
-    let w = wanted.trim();
-    rois.iter()
-        .find(|r| r.info.name == w)
-        .or_else(|| {
-            w.parse::<i64>()
-                .ok()
-                .and_then(|n| rois.iter().find(|r| r.info.number == n))
+fn shared_number(rois: &[Roi<'_>], number: i64) -> ReadError {
+    ReadError::new(ReadErrorKind::DuplicateRoiNumber {
+        number,
+        rois: rois
+            .iter()
+            .filter(|r| r.info.in_structure_set && r.info.number == number)
+            .map(|r| label(&r.info))
+            .collect(),
+    })
+}
+
+/// The ROI `wanted` names (module docs), or the typed refusal; `None`: the only ROI with
+/// contours.
+fn select<'r, 'a>(rois: &'r [Roi<'a>], wanted: Option<&str>) -> Result<&'r Roi<'a>, ReadError> {
+    let no_such = |requested: String| {
+        ReadError::new(ReadErrorKind::NoSuchRoi {
+            requested,
+            available: rois.iter().map(|r| label(&r.info)).collect(),
         })
-        .or_else(|| rois.iter().find(|r| r.info.name.eq_ignore_ascii_case(w)))
+    };
+    let Some(wanted) = wanted else {
+        let mut with_contours = rois.iter().filter(|r| r.info.contours > 0);
+        return match (with_contours.next(), with_contours.next()) {
+            (Some(r), None) if r.info.number_shared => Err(shared_number(rois, r.info.number)),
+            (Some(r), None) => Ok(r),
+            _ => Err(no_such("(none given: choose one with --roi)".into())),
+        };
+    };
+    let w = wanted.trim();
+    let number = w.parse::<i64>().ok();
+    let mut candidates: Vec<&Roi<'a>> = rois
+        .iter()
+        .filter(|r| (r.info.in_structure_set && r.info.name == w) || Some(r.info.number) == number)
+        .collect();
+    if candidates.is_empty() {
+        candidates = rois
+            .iter()
+            .filter(|r| r.info.in_structure_set && r.info.name.eq_ignore_ascii_case(w))
+            .collect();
+    }
+    match candidates[..] {
+        [] => Err(no_such(wanted.into())),
+        [r] if r.info.number_shared => Err(shared_number(rois, r.info.number)),
+        [r] => Ok(r),
+        [first, ..]
+            if candidates
+                .iter()
+                .all(|r| r.info.number == first.info.number) =>
+        {
+            Err(shared_number(rois, first.info.number))
+        }
+        _ => Err(ReadError::new(ReadErrorKind::AmbiguousRoi {
+            requested: wanted.into(),
+            candidates: candidates.iter().map(|r| label(&r.info)).collect(),
+        })),
+    }
 }
 
 /// Reads one ROI's CLOSED_PLANAR contours into a stack (levels sorted by z; no validation).
 pub fn read_roi(bytes: &[u8], roi: &str) -> Result<ContourStack, ReadError> {
     let obj = open_bytes(bytes)?;
-    read_roi_in(&obj, roi).map(|r| r.0)
+    read_roi_in(&obj, Some(roi)).map(|r| r.0)
 }
 
-fn read_roi_in(obj: &InMemDicomObject, roi: &str) -> Result<(ContourStack, String), ReadError> {
-    let all = rois(obj)?;
-    let r = find(&all, roi).ok_or_else(|| {
-        ReadError::new(ReadErrorKind::NoSuchRoi {
-            requested: roi.into(),
-            available: all
-                .iter()
-                .map(|r| format!("{} {:?}", r.info.number, r.info.name))
-                .collect(),
+/// A DS value list (ContourData): each value as written, parsed as a decimal number, or a
+/// [`ReadErrorKind::BadValue`] naming the value's index and text. An empty element has no
+/// values.
+fn parse_ds<'s>(values: impl Iterator<Item = &'s str>) -> Result<Vec<f64>, ReadError> {
+    let values: Vec<&str> = values.collect();
+    if let [only] = values[..]
+        && unpad(only).is_empty()
+    {
+        return Ok(Vec::new());
+    }
+    values
+        .iter()
+        .enumerate()
+        .map(|(index, t)| {
+            super::read::parse_f64(unpad(t)).ok_or_else(|| {
+                ReadError::new(ReadErrorKind::BadValue {
+                    element: "ContourData",
+                    index,
+                    text: t.to_string(),
+                })
+            })
         })
-    })?;
-    let name = r.info.name.clone();
+        .collect()
+}
+
+/// The values of a contour's ContourData: decimal strings (DS; also when the element came as
+/// UN, an anonymiser's habit), or binary FD/FL values as some writers store them.
+fn contour_data(item: &InMemDicomObject) -> Result<Vec<f64>, ReadError> {
+    use dicom_core::value::{PrimitiveValue, Value};
+    let e = item
+        .element_opt(CONTOUR_DATA)
+        .ok()
+        .flatten()
+        .ok_or_else(|| dicom_err("ContourData (3006,0050) is missing"))?;
+    match e.value() {
+        Value::Primitive(PrimitiveValue::Strs(v)) => parse_ds(v.iter().map(String::as_str)),
+        Value::Primitive(PrimitiveValue::Str(s)) => parse_ds(s.split('\\')),
+        Value::Primitive(PrimitiveValue::F64(v)) => Ok(v.to_vec()),
+        Value::Primitive(PrimitiveValue::F32(v)) => Ok(v.iter().map(|&x| f64::from(x)).collect()),
+        Value::Primitive(PrimitiveValue::Empty) => Ok(Vec::new()),
+        Value::Primitive(PrimitiveValue::U8(b)) if e.vr() == dicom_core::VR::UN => {
+            let t = std::str::from_utf8(b).map_err(|_| {
+                dicom_err("ContourData (3006,0050) stored as UN is not text (DS expected)")
+            })?;
+            parse_ds(t.split('\\'))
+        }
+        _ => Err(dicom_err(format!(
+            "ContourData (3006,0050) has value representation {}, not decimal strings (DS)",
+            e.vr()
+        ))),
+    }
+}
+
+/// NumberOfContourPoints as written: `None` when absent (the data counts itself), a
+/// [`ReadErrorKind::BadValue`] when it is not a non-negative integer.
+fn declared_points(item: &InMemDicomObject) -> Result<Option<u64>, ReadError> {
+    let Some(t) = text(item, NUMBER_OF_CONTOUR_POINTS) else {
+        return Ok(None);
+    };
+    t.parse::<u64>().map(Some).map_err(|_| {
+        ReadError::new(ReadErrorKind::BadValue {
+            element: "NumberOfContourPoints",
+            index: 0,
+            text: t,
+        })
+    })
+}
+
+fn read_roi_in(
+    obj: &InMemDicomObject,
+    roi: Option<&str>,
+) -> Result<(ContourStack, String), ReadError> {
+    let all = rois(obj)?;
+    let r = select(&all, roi)?;
+    let name = if r.info.in_structure_set {
+        r.info.name.clone()
+    } else {
+        r.info.number.to_string()
+    };
     if r.contours.is_empty() {
         return Err(ReadError::new(ReadErrorKind::EmptyRoi { roi: name }));
     }
-    if let Some((t, _)) = r
-        .info
-        .geometric_types
+    let types: Vec<Option<String>> = r
+        .contours
         .iter()
-        .find(|(t, _)| t != "CLOSED_PLANAR")
+        .map(|c| opt_str(c, CONTOUR_GEOMETRIC_TYPE))
+        .collect();
+    if let Some(first) = types
+        .iter()
+        .position(|t| t.as_deref() != Some("CLOSED_PLANAR"))
     {
+        let Some(t) = &types[first] else {
+            return Err(dicom_err(format!(
+                "ROI {name:?}: ContourGeometricType (3006,0042) is missing (CLOSED_PLANAR \
+                 expected; {} of the {} contours lack it)",
+                types.iter().filter(|t| t.is_none()).count(),
+                types.len()
+            ))
+            .in_contour(first));
+        };
         return Err(ReadError::new(ReadErrorKind::NotClosedPlanar {
             roi: name,
             geometric_type: t.clone(),
-        }));
+            count: types.iter().filter(|u| u.as_ref() == Some(t)).count() as u32,
+            total: types.len() as u32,
+        })
+        .in_contour(first));
     }
     let mut levels: Vec<Level> = Vec::new();
     for (ci, item) in r.contours.iter().enumerate() {
-        let data = item
-            .element_opt(CONTOUR_DATA)
-            .ok()
-            .flatten()
-            .ok_or_else(|| dicom_err("contour without ContourData").in_contour(ci))?
-            .to_multi_float64()
-            .map_err(|e| dicom_err(format!("ContourData: {e}")).in_contour(ci))?;
+        let data = contour_data(item).map_err(|e| e.in_contour(ci))?;
         if data.len() % 3 != 0 {
             return Err(dicom_err(format!(
                 "ContourData has {} values, not a multiple of 3",
@@ -261,12 +602,12 @@ fn read_roi_in(obj: &InMemDicomObject, roi: &str) -> Result<(ContourStack, Strin
             .in_contour(ci));
         }
         let n = data.len() / 3;
-        if let Some(declared) = opt_int(item, NUMBER_OF_CONTOUR_POINTS)
-            && declared != n as i64
+        if let Some(declared) = declared_points(item).map_err(|e| e.in_contour(ci))?
+            && declared != n as u64
         {
             return Err(ReadError::new(ReadErrorKind::CountMismatch {
                 what: "NumberOfContourPoints".into(),
-                declared: declared.max(0) as u64,
+                declared,
                 found: n as u64,
             })
             .in_contour(ci));
@@ -311,18 +652,9 @@ fn read_roi_in(obj: &InMemDicomObject, roi: &str) -> Result<(ContourStack, Strin
     Ok((ContourStack { levels }, name))
 }
 
-/// For [`super::read`]: the ROI's stack, or the typed refusal.
+/// For [`super::read`]: the ROI's stack, or the typed refusal. Without `roi`, the only ROI
+/// with contours is read; with several, the refusal lists them all.
 pub(crate) fn parse_for_surface(bytes: &[u8], roi: Option<&str>) -> Result<RawInput, ReadError> {
-    let Some(roi) = roi else {
-        let available = list_rois(bytes)?
-            .into_iter()
-            .map(|r| format!("{} {:?}", r.number, r.name))
-            .collect();
-        return Err(ReadError::new(ReadErrorKind::NoSuchRoi {
-            requested: "(none given: choose one with --roi)".into(),
-            available,
-        }));
-    };
     let obj = open_bytes(bytes)?;
     let (stack, name) = read_roi_in(&obj, roi)?;
     Ok(RawInput {
@@ -391,8 +723,9 @@ mod lengths {
         let left = b.len().saturating_sub(value);
         if len as usize > left {
             return Err(ReadError::new(ReadErrorKind::Dicom(format!(
-                "element {tag} at byte {header} declares a value of {len} bytes, \
-                 but only {left} bytes are left (corrupted length, refused before allocating)"
+                "the file ends before element {tag} at byte {header} does: it declares a \
+                 value of {len} bytes, but only {left} bytes are left (a truncated file or a \
+                 corrupted length; refused before allocating)"
             ))));
         }
         Ok(value + len as usize)
@@ -427,29 +760,37 @@ mod lengths {
         }
     }
 
-    /// A file from its `DICM` magic at `magic`: the file meta group (explicit VR little
-    /// endian, as long as its group length says), then the data set in the transfer syntax
-    /// the meta group names.
-    pub(super) fn check_file(b: &[u8], magic: usize) -> Result<(), ReadError> {
+    /// The file meta group after the `DICM` magic at `magic` (explicit VR little endian, as
+    /// long as its group length says), its lengths checked: the transfer syntax UID it names
+    /// (padding removed) and where the data set starts, or `None` where the walk gives no
+    /// verdict (no group length, an undefined length, no TransferSyntaxUID, a header cut
+    /// short).
+    pub(super) fn check_meta(b: &[u8], magic: usize) -> Result<Option<(String, usize)>, ReadError> {
         let mut pos = magic + 4;
         let Some((tag, _, len, h)) = header(b, pos, Encoding::ExplicitLe) else {
-            return Ok(());
+            return Ok(None);
         };
         if tag != Tag(0x0002, 0x0000) || len != 4 {
-            return Ok(());
+            return Ok(None);
         }
         let Some(group_length) = u32_at(b, pos + h, false) else {
-            return Ok(());
+            return Ok(None);
         };
         pos += h + 4;
         let meta_start = pos;
         let mut ts: Option<&[u8]> = None;
         while pos - meta_start < group_length as usize {
             let Some((tag, _, len, h)) = header(b, pos, Encoding::ExplicitLe) else {
-                return Ok(());
+                // (`header` fails only when the bytes run out.)
+                return Err(ReadError::new(ReadErrorKind::Dicom(format!(
+                    "the file ends inside its file meta group, at byte {}: the group declares \
+                     {group_length} bytes from byte {meta_start} (a truncated file or a \
+                     corrupted group length)",
+                    b.len()
+                ))));
             };
             if len == UNDEFINED {
-                return Ok(());
+                return Ok(None);
             }
             let next = fits(b, tag, pos, pos + h, len)?;
             if tag == Tag(0x0002, 0x0010) {
@@ -457,16 +798,10 @@ mod lengths {
             }
             pos = next;
         }
-        let Some(ts) = ts else { return Ok(()) };
-        let uid = String::from_utf8_lossy(ts);
-        let enc = match uid.trim_end_matches(['\0', ' ']) {
-            "1.2.840.10008.1.2" => Encoding::ImplicitLe,
-            "1.2.840.10008.1.2.2" => Encoding::ExplicitBe,
-            // Deflated explicit VR little endian: not supported by this build of the parser.
-            "1.2.840.10008.1.2.1.99" => return Ok(()),
-            _ => Encoding::ExplicitLe,
-        };
-        check_data_set(b, pos, enc)
+        Ok(ts.map(|ts| {
+            let uid = String::from_utf8_lossy(ts);
+            (uid.trim_end_matches(['\0', ' ']).to_string(), pos)
+        }))
     }
 
     /// A data set from `start` to the end of `b`, walked as dicom-parser's `DataSetReader`
@@ -507,6 +842,14 @@ mod lengths {
             }
             let Some((tag, vr, len, h)) = header(b, pos, enc) else {
                 // Cut short: the parser ends (at a tag) or fails; it allocates nothing more.
+                // A part of a header left means the file was cut inside it.
+                if pos < b.len() {
+                    return Err(ReadError::new(ReadErrorKind::Dicom(format!(
+                        "the file ends inside the header of the element at byte {pos} \
+                         (only {} bytes of it are left): a truncated file",
+                        b.len() - pos
+                    ))));
+                }
                 return Ok(());
             };
             let value = pos + h;

@@ -150,3 +150,48 @@ pub fn body() -> Roi {
         vec![Item::closed(&square(0.0)), Item::closed(&square(2.0))],
     )
 }
+
+/// `dataset(rois)` with the StructureSetROISequence items at `drop` removed (their
+/// ROIContourSequence items stay): orphan items, or one ROI split over several items when
+/// two `rois` share a number and one of the pair is dropped.
+pub fn dataset_without_set_items(rois: &[Roi], drop: &[usize]) -> InMemDicomObject {
+    let mut obj = dataset(rois);
+    let kept: Vec<InMemDicomObject> = obj
+        .element(STRUCTURE_SET_ROI_SEQUENCE)
+        .unwrap()
+        .items()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| !drop.contains(k))
+        .map(|(_, o)| o.clone())
+        .collect();
+    obj.put(sq(STRUCTURE_SET_ROI_SEQUENCE, kept));
+    obj
+}
+
+/// A file: 128-byte preamble, `DICM`, a file meta group naming `ts_uid`, then `data_set` (the
+/// data set's bytes, already in that transfer syntax).
+pub fn file_with_meta(ts_uid: &str, data_set: &[u8]) -> Vec<u8> {
+    let meta = dicom_object::meta::FileMetaTableBuilder::new()
+        .media_storage_sop_class_uid("1.2.840.10008.5.1.4.1.1.481.3")
+        .media_storage_sop_instance_uid("1.2.826.0.1.3680043.2.1125.1")
+        .transfer_syntax(ts_uid)
+        .implementation_class_uid("1.2.826.0.1.3680043.2.1125.2")
+        .build()
+        .unwrap();
+    let mut out = vec![0u8; 128];
+    out.extend_from_slice(b"DICM");
+    meta.write(&mut out).unwrap();
+    out.extend_from_slice(data_set);
+    out
+}
+
+/// Raw deflate (RFC 1951, no zlib header), as Deflated Explicit VR Little Endian stores the
+/// data set.
+pub fn deflate(bytes: &[u8]) -> Vec<u8> {
+    use std::io::Write;
+    let mut e = flate2::write::DeflateEncoder::new(Vec::new(), flate2::Compression::default());
+    e.write_all(bytes).unwrap();
+    e.finish().unwrap()
+}
