@@ -468,3 +468,42 @@ fn cli_takes_a_negative_roi_number_and_lists_orphans() {
     assert!(line.contains("not in StructureSetROISequence"), "{out}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A sagittal (x = const) or coronal (y = const) contour is refused with what it is, not as
+/// "vertex 1 is off its level's plane"; a contour off its z plane otherwise stays that error.
+#[test]
+fn sagittal_and_coronal_contours_are_named() {
+    for (axis, swap) in [('x', [2usize, 0, 1]), ('y', [0, 2, 1])] {
+        // The square's (x, y, z) with its z moved into the `axis` coordinate.
+        let plane = |c: f64| -> Vec<[f64; 3]> {
+            square(c)
+                .iter()
+                .map(|p| [p[swap[0]], p[swap[1]], p[swap[2]]])
+                .collect()
+        };
+        let bytes = rtstruct(&[roi(
+            1,
+            "S",
+            vec![Item::closed(&plane(0.0)), Item::closed(&plane(2.0))],
+        )]);
+        match err(&bytes, Some("S")).kind {
+            ReadErrorKind::NotAxial { axis: a, value } => {
+                assert_eq!((a, value), (axis, 0.0));
+            }
+            k => panic!("{axis}: {k:?}"),
+        }
+    }
+    let mut tilted = square(0.0).to_vec();
+    tilted[1][2] = 0.5;
+    let bytes = rtstruct(&[roi(1, "T", vec![Item::closed(&tilted)])]);
+    assert!(
+        matches!(
+            err(&bytes, Some("T")).kind,
+            ReadErrorKind::Contour {
+                defect: delone::contour::ContourDefect::OffPlane { vertex: 1 },
+                ..
+            }
+        ),
+        "tilted"
+    );
+}

@@ -98,6 +98,9 @@ pub enum ReadErrorKind {
     },
     /// DICOM: the file's transfer syntax (its UID and name) is not one this reader decodes.
     UnsupportedTransferSyntax { uid: String, name: String },
+    /// RT Structure Set: a contour lies on a plane of constant x or y (sagittal, coronal), not
+    /// z = const; the reader takes axial contours only.
+    NotAxial { axis: char, value: f64 },
 }
 
 impl ReadError {
@@ -211,6 +214,12 @@ impl fmt::Display for ReadErrorKind {
                 "ROI {:?} is ambiguous: it matches {}; choose one by number",
                 one_line(requested),
                 one_line(&candidates.join(", "))
+            ),
+            NotAxial { axis, value } => write!(
+                f,
+                "the contour lies on the plane {axis} = {value} ({}), not z = const: RT contours \
+                 are read on axial planes only",
+                if *axis == 'x' { "sagittal" } else { "coronal" }
             ),
             BadValue {
                 element,

@@ -633,6 +633,16 @@ fn read_roi_in(
         }
         // Group by exact z; a contour must lie on one z.
         if let Some(k) = data.chunks_exact(3).position(|c| c[2] != z) {
+            // A sagittal or coronal contour (every point with the first one's x, or y): say so.
+            for (axis, i) in [('x', 0), ('y', 1)] {
+                if data.chunks_exact(3).all(|c| c[i] == data[i]) {
+                    return Err(ReadError::new(ReadErrorKind::NotAxial {
+                        axis,
+                        value: data[i],
+                    })
+                    .in_contour(ci));
+                }
+            }
             let level = levels.iter().filter(|l| l.z < z).count();
             return Err(ReadError::new(ReadErrorKind::Contour {
                 level,
