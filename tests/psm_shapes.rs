@@ -369,3 +369,34 @@ fn noisy_scan_like_torso_stack_needing_a_chain() {
     // No contour edge is lost on this stack (a fan removal could lose some; none does here).
     assert!(d.contour_edges_missing.is_empty(), "{d:?}");
 }
+
+/// Two concentric circles of 1000 points each, coordinates rounded to 0.001 (as an RT
+/// Structure Set's decimal strings may be): at that spacing (0.06) the rounding makes the
+/// contours zigzag, and the notches' external triangles, whose Voronoi vertices lie far
+/// across the disc, give non-manifold places that only forced repairs resolve (README, known
+/// limits). What must hold: a checked mesh of the frustum's genus, every input vertex on it,
+/// and departures from the cross-sections reported exactly as they are.
+#[test]
+fn dense_rounded_concentric_circles_give_a_checked_mesh() {
+    use delone::predicates::Point2;
+    let ring = |r: f64| -> Vec<Point2> {
+        (0..1000)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / 1000.0;
+                let q = |v: f64| (v * 1000.0).round() / 1000.0;
+                Point2::new(q(r * a.cos()), q(r * a.sin()))
+            })
+            .collect()
+    };
+    let stack = ContourStack {
+        levels: vec![
+            slicer::level(0.0, vec![ring(9.119)]),
+            slicer::level(4.4, vec![ring(14.847)]),
+        ],
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
+    eprintln!("repairs {:?}", r.stats.repairs);
+    assert_cross_section_stats(&stack, &r);
+    let g: Vec<i64> = r.stats.shells.iter().map(|s| s.genus).collect();
+    assert_eq!(g, [0], "{:?}", r.stats.repairs);
+}
