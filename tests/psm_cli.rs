@@ -123,3 +123,46 @@ fn overlap_threshold_zero_turns_the_2dss_off() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Parallel planes that are not z = const (SLC 1, planes x = c): the PSM works on the stack
+/// rotated to z = const, and the mesh written is back in the input's frame — every input
+/// point is a mesh vertex, exactly (the frame of an axis-aligned normal is a signed
+/// permutation). Before, the mesh was written in the rotated frame.
+#[test]
+fn sagittal_planes_give_a_mesh_in_the_input_frame() {
+    let dir = std::env::temp_dir().join(format!("delone-psm-cli-sag-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut slc = String::from("SLC 1\nS 3\n");
+    let mut points = Vec::new();
+    for (k, x) in [0.0f64, 1.0, 2.0].into_iter().enumerate() {
+        let r = [1.0, 1.5, 1.0][k];
+        slc += &format!("v 12 o {x} 0 0 n 1 0 0\n{{\n");
+        for i in 0..12 {
+            let a = std::f64::consts::TAU * i as f64 / 12.0;
+            let p = [x, 5.0 + r * a.cos(), 7.0 + r * a.sin()];
+            slc += &format!("{:?} {:?} {:?}\n", p[0], p[1], p[2]);
+            points.push(p);
+        }
+        slc += "}\n";
+    }
+    std::fs::write(dir.join("sag.slc"), slc).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+        .args(["reconstruct", "sag.slc", "-o", "sag.ply", "-q"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mesh = read_mesh(dir.join("sag.ply")).unwrap();
+    assert!(check(&mesh).is_ok());
+    for p in &points {
+        assert!(
+            mesh.vertices.iter().any(|v| [v.x, v.y, v.z] == *p),
+            "input point {p:?} is not a mesh vertex"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -14,6 +14,7 @@
 //!   `--quiet`. `--stats FILE` writes the run statistics ([`crate::psm::stats::Stats`]) as JSON.
 
 use super::{CliResult, ReconstructArgs};
+use crate::contour::StackConversion;
 use crate::io::read::{Format, ReadOptions, read_contours, read_contours_from_bytes};
 use crate::psm::{PsmOptions, Stage, reconstruct_with};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -83,8 +84,26 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     };
     let result = reconstruct_with(stack, Some(cbr), &psm);
     bar.finish_and_clear();
-    let r = result?;
-    // Checked inside the PSM (`r.report`); not checked a second time.
+    let mut r = result?;
+    // Parallel planes that are not z = const were rotated to z = const for the PSM
+    // (`CrossSections::to_stack`): the mesh goes back to the input's frame, p = x' e1 + y' e2
+    // + z' e3 (exact for axis-aligned planes, whose frame entries are 0 and ±1; rounded once
+    // otherwise), and is checked again there.
+    if let Some(StackConversion::Rotated { frame, .. }) = &input.conversion {
+        let [e1, e2, e3] = *frame;
+        for p in &mut r.mesh.vertices {
+            let (a, b, c) = (p.x, p.y, p.z);
+            *p = crate::predicates::Point3::new(
+                a * e1[0] + b * e2[0] + c * e3[0],
+                a * e1[1] + b * e2[1] + c * e3[1],
+                a * e1[2] + b * e2[2] + c * e3[2],
+            );
+        }
+        r.report = crate::mesh::require_ok(&r.mesh).map_err(|e| {
+            format!("the mesh rotated back to the input's planes fails the check: {e}")
+        })?;
+    }
+    // Checked inside the PSM (`r.report`), or again after the rotation back.
     crate::io::mesh_formats::write_checked_mesh(&out, &r.mesh, &r.report)?;
     if let Some(png) = &args.preview {
         super::preview::write_preview(&r.mesh, &r.report, png)?;
