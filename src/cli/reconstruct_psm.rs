@@ -89,15 +89,9 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     // (`CrossSections::to_stack`): the mesh goes back to the input's frame, p = x' e1 + y' e2
     // + z' e3 (exact for axis-aligned planes, whose frame entries are 0 and ±1; rounded once
     // otherwise), and is checked again there.
-    if let Some(StackConversion::Rotated { frame, .. }) = &input.conversion {
-        let [e1, e2, e3] = *frame;
+    if let Some(conv @ StackConversion::Rotated { .. }) = &input.conversion {
         for p in &mut r.mesh.vertices {
-            let (a, b, c) = (p.x, p.y, p.z);
-            *p = crate::predicates::Point3::new(
-                a * e1[0] + b * e2[0] + c * e3[0],
-                a * e1[1] + b * e2[1] + c * e3[1],
-                a * e1[2] + b * e2[2] + c * e3[2],
-            );
+            *p = conv.to_input_frame(*p);
         }
         r.report = crate::mesh::require_ok(&r.mesh).map_err(|e| {
             format!("the mesh rotated back to the input's planes fails the check: {e}")

@@ -252,7 +252,9 @@ impl CrossSections {
     /// Otherwise the points are rotated by an orthonormal frame whose third axis is the first
     /// normal (f64 constructions rounded once, then input; `Rotated` says how far the rotated
     /// points are from their level's z, which is the mean of theirs). Returns `None` when the
-    /// planes are not parallel or a normal is degenerate. The result should be validated.
+    /// planes are not parallel or a normal is degenerate. The result should be validated. A
+    /// mesh built from a rotated stack is in the rotated frame: map its vertices back with
+    /// [`StackConversion::to_input_frame`].
     pub fn to_stack(&self) -> Option<(ContourStack, StackConversion)> {
         if !self.all_parallel() {
             return None;
@@ -357,6 +359,25 @@ pub enum StackConversion {
         frame: [[f64; 3]; 3],
         max_offset: f64,
     },
+}
+
+impl StackConversion {
+    /// A point of the stack's frame (a mesh vertex built from the stack) in the input's frame:
+    /// `p = x' e1 + y' e2 + z' e3` for `Rotated` (exact when the frame's entries are 0 and ±1,
+    /// axis-aligned normals; rounded once otherwise), unchanged for `Exact`.
+    pub fn to_input_frame(&self, p: Point3) -> Point3 {
+        match self {
+            StackConversion::Exact => p,
+            StackConversion::Rotated {
+                frame: [e1, e2, e3],
+                ..
+            } => Point3::new(
+                p.x * e1[0] + p.y * e2[0] + p.z * e3[0],
+                p.x * e1[1] + p.y * e2[1] + p.z * e3[1],
+                p.x * e1[2] + p.y * e2[2] + p.z * e3[2],
+            ),
+        }
+    }
 }
 
 impl ContourStack {
