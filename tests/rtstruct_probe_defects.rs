@@ -469,10 +469,12 @@ fn cli_takes_a_negative_roi_number_and_lists_orphans() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// A sagittal (x = const) or coronal (y = const) contour is refused with what it is, not as
-/// "vertex 1 is off its level's plane"; a contour off its z plane otherwise stays that error.
+/// A sagittal (x = const) or coronal (y = const) ROI is read as sections on those planes
+/// (the stack view is the exact rotation to z = const); one such contour among axial ones is
+/// refused with what it is, not as "vertex 1 is off its level's plane"; a tilted contour stays
+/// that error.
 #[test]
-fn sagittal_and_coronal_contours_are_named() {
+fn sagittal_and_coronal_contours_are_read_or_named() {
     for (axis, swap) in [('x', [2usize, 0, 1]), ('y', [0, 2, 1])] {
         // The square's (x, y, z) with its z moved into the `axis` coordinate.
         let plane = |c: f64| -> Vec<[f64; 3]> {
@@ -486,9 +488,45 @@ fn sagittal_and_coronal_contours_are_named() {
             "S",
             vec![Item::closed(&plane(0.0)), Item::closed(&plane(2.0))],
         )]);
-        match err(&bytes, Some("S")).kind {
+        let input = read(&bytes, Some("S")).unwrap_or_else(|e| panic!("{axis}: {e}"));
+        assert_eq!(input.sections.sections.len(), 2, "{axis}");
+        for s in &input.sections.sections {
+            let n = s.plane.normal;
+            assert_eq!(
+                [n.x, n.y, n.z],
+                if axis == 'x' {
+                    [1.0, 0.0, 0.0]
+                } else {
+                    [0.0, 1.0, 0.0]
+                }
+            );
+        }
+        let (stack, conv) = input.sections.to_stack().expect("parallel planes");
+        assert_eq!(stack.levels.len(), 2, "{axis}");
+        // The rotation back gives every input point exactly (in either winding: the reader
+        // orients the contours).
+        for (l, c) in stack.levels.iter().zip([0.0, 2.0]) {
+            let back: Vec<[f64; 3]> = l.contours[0]
+                .points
+                .iter()
+                .map(|q| {
+                    let b = conv.to_input_frame(delone::predicates::Point3::new(q.x, q.y, l.z));
+                    [b.x, b.y, b.z]
+                })
+                .collect();
+            for want in plane(c) {
+                assert!(back.contains(&want), "{axis}: {want:?} not in {back:?}");
+            }
+        }
+        // Mixed with an axial contour: refused as not axial.
+        let bytes = rtstruct(&[roi(
+            1,
+            "M",
+            vec![Item::closed(&square(0.0)), Item::closed(&plane(2.0))],
+        )]);
+        match err(&bytes, Some("M")).kind {
             ReadErrorKind::NotAxial { axis: a, value } => {
-                assert_eq!((a, value), (axis, 0.0));
+                assert_eq!((a, value), (axis, 2.0));
             }
             k => panic!("{axis}: {k:?}"),
         }

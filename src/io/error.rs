@@ -98,8 +98,10 @@ pub enum ReadErrorKind {
     },
     /// DICOM: the file's transfer syntax (its UID and name) is not one this reader decodes.
     UnsupportedTransferSyntax { uid: String, name: String },
-    /// RT Structure Set: a contour lies on a plane of constant x or y (sagittal, coronal), not
-    /// z = const; the reader takes axial contours only.
+    /// RT Structure Set: a contour lies on a plane of constant x or y (sagittal, coronal) while
+    /// others do not: an ROI's contours must be all axial (z = const), all sagittal or all
+    /// coronal (`rtstruct::read_roi`, which returns a stack, refuses sagittal and coronal ROIs
+    /// this way too: read them with `read::read_contours`).
     NotAxial { axis: char, value: f64 },
 }
 
@@ -217,8 +219,8 @@ impl fmt::Display for ReadErrorKind {
             ),
             NotAxial { axis, value } => write!(
                 f,
-                "the contour lies on the plane {axis} = {value} ({}), not z = const: RT contours \
-                 are read on axial planes only",
+                "the contour lies on the plane {axis} = {value} ({}) while others do not: an \
+                 ROI's contours must be all axial (z = const), all sagittal or all coronal",
                 if *axis == 'x' { "sagittal" } else { "coronal" }
             ),
             BadValue {

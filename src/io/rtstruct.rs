@@ -46,14 +46,20 @@
 //!   decimal strings are parsed); every point of a contour must have its first point's z.
 //!   Holes are separate contours on the same slice, whatever their winding: the nesting forest
 //!   decides (SPEC.md §1).
+//! * An ROI whose contours all lie on planes of constant x (sagittal), or all of constant y
+//!   (coronal), is read as sections on those planes (exact values, one section per value);
+//!   the reader's `CrossSections::to_stack` rotates them to z = const exactly (a signed
+//!   permutation). One such contour among axial ones is [`ReadErrorKind::NotAxial`].
 //! * Contour indices in errors are 0-based over the ROI's ContourSequence items, counted on
 //!   across its ROIContourSequence items in file order (the second item's first contour
 //!   follows the first item's last).
 
 use super::error::{ReadError, ReadErrorKind};
 use super::read::{Raw, RawInput};
-use crate::contour::{Contour, ContourStack, Level, SourceRef};
-use crate::predicates::Point2;
+use crate::contour::{
+    Contour, ContourStack, CrossSections, Level, PlanarContour, Plane, Section, SourceRef,
+};
+use crate::predicates::{Point2, Point3};
 use dicom_core::Tag;
 use dicom_object::{InMemDicomObject, OpenFileOptions};
 
@@ -480,7 +486,19 @@ fn select<'r, 'a>(rois: &'r [Roi<'a>], wanted: Option<&str>) -> Result<&'r Roi<'
 /// Reads one ROI's CLOSED_PLANAR contours into a stack (levels sorted by z; no validation).
 pub fn read_roi(bytes: &[u8], roi: &str) -> Result<ContourStack, ReadError> {
     let obj = open_bytes(bytes)?;
-    read_roi_in(&obj, Some(roi)).map(|r| r.0)
+    match read_roi_in(&obj, Some(roi))?.0 {
+        Raw::Stack(s) => Ok(s),
+        // Sagittal or coronal contours: read them with `read::read_contours` (sections view).
+        Raw::Sections(cs) => {
+            let p = cs.sections.first().map(|s| s.plane.origin);
+            let (axis, value) = match p {
+                Some(o) if o.x != 0.0 || o.y == 0.0 => ('x', o.x),
+                Some(o) => ('y', o.y),
+                None => ('x', 0.0),
+            };
+            Err(ReadError::new(ReadErrorKind::NotAxial { axis, value }))
+        }
+    }
 }
 
 /// A DS value list (ContourData): each value as written, parsed as a decimal number, or a
@@ -551,10 +569,7 @@ fn declared_points(item: &InMemDicomObject) -> Result<Option<u64>, ReadError> {
     })
 }
 
-fn read_roi_in(
-    obj: &InMemDicomObject,
-    roi: Option<&str>,
-) -> Result<(ContourStack, String), ReadError> {
+fn read_roi_in(obj: &InMemDicomObject, roi: Option<&str>) -> Result<(Raw, String), ReadError> {
     let all = rois(obj)?;
     let r = select(&all, roi)?;
     let name = if r.info.in_structure_set {
@@ -593,25 +608,7 @@ fn read_roi_in(
     }
     let mut levels: Vec<Level> = Vec::new();
     for (ci, item) in r.contours.iter().enumerate() {
-        let data = contour_data(item).map_err(|e| e.in_contour(ci))?;
-        if data.len() % 3 != 0 {
-            return Err(dicom_err(format!(
-                "ContourData has {} values, not a multiple of 3",
-                data.len()
-            ))
-            .in_contour(ci));
-        }
-        let n = data.len() / 3;
-        if let Some(declared) = declared_points(item).map_err(|e| e.in_contour(ci))?
-            && declared != n as u64
-        {
-            return Err(ReadError::new(ReadErrorKind::CountMismatch {
-                what: "NumberOfContourPoints".into(),
-                declared,
-                found: n as u64,
-            })
-            .in_contour(ci));
-        }
+        let data = checked_contour_data(ci, item)?;
         let Some(&z) = data.get(2) else {
             return Err(ReadError::new(ReadErrorKind::Contour {
                 level: 0,
@@ -636,6 +633,12 @@ fn read_roi_in(
             // A sagittal or coronal contour (every point with the first one's x, or y): say so.
             for (axis, i) in [('x', 0), ('y', 1)] {
                 if data.chunks_exact(3).all(|c| c[i] == data[i]) {
+                    // Every contour on a plane of constant x (or y): the sections view; the
+                    // reader's `CrossSections::to_stack` turns it into a stack exactly (the
+                    // frame of an axis-aligned normal is a signed permutation).
+                    if let Some(cs) = sections_on_axis(&r.contours, i)? {
+                        return Ok((Raw::Sections(cs), name));
+                    }
                     return Err(ReadError::new(ReadErrorKind::NotAxial {
                         axis,
                         value: data[i],
@@ -659,16 +662,86 @@ fn read_roi_in(
         }
     }
     levels.sort_by(|a, b| a.z.total_cmp(&b.z));
-    Ok((ContourStack { levels }, name))
+    Ok((Raw::Stack(ContourStack { levels }), name))
+}
+
+/// ContourData of contour `ci`, its value count and NumberOfContourPoints checked.
+fn checked_contour_data(ci: usize, item: &InMemDicomObject) -> Result<Vec<f64>, ReadError> {
+    let data = contour_data(item).map_err(|e| e.in_contour(ci))?;
+    if data.len() % 3 != 0 {
+        return Err(dicom_err(format!(
+            "ContourData has {} values, not a multiple of 3",
+            data.len()
+        ))
+        .in_contour(ci));
+    }
+    let n = data.len() / 3;
+    if let Some(declared) = declared_points(item).map_err(|e| e.in_contour(ci))?
+        && declared != n as u64
+    {
+        return Err(ReadError::new(ReadErrorKind::CountMismatch {
+            what: "NumberOfContourPoints".into(),
+            declared,
+            found: n as u64,
+        })
+        .in_contour(ci));
+    }
+    Ok(data)
+}
+
+/// The contours as sections on planes of constant coordinate `axis` (0: x, sagittal; 1: y,
+/// coronal), one section per exact value; `None` when some contour is not on such a plane.
+fn sections_on_axis(
+    items: &[&InMemDicomObject],
+    axis: usize,
+) -> Result<Option<CrossSections>, ReadError> {
+    let mut sections: Vec<Section> = Vec::new();
+    for (ci, item) in items.iter().enumerate() {
+        let data = checked_contour_data(ci, item)?;
+        let Some(&v) = data.get(axis) else {
+            return Ok(None);
+        };
+        if !v.is_finite() || data.chunks_exact(3).any(|c| c[axis] != v) {
+            return Ok(None);
+        }
+        let mut origin = [0.0; 3];
+        origin[axis] = v;
+        let mut normal = [0.0; 3];
+        normal[axis] = 1.0;
+        let plane = Plane {
+            origin: Point3::new(origin[0], origin[1], origin[2]),
+            normal: Point3::new(normal[0], normal[1], normal[2]),
+        };
+        let contour = PlanarContour {
+            plane,
+            points: data
+                .chunks_exact(3)
+                .map(|c| Point3::new(c[0], c[1], c[2]))
+                .collect(),
+            source: SourceRef {
+                file: None,
+                line: None,
+                contour_index: ci,
+            },
+        };
+        match sections.iter_mut().find(|s| s.plane.origin == plane.origin) {
+            Some(s) => s.contours.push(contour),
+            None => sections.push(Section {
+                plane,
+                contours: vec![contour],
+            }),
+        }
+    }
+    Ok(Some(CrossSections { sections }))
 }
 
 /// For [`super::read`]: the ROI's stack, or the typed refusal. Without `roi`, the only ROI
 /// with contours is read; with several, the refusal lists them all.
 pub(crate) fn parse_for_surface(bytes: &[u8], roi: Option<&str>) -> Result<RawInput, ReadError> {
     let obj = open_bytes(bytes)?;
-    let (stack, name) = read_roi_in(&obj, roi)?;
+    let (raw, name) = read_roi_in(&obj, roi)?;
     Ok(RawInput {
-        raw: Raw::Stack(stack),
+        raw,
         lines: None,
         materials: Vec::new(),
         material: None,
