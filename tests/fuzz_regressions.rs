@@ -378,3 +378,33 @@ fn regression_slc_negative_zero_orientation() {
         }
     }
 }
+
+/// read_rtstruct (`tests/data/fuzz/rtstruct_tab_name_609c3d1d.dcm`, see the README there): an
+/// ROI named "\t±t" was listed under that name but `--roi` with it found nothing (requests
+/// were trimmed of all white space, names only of DICOM padding). Every listed ROI must be
+/// found by its listed name and by its number (or refused for another reason).
+#[test]
+fn regression_rtstruct_every_listed_roi_is_selectable() {
+    use delone::io::read::{Format, ReadOptions, read_contours_from_bytes};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/fuzz/rtstruct_tab_name_609c3d1d.dcm"
+    );
+    let bytes = std::fs::read(path).unwrap();
+    let rois = list_rois(&bytes).expect("the ROI list is readable");
+    assert!(rois.iter().any(|r| r.name == "\t±t"), "{rois:?}");
+    for roi in rois.iter().filter(|r| r.in_structure_set) {
+        for key in [roi.name.clone(), roi.number.to_string()] {
+            let options = ReadOptions {
+                roi: Some(key.clone()),
+                ..Default::default()
+            };
+            if let Err(e) = read_contours_from_bytes(&bytes, Format::RtStruct, &options) {
+                assert!(
+                    !matches!(e.kind, ReadErrorKind::NoSuchRoi { .. }),
+                    "listed ROI {key:?} not found: {e}"
+                );
+            }
+        }
+    }
+}

@@ -3,8 +3,9 @@
 //! ROIs can be listed, each listed ROI read for a surface (`read_contours_from_bytes` with the
 //! ROI's name, then with its number) is `Ok` or a typed error; on `Ok` both views re-validate
 //! (`common::check_input`), the stack holds exactly the listed number of contours and at least
-//! the listed number of points (the listing sums the declared counts; nothing may be dropped),
-//! and only `CLOSED_PLANAR` was listed for it. Reading without an ROI is refused.
+//! the listed number of points (the listing counts ContourData's points; nothing may be
+//! dropped), and only `CLOSED_PLANAR` was listed for it. Reading without an ROI is refused
+//! unless exactly one listed ROI has contours.
 #![no_main]
 
 #[path = "common/mod.rs"]
@@ -23,11 +24,20 @@ fuzz_target!(|data: &[u8]| {
         }
         Ok(r) => r,
     };
-    if let Ok(i) = read_contours_from_bytes(data, Format::RtStruct, &ReadOptions::default()) {
-        panic!("read without an ROI: {:?}", i.roi);
+    // Without an ROI only a file with exactly one ROI that has contours is read.
+    let with_contours = rois.iter().filter(|r| r.contours > 0).count();
+    match read_contours_from_bytes(data, Format::RtStruct, &ReadOptions::default()) {
+        Ok(i) => assert_eq!(with_contours, 1, "read without an ROI: {:?}", i.roi),
+        Err(e) => common::check_error(&e, None),
     }
     for info in rois.iter().take(4) {
-        for key in [info.name.clone(), info.number.to_string()] {
+        // An ROI missing from StructureSetROISequence has no name: only its number finds it.
+        let keys = if info.in_structure_set {
+            vec![info.name.clone(), info.number.to_string()]
+        } else {
+            vec![info.number.to_string()]
+        };
+        for key in keys {
             let options = ReadOptions {
                 roi: Some(key.clone()),
                 ..Default::default()
@@ -43,15 +53,26 @@ fuzz_target!(|data: &[u8]| {
                     common::check_input(&input, &options);
                     // Names and numbers may be ambiguous (two ROIs with one name): compare
                     // only with the ROI actually read.
-                    let Some(read) = rois.iter().find(|r| Some(&r.name) == input.roi.as_ref())
-                    else {
+                    // An ROI missing from StructureSetROISequence is named by its number.
+                    let Some(read) = rois.iter().find(|r| {
+                        let named = if r.in_structure_set {
+                            r.name.clone()
+                        } else {
+                            r.number.to_string()
+                        };
+                        Some(&named) == input.roi.as_ref()
+                    }) else {
                         panic!("read ROI {:?} is not listed", input.roi);
                     };
                     if read.number == info.number {
-                        let stack = input.stack.as_ref().expect("RT contours are parallel");
+                        // Axial, sagittal or coronal: parallel planes, so a stack, unless its
+                        // validation refused it (then the refusal says why).
+                        let Some(stack) = input.stack.as_ref() else {
+                            assert!(input.stack_refusal.is_some(), "no stack and no refusal");
+                            continue;
+                        };
                         assert_eq!(stack.contour_count(), read.contours, "contours dropped");
-                        // `points` sums the declared NumberOfContourPoints (absent: 0), which
-                        // the reader checks against the data when present.
+                        // `points` counts the points of ContourData.
                         assert!(stack.point_count() >= read.points, "points dropped");
                         assert!(
                             read.geometric_types

@@ -453,8 +453,10 @@ fn select<'r, 'a>(rois: &'r [Roi<'a>], wanted: Option<&str>) -> Result<&'r Roi<'
             _ => Err(no_such("(none given: choose one with --roi)".into())),
         };
     };
-    let w = wanted.trim();
-    let number = w.parse::<i64>().ok();
+    // Requests are trimmed as names are (DICOM padding: spaces and NULs), so that every
+    // listed name selects its ROI (a name may keep other white space, e.g. a tab).
+    let w = unpad(wanted);
+    let number = w.trim().parse::<i64>().ok();
     let mut candidates: Vec<&Roi<'a>> = rois
         .iter()
         .filter(|r| (r.info.in_structure_set && r.info.name == w) || Some(r.info.number) == number)
