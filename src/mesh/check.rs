@@ -597,13 +597,9 @@ fn self_intersections(mesh: &TriMesh, testable: &[bool]) -> Vec<[FaceId; 2]> {
         })
         .collect();
     let mut pairs: Vec<[FaceId; 2]> = bvh.par_self_overlaps(|f, g| {
+        // Duplicate faces (the same three vertices, reported as such) are neither cleared nor
+        // reported here: both tests leave faces sharing three vertices alone.
         let (ti, ui) = (tris[f as usize], tris[g as usize]);
-        let (mut k1, mut k2) = (ti, ui);
-        k1.sort_unstable();
-        k2.sort_unstable();
-        if k1 == k2 {
-            return None; // duplicate face, reported as such
-        }
         let tp = ti.map(|i| mesh.vertices[i as usize]);
         let up = ui.map(|i| mesh.vertices[i as usize]);
         let (pf, pg) = (&planes[f as usize], &planes[g as usize]);

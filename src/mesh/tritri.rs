@@ -274,10 +274,10 @@ pub fn faces_apart_by_planes(
         return false;
     };
     match shared {
-        None => ft.strictly_one_side(up) || fu.strictly_one_side(tp),
+        None => ft.strictly_one_side(&up) || fu.strictly_one_side(&tp),
         Some((i, j)) => {
-            ft.strictly_one_side2(up[(j + 1) % 3], up[(j + 2) % 3])
-                || fu.strictly_one_side2(tp[(i + 1) % 3], tp[(i + 2) % 3])
+            ft.strictly_one_side(&[up[(j + 1) % 3], up[(j + 2) % 3]])
+                || fu.strictly_one_side(&[tp[(i + 1) % 3], tp[(i + 2) % 3]])
         }
     }
 }

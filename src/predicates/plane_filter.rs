@@ -90,21 +90,15 @@ impl PlaneFilter {
         }
     }
 
-    /// Whether the three points are certified to lie strictly on one side of the plane
-    /// (then a triangle on them cannot meet the plane).
+    /// Whether the points (at least one) are certified to lie strictly on one side of the
+    /// plane: then a triangle or segment on them cannot meet it.
     #[inline]
-    pub fn strictly_one_side(&self, p: [Point3; 3]) -> bool {
-        match self.orient(p[0]) {
-            Some(s) => self.orient(p[1]) == Some(s) && self.orient(p[2]) == Some(s),
-            None => false,
-        }
-    }
-
-    /// Whether the two points are certified to lie strictly on one side of the plane.
-    #[inline]
-    pub fn strictly_one_side2(&self, p: Point3, q: Point3) -> bool {
-        match self.orient(p) {
-            Some(s) => self.orient(q) == Some(s),
+    pub fn strictly_one_side(&self, pts: &[Point3]) -> bool {
+        match pts.split_first() {
+            Some((&p, rest)) => match self.orient(p) {
+                Some(s) => rest.iter().all(|&q| self.orient(q) == Some(s)),
+                None => false,
+            },
             None => false,
         }
     }
@@ -195,8 +189,8 @@ mod tests {
         assert_eq!(f.orient(below), Some(orient3d(a, b, c, below)));
         assert_eq!(f.orient(below), Some(Sign::Positive));
         assert_eq!(f.orient(above), Some(Sign::Negative));
-        assert!(f.strictly_one_side([below, below, Point3::new(9.0, -4.0, -0.5)]));
-        assert!(!f.strictly_one_side([below, above, below]));
-        assert!(!f.strictly_one_side2(below, Point3::new(3.0, 3.0, 0.0)));
+        assert!(f.strictly_one_side(&[below, below, Point3::new(9.0, -4.0, -0.5)]));
+        assert!(!f.strictly_one_side(&[below, above, below]));
+        assert!(!f.strictly_one_side(&[below, Point3::new(3.0, 3.0, 0.0)]));
     }
 }
