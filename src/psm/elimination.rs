@@ -120,11 +120,15 @@ fn find(p: &mut [u32], mut x: u32) -> u32 {
     x
 }
 
+/// [`PhiVertices::lower_group`] of a vertex in no solid mapping group.
+pub const NO_GROUP: u32 = u32::MAX;
+
 /// What rule 0 needs of the 2DSS of a slab, per vertex of its two levels (`lower[v]`: vertex
 /// `v` of the lower level): whether it lies in a region mapped to Φ on the other side (the
 /// region's contour vertices and the vertices of its internal triangles, internal points
-/// included), and the index of the solid mapping group of its region (`u32::MAX`: none, e.g.
-/// a contour dropped by a filter).
+/// included), and the index of the solid mapping group of its region ([`NO_GROUP`]: none,
+/// e.g. a contour dropped by a filter; both group arrays empty when the slab has at most one
+/// solid group).
 #[derive(Clone, Debug, Default)]
 pub struct PhiVertices {
     pub lower: Vec<bool>,
@@ -146,41 +150,28 @@ pub fn eliminate(
     let n1 = lo.points.len() as u32;
     // Rule 0: a tetrahedron with a vertex in a region mapped to Φ (every tetrahedron of the
     // slab reaches the other level), or with vertices in two groups' regions.
+    // The entry of slab vertex `x` (the lower level's ids below `n1`) in per-level arrays.
+    fn entry<T: Copy>(lower: &[T], upper: &[T], x: u32, n1: u32) -> Option<T> {
+        if x < n1 {
+            lower.get(x as usize).copied()
+        } else {
+            upper.get((x - n1) as usize).copied()
+        }
+    }
     let unmapped = |t: &Tet| -> bool {
-        let Some(p) = phi else {
-            return false;
-        };
-        t.v.iter().any(|&x| {
-            if x < n1 {
-                p.lower.get(x as usize).copied().unwrap_or(false)
-            } else {
-                p.upper.get((x - n1) as usize).copied().unwrap_or(false)
-            }
+        phi.is_some_and(|p| {
+            t.v.iter()
+                .any(|&x| entry(&p.lower, &p.upper, x, n1).unwrap_or(false))
         })
     };
     let cross = |t: &Tet| -> bool {
-        let Some(p) = phi else {
-            return false;
-        };
-        let mut g = u32::MAX;
-        for &x in &t.v {
-            let h = if x < n1 {
-                p.lower_group.get(x as usize).copied().unwrap_or(u32::MAX)
-            } else {
-                p.upper_group
-                    .get((x - n1) as usize)
-                    .copied()
-                    .unwrap_or(u32::MAX)
-            };
-            if h == u32::MAX {
-                continue;
-            }
-            if g != u32::MAX && g != h {
-                return true;
-            }
-            g = h;
-        }
-        false
+        phi.is_some_and(|p| {
+            let mut groups =
+                t.v.iter()
+                    .filter_map(|&x| entry(&p.lower_group, &p.upper_group, x, n1))
+                    .filter(|&h| h != NO_GROUP);
+            groups.next().is_some_and(|g| groups.any(|h| h != g))
+        })
     };
     for t in tets {
         if unmapped(t) {

@@ -372,6 +372,11 @@ impl RefinedLevel {
         })
     }
 
+    /// Whether `a b` is a contour edge, in either direction.
+    pub fn is_contour_edge(&self, a: u32, b: u32) -> bool {
+        self.contour_edges.contains(&(a, b)) || self.contour_edges.contains(&(b, a))
+    }
+
     /// The neighbours of every vertex (Delone edges).
     pub fn adjacency(&self) -> Vec<Vec<u32>> {
         let mut adj = vec![Vec::new(); self.points.len()];

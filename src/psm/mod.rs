@@ -511,8 +511,7 @@ fn reconstruct_once(
     })
 }
 
-/// [`elimination::PhiVertices::lower_group`] of a vertex in no solid mapping group.
-const NO_GROUP: u32 = u32::MAX;
+use elimination::NO_GROUP;
 
 /// What rule 0 of the elimination needs of the slab's 2DSS: the vertices of its levels in
 /// regions mapped to Φ (the vertices of the Φ groups' contours, and of the internal triangles
@@ -523,56 +522,33 @@ fn phi_vertices(
     lo: &RefinedLevel,
     hi: &RefinedLevel,
 ) -> elimination::PhiVertices {
-    let mark = |lv: &RefinedLevel, contours: &mut dyn Iterator<Item = usize>| -> Vec<bool> {
-        let mut on = vec![false; lv.points.len()];
-        let mut phi_contour = vec![false; lv.contours.len()];
-        for c in contours {
-            if let Some(x) = phi_contour.get_mut(c) {
-                *x = true;
-            }
-        }
-        if !phi_contour.iter().any(|&x| x) {
-            return on;
-        }
-        let is_phi = |v: u32| {
-            let k = lv.vertex_contour[v as usize];
-            k != level::NO_CONTOUR && phi_contour.get(k as usize).copied().unwrap_or(false)
-        };
-        let mut seen = vec![false; lv.triangles.len()];
-        let mut stack: Vec<usize> = (0..lv.triangles.len())
-            .filter(|&t| lv.internal[t] && lv.triangles[t].iter().any(|&v| is_phi(v)))
-            .collect();
-        for &t in &stack {
-            seen[t] = true;
-        }
-        while let Some(t) = stack.pop() {
-            let tri = lv.triangles[t];
-            for k in 0..3 {
-                on[tri[k] as usize] = true;
-                let (a, b) = (tri[k], tri[(k + 1) % 3]);
-                if lv.contour_edges.contains(&(a, b)) || lv.contour_edges.contains(&(b, a)) {
-                    continue;
-                }
-                if let Some(&o) = lv.edge_tri.get(&(b, a))
-                    && lv.internal[o as usize]
-                    && !seen[o as usize]
-                {
-                    seen[o as usize] = true;
-                    stack.push(o as usize);
-                }
-            }
-        }
-        for (v, x) in on.iter_mut().enumerate() {
-            *x |= is_phi(v as u32);
-        }
-        on
-    };
+    // Φ: one label for the Φ groups' contours; groups: each solid group's index.
     let phi = || sim.groups.iter().filter(|m| m.phi().is_some());
-    // Per vertex, the solid mapping group of its region (rule 0, cross-group part): contour
-    // vertices by their contour; internal points by the region's internal triangles, flooded
-    // from those with a contour vertex across non-contour edges (an internal triangle joins
-    // vertices of one solid region only).
-    let label = |lv: &RefinedLevel, lower: bool| -> Vec<u32> {
+    let mark = |lv: &RefinedLevel, contours: &mut dyn Iterator<Item = usize>| -> Vec<bool> {
+        let mut of_contour = vec![NO_GROUP; lv.contours.len()];
+        for c in contours {
+            if let Some(x) = of_contour.get_mut(c) {
+                *x = 0;
+            }
+        }
+        if of_contour.iter().all(|&x| x == NO_GROUP) {
+            return vec![false; lv.points.len()];
+        }
+        region_labels(lv, &of_contour)
+            .into_iter()
+            .map(|x| x != NO_GROUP)
+            .collect()
+    };
+    // With one solid group no tetrahedron can join two: no labels (the usual slab).
+    let solid = sim
+        .groups
+        .iter()
+        .filter(|m| m.kind == similarity::RegionKind::Solid)
+        .count();
+    let groups = |lv: &RefinedLevel, lower: bool| -> Vec<u32> {
+        if solid < 2 {
+            return Vec::new();
+        }
         let mut of_contour = vec![NO_GROUP; lv.contours.len()];
         for (gi, m) in sim.groups.iter().enumerate() {
             if m.kind != similarity::RegionKind::Solid {
@@ -584,61 +560,70 @@ fn phi_vertices(
                 }
             }
         }
-        let mut g: Vec<u32> = lv
-            .vertex_contour
-            .iter()
-            .map(|&k| {
-                if k == level::NO_CONTOUR {
-                    NO_GROUP
-                } else {
-                    of_contour.get(k as usize).copied().unwrap_or(NO_GROUP)
-                }
-            })
-            .collect();
-        let mut tri_group = vec![NO_GROUP; lv.triangles.len()];
-        let mut stack: Vec<usize> = Vec::new();
-        for (t, tri) in lv.triangles.iter().enumerate() {
-            if let Some(&x) = tri
-                .iter()
-                .map(|&v| &g[v as usize])
-                .find(|&&x| x != NO_GROUP)
-                && lv.internal[t]
-            {
-                tri_group[t] = x;
-                stack.push(t);
-            }
-        }
-        while let Some(t) = stack.pop() {
-            let tri = lv.triangles[t];
-            for k in 0..3 {
-                let (a, b) = (tri[k], tri[(k + 1) % 3]);
-                if lv.contour_edges.contains(&(a, b)) || lv.contour_edges.contains(&(b, a)) {
-                    continue;
-                }
-                if let Some(&o) = lv.edge_tri.get(&(b, a))
-                    && lv.internal[o as usize]
-                    && tri_group[o as usize] == NO_GROUP
-                {
-                    tri_group[o as usize] = tri_group[t];
-                    stack.push(o as usize);
-                }
-            }
-        }
-        for (tri, &x) in lv.triangles.iter().zip(&tri_group) {
-            for &v in tri {
-                if x != NO_GROUP && g[v as usize] == NO_GROUP {
-                    g[v as usize] = x;
-                }
-            }
-        }
-        g
+        region_labels(lv, &of_contour)
     };
     elimination::PhiVertices {
         lower: mark(lo, &mut phi().flat_map(|m| m.lower.iter().copied())),
         upper: mark(hi, &mut phi().flat_map(|m| m.upper.iter().copied())),
-        lower_group: label(lo, true),
-        upper_group: label(hi, false),
+        lower_group: groups(lo, true),
+        upper_group: groups(hi, false),
     }
+}
+
+/// Per vertex of a level, the label of its region: a contour vertex has its contour's label
+/// (`of_contour`, [`NO_GROUP`] for none); every other vertex of an internal triangle that is
+/// face-connected across non-contour edges to an internal triangle with a labelled vertex gets
+/// that triangle's label (an internal triangle joins vertices of one region only, so the
+/// flood stays in the region of the contours it started from).
+fn region_labels(lv: &RefinedLevel, of_contour: &[u32]) -> Vec<u32> {
+    let mut g: Vec<u32> = lv
+        .vertex_contour
+        .iter()
+        .map(|&k| {
+            if k == level::NO_CONTOUR {
+                NO_GROUP
+            } else {
+                of_contour.get(k as usize).copied().unwrap_or(NO_GROUP)
+            }
+        })
+        .collect();
+    let mut tri_group = vec![NO_GROUP; lv.triangles.len()];
+    let mut stack: Vec<usize> = Vec::new();
+    for (t, tri) in lv.triangles.iter().enumerate() {
+        if let Some(&x) = tri
+            .iter()
+            .map(|&v| &g[v as usize])
+            .find(|&&x| x != NO_GROUP)
+            && lv.internal[t]
+        {
+            tri_group[t] = x;
+            stack.push(t);
+        }
+    }
+    while let Some(t) = stack.pop() {
+        let tri = lv.triangles[t];
+        for k in 0..3 {
+            let (a, b) = (tri[k], tri[(k + 1) % 3]);
+            if lv.is_contour_edge(a, b) {
+                continue;
+            }
+            if let Some(&o) = lv.edge_tri.get(&(b, a))
+                && lv.internal[o as usize]
+                && tri_group[o as usize] == NO_GROUP
+            {
+                tri_group[o as usize] = tri_group[t];
+                stack.push(o as usize);
+            }
+        }
+    }
+    for (tri, &x) in lv.triangles.iter().zip(&tri_group) {
+        for &v in tri {
+            if x != NO_GROUP && g[v as usize] == NO_GROUP {
+                g[v as usize] = x;
+            }
+        }
+    }
+    g
 }
 
 /// The surface's cross-sections against the refined levels (see [`CrossSections`]), read off
@@ -683,9 +668,7 @@ fn cross_sections(
     }
     let mut cs = CrossSections::default();
     for (li, lv) in levels.iter().enumerate() {
-        let is_contour = |a: u32, b: u32| {
-            lv.contour_edges.contains(&(a, b)) || lv.contour_edges.contains(&(b, a))
-        };
+        let is_contour = |a: u32, b: u32| lv.is_contour_edge(a, b);
         let missing = lv
             .contour_edges
             .iter()
