@@ -12,7 +12,7 @@ use delone::io::{ReadError, ReadErrorKind};
 use dicom_core::VR;
 use hostile_common::{
     Item, body, dataset, dataset_without_set_items, deflate, explicit_bytes, file_with_meta,
-    implicit_bytes, roi, rtstruct, square,
+    implicit_bytes, items_of, roi, rtstruct, sq, square,
 };
 
 fn read(bytes: &[u8], roi: Option<&str>) -> Result<ContourInput, ReadError> {
@@ -188,18 +188,9 @@ fn orphan_roi_contour_item_is_listed_and_selectable_by_number() {
 #[test]
 fn roi_contour_item_without_referenced_number_is_refused() {
     let mut obj = dataset(&[body()]);
-    let mut rc: Vec<dicom_object::InMemDicomObject> = obj
-        .element(hostile_common::ROI_CONTOUR_SEQUENCE)
-        .unwrap()
-        .items()
-        .unwrap()
-        .to_vec();
+    let mut rc = items_of(&obj, hostile_common::ROI_CONTOUR_SEQUENCE);
     rc[0].remove_element(hostile_common::REFERENCED_ROI_NUMBER);
-    obj.put(dicom_core::DataElement::new(
-        hostile_common::ROI_CONTOUR_SEQUENCE,
-        VR::SQ,
-        dicom_core::value::DataSetSequence::new(rc, dicom_core::Length::UNDEFINED),
-    ));
+    obj.put(sq(hostile_common::ROI_CONTOUR_SEQUENCE, rc));
     let bytes = implicit_bytes(&obj);
     let e = list_rois(&bytes).unwrap_err();
     assert!(
@@ -298,26 +289,9 @@ fn contour_data_values_that_are_not_decimal_strings() {
 #[test]
 fn missing_geometric_type_names_the_contour() {
     let mut obj = dataset(&[body()]);
-    let mut rc: Vec<dicom_object::InMemDicomObject> = obj
-        .element(hostile_common::ROI_CONTOUR_SEQUENCE)
-        .unwrap()
-        .items()
-        .unwrap()
-        .to_vec();
-    let mut contours = rc[0]
-        .element(hostile_common::CONTOUR_SEQUENCE)
-        .unwrap()
-        .items()
-        .unwrap()
-        .to_vec();
+    let mut rc = items_of(&obj, hostile_common::ROI_CONTOUR_SEQUENCE);
+    let mut contours = items_of(&rc[0], hostile_common::CONTOUR_SEQUENCE);
     contours[1].remove_element(hostile_common::CONTOUR_GEOMETRIC_TYPE);
-    let sq = |tag, items| {
-        dicom_core::DataElement::new(
-            tag,
-            VR::SQ,
-            dicom_core::value::DataSetSequence::new(items, dicom_core::Length::UNDEFINED),
-        )
-    };
     rc[0].put(sq(hostile_common::CONTOUR_SEQUENCE, contours));
     obj.put(sq(hostile_common::ROI_CONTOUR_SEQUENCE, rc));
     let e = err(&implicit_bytes(&obj), Some("Body"));

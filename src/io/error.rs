@@ -100,8 +100,7 @@ pub enum ReadErrorKind {
     UnsupportedTransferSyntax { uid: String, name: String },
     /// RT Structure Set: a contour lies on a plane of constant x or y (sagittal, coronal) while
     /// others do not: an ROI's contours must be all axial (z = const), all sagittal or all
-    /// coronal (`rtstruct::read_roi`, which returns a stack, refuses sagittal and coronal ROIs
-    /// this way too: read them with `read::read_contours`).
+    /// coronal.
     NotAxial { axis: char, value: f64 },
 }
 

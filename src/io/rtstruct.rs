@@ -490,16 +490,11 @@ pub fn read_roi(bytes: &[u8], roi: &str) -> Result<ContourStack, ReadError> {
     let obj = open_bytes(bytes)?;
     match read_roi_in(&obj, Some(roi))?.0 {
         Raw::Stack(s) => Ok(s),
-        // Sagittal or coronal contours: read them with `read::read_contours` (sections view).
-        Raw::Sections(cs) => {
-            let p = cs.sections.first().map(|s| s.plane.origin);
-            let (axis, value) = match p {
-                Some(o) if o.x != 0.0 || o.y == 0.0 => ('x', o.x),
-                Some(o) => ('y', o.y),
-                None => ('x', 0.0),
-            };
-            Err(ReadError::new(ReadErrorKind::NotAxial { axis, value }))
-        }
+        // Sagittal or coronal contours: a stack only after the rotation of the sections view.
+        Raw::Sections(_) => Err(ReadError::new(ReadErrorKind::Unsupported(format!(
+            "ROI {roi:?} is sagittal or coronal: read it with read::read_contours (sections, \
+             and the stack rotated to z = const)"
+        )))),
     }
 }
 

@@ -83,8 +83,14 @@ fn el(tag: Tag, vr: VR, s: &str) -> DataElement<InMemDicomObject> {
     DataElement::new(tag, vr, PrimitiveValue::from(s))
 }
 
-fn sq(tag: Tag, items: Vec<InMemDicomObject>) -> DataElement<InMemDicomObject> {
+/// A sequence element of undefined length.
+pub fn sq(tag: Tag, items: Vec<InMemDicomObject>) -> DataElement<InMemDicomObject> {
     DataElement::new(tag, VR::SQ, DataSetSequence::new(items, Length::UNDEFINED))
+}
+
+/// A copy of the items of the sequence `tag` of `obj` (to edit, then put back with [`sq`]).
+pub fn items_of(obj: &InMemDicomObject, tag: Tag) -> Vec<InMemDicomObject> {
+    obj.element(tag).unwrap().items().unwrap().to_vec()
 }
 
 /// The data set of an RT Structure Set holding `rois`.
