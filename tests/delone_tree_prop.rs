@@ -100,3 +100,66 @@ proptest! {
         prop_assert_eq!(a.num_triangles(), b.num_triangles());
     }
 }
+
+/// Where `p` lies, by brute force over every triangle (exact orient2d): the oracle of
+/// `chained_locations_are_exact`. Edges as sorted vertex pairs.
+fn brute_location(t: &DeloneTree, p: Point2) -> Location {
+    use delone::predicates::{Sign, orient2d};
+    if t.num_vertices() == 0 {
+        return Location::Empty;
+    }
+    for v in 0..t.num_vertices() as u32 {
+        let v = delone::delone_tree::VertexId(v);
+        if t.point(v) == p {
+            return Location::OnVertex(v);
+        }
+    }
+    if t.is_collinear() {
+        return t.locate(p);
+    }
+    let mut on_edge = None;
+    for tri in t.triangles() {
+        let [a, b, c] = t.triangle(tri);
+        let s = [(a, b), (b, c), (c, a)].map(|(u, w)| orient2d(t.point(u), t.point(w), p));
+        if s.iter().all(|&x| x == Sign::Positive) {
+            return Location::InTriangle(tri);
+        }
+        if s.iter().all(|&x| x != Sign::Negative) {
+            let k = s.iter().position(|&x| x == Sign::Zero).unwrap();
+            let (u, w) = [(a, b), (b, c), (c, a)][k];
+            on_edge = Some(Location::OnEdge(u.min(w), u.max(w)));
+        }
+    }
+    on_edge.unwrap_or(Location::OutsideHull)
+}
+
+fn sorted(l: Location) -> Location {
+    match l {
+        Location::OnEdge(a, b) => Location::OnEdge(a.min(b), a.max(b)),
+        l => l,
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// `locate_from`, each walk started where the previous ended (in Hilbert order and in the
+    /// given order), finds what a brute-force scan of the triangles finds, in both tree kinds.
+    #[test]
+    fn chained_locations_are_exact(pts in mixed(), queries in mixed()) {
+        let (d, _) = DeloneTree::from_points(&pts).unwrap();
+        let (w, _) = DeloneTree::bulk_load(&pts).unwrap();
+        for t in [&d, &w] {
+            for order in [DeloneTree::hilbert_order(&queries), (0..queries.len() as u32).collect()] {
+                let mut hint = None;
+                for &i in &order {
+                    let q = queries[i as usize];
+                    let (loc, h) = t.locate_from(q, hint);
+                    hint = h;
+                    prop_assert_eq!(sorted(loc), brute_location(t, q), "query {:?}", q);
+                    prop_assert_eq!(sorted(t.locate(q)), sorted(loc));
+                }
+            }
+        }
+    }
+}

@@ -56,6 +56,32 @@ fn hilbert_index(mut x: u32, mut y: u32) -> u32 {
     d
 }
 
+/// The indices of `points` sorted along a Hilbert curve over their bounding box (ties by
+/// index): consecutive points are near each other, so a sequence of point locations that
+/// starts each walk where the previous one ended walks a short way.
+pub(super) fn hilbert_order(points: &[Point2]) -> Vec<u32> {
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for p in points {
+        x0 = x0.min(p.x);
+        y0 = y0.min(p.y);
+        x1 = x1.max(p.x);
+        y1 = y1.max(p.y);
+    }
+    let sx = if x1 > x0 { 65535.0 / (x1 - x0) } else { 0.0 };
+    let sy = if y1 > y0 { 65535.0 / (y1 - y0) } else { 0.0 };
+    let mut keys: Vec<(u32, u32)> = points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let gx = (((p.x - x0) * sx) as u32).min(65535);
+            let gy = (((p.y - y0) * sy) as u32).min(65535);
+            (hilbert_index(gx, gy), i as u32)
+        })
+        .collect();
+    keys.sort_unstable();
+    keys.into_iter().map(|k| k.1).collect()
+}
+
 /// BRIO (Amenta, Choi, Rote 2003): each point is put into a random round (round sizes grow by
 /// a factor 8: the last round holds 7/8 of the points, the one before 7/64, …, at most 8
 /// rounds), the rounds are inserted in order and each round is sorted along a Hilbert curve

@@ -461,18 +461,49 @@ impl DeloneTree {
             }
             return Location::OutsideHull;
         }
-        match self.walk(self.walk_start_near(p), p) {
-            Walk::OnVertex(v) => Location::OnVertex(VertexId(v)),
-            Walk::Outside(_) => Location::OutsideHull,
+        self.locate_walking(p, self.walk_start_near(p)).0
+    }
+
+    /// [`locate_point`](Self::locate_point) with the walk started at `hint` when it is a live
+    /// finite triangle; also returns the finite triangle the walk ended in (or beside), a hint
+    /// for a nearby query.
+    pub(super) fn locate_point_from(&self, p: Point2, hint: u32) -> (Location, u32) {
+        if self.points.is_empty() || self.is_collinear() {
+            return (self.locate_point(p), NONE);
+        }
+        let start =
+            if (hint as usize) < self.tv.len() && self.is_alive(hint) && self.is_finite(hint) {
+                hint
+            } else {
+                self.walk_start_near(p)
+            };
+        self.locate_walking(p, start)
+    }
+
+    fn locate_walking(&self, p: Point2, start: u32) -> (Location, u32) {
+        match self.walk(start, p) {
+            Walk::OnVertex(v) => {
+                let t = self.vtri[v as usize];
+                let t = if self.is_finite(t) {
+                    t
+                } else {
+                    self.tn[t as usize][self.index_in(t, INF)]
+                };
+                (Location::OnVertex(VertexId(v)), t)
+            }
+            Walk::Outside(t) => (
+                Location::OutsideHull,
+                self.tn[t as usize][self.index_in(t, INF)],
+            ),
             Walk::Inside(t) => {
                 let v = self.tv[t as usize];
                 for i in 0..3 {
                     let (a, b) = (v[next3(i)], v[prev3(i)]);
                     if orient2d(self.pt(a), self.pt(b), p) == Sign::Zero {
-                        return Location::OnEdge(VertexId(a), VertexId(b));
+                        return (Location::OnEdge(VertexId(a), VertexId(b)), t);
                     }
                 }
-                Location::InTriangle(TriangleId(t))
+                (Location::InTriangle(TriangleId(t)), t)
             }
         }
     }

@@ -566,6 +566,30 @@ impl DeloneTree {
         }
         self.locate_point(Point2::new(p.x + 0.0, p.y + 0.0))
     }
+    /// Exact point location of a sequence of queries: the walk starts at `hint`, the hint
+    /// returned by the previous call (`None` the first time), so nearby queries in turn (for
+    /// example in [`hilbert_order`](Self::hilbert_order)) each walk a short way; the result is
+    /// the same as [`locate`](Self::locate)'s. The hint is only valid for the tree as it was
+    /// (an insertion may free its triangle: it is then ignored).
+    pub fn locate_from(
+        &self,
+        p: Point2,
+        hint: Option<TriangleId>,
+    ) -> (Location, Option<TriangleId>) {
+        if crate::predicates::check_point2(p).is_err() {
+            return (Location::OutsideHull, hint);
+        }
+        let (loc, t) = self.locate_point_from(
+            Point2::new(p.x + 0.0, p.y + 0.0),
+            hint.map_or(u32::MAX, |t| t.0),
+        );
+        (loc, (t != u32::MAX).then_some(TriangleId(t)))
+    }
+    /// The indices of `points` along a Hilbert curve over their bounding box (a query order
+    /// for [`locate_from`](Self::locate_from); a heuristic for speed only).
+    pub fn hilbert_order(points: &[Point2]) -> Vec<u32> {
+        bulk::hilbert_order(points)
+    }
     /// Exact structural and empty-circle check (SPEC.md §3).
     pub fn is_valid(&self) -> Result<(), ValidityError> {
         self.check_valid()

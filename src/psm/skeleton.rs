@@ -347,11 +347,20 @@ pub fn point_side(tree: &DeloneTree, classification: &Classification, p: Point2)
     if check_point2(p).is_err() {
         return PointSide::Inadmissible;
     }
+    side_of_location(tree, classification, tree.locate(p))
+}
+
+/// [`point_side`] of a point already located in `tree`.
+fn side_of_location(
+    tree: &DeloneTree,
+    classification: &Classification,
+    loc: Location,
+) -> PointSide {
     let side_of = |t: Option<TriangleId>| match t.and_then(|t| classification.side(t)) {
         Some(Side::Internal) => PointSide::Inside,
         _ => PointSide::Outside,
     };
-    match tree.locate(p) {
+    match loc {
         Location::Empty | Location::OutsideHull => PointSide::Outside,
         Location::OnVertex(v) => PointSide::OnVertex(v),
         Location::OnEdge(a, b) => {
@@ -460,9 +469,9 @@ fn encroaches(
     false
 }
 
-/// The triangles containing `p` (one, or two for a point on an edge), by exact location.
-fn containing_triangles(tree: &DeloneTree, p: Point2) -> Vec<TriangleId> {
-    match tree.locate(p) {
+/// The triangles containing a located point (one, or two for a point on an edge).
+fn containing_triangles(tree: &DeloneTree, loc: Location) -> Vec<TriangleId> {
+    match loc {
         Location::InTriangle(t) => vec![t],
         Location::OnEdge(a, b) => tree
             .edge(a, b)
@@ -492,11 +501,21 @@ pub fn add_internal_points_with(
         ..Default::default()
     };
     let mut inside = Vec::new();
-    for &p in candidates {
-        match point_side(tree, &cls, p) {
+    // In Hilbert order, each location walks from where the previous one ended (the jump to a
+    // sampled vertex alone walks across O(n) long chords of a dense contour).
+    let mut hint = None;
+    for i in DeloneTree::hilbert_order(candidates) {
+        let p = candidates[i as usize];
+        if check_point2(p).is_err() {
+            stats.inadmissible += 1;
+            continue;
+        }
+        let (loc, h) = tree.locate_from(p, hint);
+        hint = h;
+        match side_of_location(tree, &cls, loc) {
             PointSide::Inside => {
                 if policy == InternalPointPolicy::NonEncroaching
-                    && encroaches(tree, &cls, p, &containing_triangles(tree, p))
+                    && encroaches(tree, &cls, p, &containing_triangles(tree, loc))
                 {
                     stats.encroaching += 1;
                 } else {
