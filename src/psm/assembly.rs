@@ -115,9 +115,9 @@
 
 use super::elimination::Fate;
 use super::slab::{NO_TET, TetKind};
+use super::{FastMap as HashMap, FastSet as HashSet};
 use crate::mesh::TriMesh;
 use crate::predicates::{Point3, Sign, orient3d};
-use std::collections::{HashMap, HashSet};
 
 /// The four faces of a positively oriented tetrahedron, each counter-clockwise seen from
 /// outside (`orient3d` is positive for `(a, b, c)` seen from outside with `d` inside).
@@ -358,12 +358,12 @@ impl Complex {
         let mut forced = false;
         // Vertices where fans were removed by force once: the next time only fills (so the
         // forced phase still ends).
-        let mut removed_at: HashSet<u32> = HashSet::new();
+        let mut removed_at: HashSet<u32> = HashSet::default();
         let mut bury = false;
         // Forced actions per place (edge, or vertex with `u32::MAX`) and stage: a place treated
         // FORCED_VISITS times is left alone, so places that undo each other's repairs end the
         // forced phase in a few rounds (then the check names what is left) instead of 320.
-        let mut visits: HashMap<(u32, u32, bool), u32> = HashMap::new();
+        let mut visits: HashMap<(u32, u32, bool), u32> = HashMap::default();
         let mut visit = |a: u32, b: u32, bury: bool| {
             let n = visits.entry((a, b, bury)).or_insert(0);
             *n += 1;
@@ -611,8 +611,8 @@ impl Complex {
                 4
             }
         };
-        let mut dist: HashMap<u32, u32> = HashMap::new();
-        let mut prev: HashMap<u32, u32> = HashMap::new();
+        let mut dist: HashMap<u32, u32> = HashMap::default();
+        let mut prev: HashMap<u32, u32> = HashMap::default();
         let mut heap = BinaryHeap::new();
         for &s in &fans[0] {
             for o in self.link_neighbours(s, v) {
@@ -778,7 +778,7 @@ impl Complex {
     /// faces at its edges plus the number of extra fans; for an edge: its excess faces.
     fn badness_at(&self, sigma: &[u32], vt: &[Vec<u32>]) -> usize {
         let w = sigma[0];
-        let mut fc: HashMap<[u32; 3], ([u32; 3], u32)> = HashMap::new();
+        let mut fc: HashMap<[u32; 3], ([u32; 3], u32)> = HashMap::default();
         for &t in &vt[w as usize] {
             let t = &self.tets[t as usize];
             if !t.kept {
@@ -881,7 +881,7 @@ impl Complex {
     /// The boundary faces of the tetrahedra `star`, each oriented outward from (and paired
     /// with) the star tetrahedron owning it, sorted.
     fn star_shell(&self, star: &[u32]) -> Vec<([u32; 3], u32)> {
-        let mut fc: HashMap<[u32; 3], ([u32; 3], u32, u32)> = HashMap::new();
+        let mut fc: HashMap<[u32; 3], ([u32; 3], u32, u32)> = HashMap::default();
         for &t in star {
             for f in tet_faces(self.tets[t as usize].v) {
                 fc.entry(sorted(f)).or_insert((f, t, 0)).2 += 1;
@@ -1106,7 +1106,7 @@ impl Complex {
     /// the repairs): every face shared by two tetrahedra links them, every other face is on
     /// the hull.
     pub fn adjacency_is_consistent(&self) -> bool {
-        let mut m: HashMap<[u32; 3], Vec<(u32, usize)>> = HashMap::new();
+        let mut m: HashMap<[u32; 3], Vec<(u32, usize)>> = HashMap::default();
         for (i, t) in self.tets.iter().enumerate() {
             for (f, j) in tet_faces(t.v).into_iter().zip(FACE_OPPOSITE) {
                 m.entry(sorted(f)).or_default().push((i as u32, j));
@@ -1150,7 +1150,7 @@ impl Complex {
             }
             o
         };
-        let mut by_third: HashMap<u32, Vec<u32>> = HashMap::new();
+        let mut by_third: HashMap<u32, Vec<u32>> = HashMap::default();
         for &t in &around {
             for x in others(t) {
                 by_third.entry(x).or_default().push(t);
@@ -1163,7 +1163,7 @@ impl Complex {
             .find(|&t| others(t).iter().any(|x| by_third[x].len() == 1))
             .unwrap_or(around[0]);
         let mut order = vec![start];
-        let mut seen: HashSet<u32> = HashSet::from([start]);
+        let mut seen: HashSet<u32> = HashSet::from_iter([start]);
         let mut cur = start;
         loop {
             let mut next = None;
@@ -1522,12 +1522,12 @@ impl Complex {
         }
         let nlev = self.level_z.len() as u32;
         // The points to move: id -> (target height, candidate index).
-        let mut cand: HashMap<u32, (f64, usize)> = HashMap::new();
+        let mut cand: HashMap<u32, (f64, usize)> = HashMap::default();
         for (p, star) in vt.iter().enumerate() {
             if !self.vertex_internal[p] || star.is_empty() {
                 continue;
             }
-            let mut at: HashMap<[u32; 3], ([u32; 3], u32)> = HashMap::new();
+            let mut at: HashMap<[u32; 3], ([u32; 3], u32)> = HashMap::default();
             for &t in star {
                 let t = &self.tets[t as usize];
                 if !t.kept {
@@ -1596,7 +1596,7 @@ impl Complex {
                 }
             }
         }
-        let mut groups: HashMap<usize, Vec<u32>> = HashMap::new();
+        let mut groups: HashMap<usize, Vec<u32>> = HashMap::default();
         for (&p, &(_, i)) in &cand {
             groups.entry(find(&mut parent, i)).or_default().push(p);
         }
@@ -1666,7 +1666,7 @@ fn find(p: &mut [usize], mut x: usize) -> usize {
 /// shared edges (v, x). Returns the excess faces over two summed over those edges, and the
 /// number of fans.
 fn fans_at(v: u32, faces: &[[u32; 3]]) -> (usize, usize) {
-    let mut by_other: HashMap<u32, Vec<usize>> = HashMap::new();
+    let mut by_other: HashMap<u32, Vec<usize>> = HashMap::default();
     for (k, f) in faces.iter().enumerate() {
         for &x in f {
             if x != v {
@@ -1691,7 +1691,8 @@ fn fans_at(v: u32, faces: &[[u32; 3]]) -> (usize, usize) {
 /// Edge-connected components of a set of triangles (indices into `tris`).
 fn triangle_components(tris: &[[u32; 3]]) -> Vec<Vec<usize>> {
     let mut parent: Vec<usize> = (0..tris.len()).collect();
-    let mut by_edge: HashMap<(u32, u32), usize> = HashMap::with_capacity(tris.len() * 2);
+    let mut by_edge: HashMap<(u32, u32), usize> =
+        HashMap::with_capacity_and_hasher(tris.len() * 2, Default::default());
     for (i, f) in tris.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (f[k], f[(k + 1) % 3]);
@@ -1706,7 +1707,7 @@ fn triangle_components(tris: &[[u32; 3]]) -> Vec<Vec<usize>> {
             }
         }
     }
-    let mut groups: HashMap<usize, Vec<usize>> = HashMap::new();
+    let mut groups: HashMap<usize, Vec<usize>> = HashMap::default();
     for i in 0..tris.len() {
         let r = find(&mut parent, i);
         groups.entry(r).or_default().push(i);
@@ -1718,7 +1719,7 @@ fn triangle_components(tris: &[[u32; 3]]) -> Vec<Vec<usize>> {
 
 /// Face-connected components (through faces containing `v`) of the tetrahedra `set`.
 fn components(set: &[u32], v: u32, tets: &[CTet]) -> Vec<Vec<u32>> {
-    let mut by_face: HashMap<[u32; 3], Vec<usize>> = HashMap::new();
+    let mut by_face: HashMap<[u32; 3], Vec<usize>> = HashMap::default();
     for (k, &t) in set.iter().enumerate() {
         for f in tet_faces(tets[t as usize].v) {
             if f.contains(&v) {
@@ -1733,7 +1734,7 @@ fn components(set: &[u32], v: u32, tets: &[CTet]) -> Vec<Vec<u32>> {
             parent[a] = b;
         }
     }
-    let mut groups: HashMap<usize, Vec<u32>> = HashMap::new();
+    let mut groups: HashMap<usize, Vec<u32>> = HashMap::default();
     for (k, &t) in set.iter().enumerate() {
         let r = find(&mut parent, k);
         groups.entry(r).or_default().push(t);
@@ -1746,7 +1747,7 @@ fn components(set: &[u32], v: u32, tets: &[CTet]) -> Vec<Vec<u32>> {
 /// Non-manifold edges (more than two faces) and vertices (more than one fan) of a closed
 /// triangle set.
 pub fn non_manifold(faces: &[[u32; 3]], nv: usize) -> (Vec<(u32, u32)>, Vec<u32>) {
-    let mut ecount: HashMap<(u32, u32), u32> = HashMap::new();
+    let mut ecount: HashMap<(u32, u32), u32> = HashMap::default();
     for f in faces {
         for i in 0..3 {
             let (a, b) = (f[i], f[(i + 1) % 3]);

@@ -21,10 +21,10 @@
 
 use super::conditions::{ConditionError, DEFAULT_MAX_ROUNDS, satisfy_conditions};
 use super::skeleton::{self, Side, SkeletonError};
+use super::{FastMap as HashMap, FastSet as HashSet};
 use crate::contour::{Level, SourceRef};
 use crate::delone_tree::{DeloneTree, VertexId};
 use crate::predicates::{Point2, Sign, orient2d};
-use std::collections::{HashMap, HashSet};
 
 /// Where a vertex of a refined level comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -234,7 +234,7 @@ impl LevelBuilder {
             tree,
             contours,
             n_input: pts.len(),
-            internal_ids: HashSet::new(),
+            internal_ids: HashSet::default(),
             counts: LevelCounts::default(),
             sources: level.contours.iter().map(|c| c.source.clone()).collect(),
         })
@@ -283,8 +283,8 @@ impl LevelBuilder {
                 contours: Vec::new(),
                 triangles: Vec::new(),
                 internal: Vec::new(),
-                edge_tri: HashMap::new(),
-                contour_edges: HashSet::new(),
+                edge_tri: HashMap::default(),
+                contour_edges: HashSet::default(),
                 vertex_contour: Vec::new(),
             });
         }
@@ -295,7 +295,8 @@ impl LevelBuilder {
             triangles.push(self.tree.triangle(t).map(|v| v.0));
             internal.push(cls.side(t) == Some(Side::Internal));
         }
-        let mut edge_tri = HashMap::with_capacity(triangles.len() * 3);
+        let mut edge_tri =
+            HashMap::with_capacity_and_hasher(triangles.len() * 3, Default::default());
         for (t, tri) in triangles.iter().enumerate() {
             for i in 0..3 {
                 edge_tri.insert((tri[i], tri[(i + 1) % 3]), t as u32);
@@ -306,7 +307,7 @@ impl LevelBuilder {
             .iter()
             .map(|c| c.iter().map(|v| v.0).collect())
             .collect();
-        let mut contour_edges = HashSet::new();
+        let mut contour_edges = HashSet::default();
         for c in &contours {
             for k in 0..c.len() {
                 contour_edges.insert((c[k], c[(k + 1) % c.len()]));

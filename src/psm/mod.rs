@@ -45,7 +45,15 @@ use level::{LevelBuilder, LevelError, RefinedLevel, VertexKind};
 use rayon::prelude::*;
 use slab::TetKind;
 use stats::{CrossSections, Stats};
-use std::collections::HashSet;
+
+/// The hash maps and sets of the PSM, keyed by ids (vertex, triangle, tetrahedron) that it
+/// made itself: foldhash's fixed state (deterministic, unseeded) instead of the standard
+/// SipHash with a random seed, which was about 5 % of a 1e6-point run. No result depends on
+/// their iteration order (the meshes are the same byte for byte).
+pub type FastMap<K, V> = std::collections::HashMap<K, V, foldhash::fast::FixedState>;
+/// See [`FastMap`].
+pub type FastSet<K> = std::collections::HashSet<K, foldhash::fast::FixedState>;
+use FastSet as HashSet;
 use std::time::Instant;
 
 /// Why a reconstruction failed.
@@ -643,7 +651,7 @@ fn cross_sections(
         (li < nl && positions[x as usize].z == levels[li].z).then_some(li)
     };
     // Undirected surface edges lying on a level, as local ids, per level.
-    let mut on_level: Vec<HashSet<(u32, u32)>> = vec![HashSet::new(); nl];
+    let mut on_level: Vec<HashSet<(u32, u32)>> = vec![HashSet::default(); nl];
     for f in faces {
         for k in 0..3 {
             let (a, b) = (f[k], f[(k + 1) % 3]);
@@ -657,7 +665,7 @@ fn cross_sections(
     }
     // Internal points on the surface and still at their level's height, per level.
     let mut touching = vec![0usize; nl];
-    let mut seen = HashSet::new();
+    let mut seen = HashSet::default();
     for &x in faces.iter().flatten() {
         if let Some(li) = level_of(x)
             && levels[li].kinds[(x - offset[li]) as usize] == VertexKind::Internal
@@ -705,7 +713,7 @@ fn defect_places(mesh: &TriMesh, r: &crate::mesh::MeshReport, levels: &[Level]) 
             .iter()
             .filter_map(|p| mesh.triangles.get(p[0].0 as usize).map(|t| t[0])),
     );
-    let mut seen = HashSet::new();
+    let mut seen = HashSet::default();
     let places: Vec<String> = vs
         .into_iter()
         .filter(|v| seen.insert(*v))

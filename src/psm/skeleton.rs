@@ -30,10 +30,10 @@
 //! or on a vertex is not strictly inside and is skipped, counted). The accepted points are
 //! inserted and then the conditions are established again (§6.1).
 
+use super::FastMap as HashMap;
 use crate::delone_tree::{DeloneError, DeloneTree, Location, TriangleId, VertexId};
 use crate::predicates::{Point2, Sign, check_point2, dot_sign, incircle, lex_cmp2};
 use crate::psm::conditions::{ConditionError, ConditionStats, Dd, satisfy_conditions};
-use std::collections::HashMap;
 use thiserror::Error;
 
 /// The region a Delone triangle belongs to.
@@ -149,7 +149,7 @@ pub fn classify(
     tree: &DeloneTree,
     contours: &[Vec<VertexId>],
 ) -> Result<Classification, SkeletonError> {
-    let mut contour_edges = HashMap::new();
+    let mut contour_edges = HashMap::default();
     for (k, c) in contours.iter().enumerate() {
         if c.len() < 3 {
             return Err(SkeletonError::InvalidContour {
@@ -443,7 +443,7 @@ fn encroaches(
     p: Point2,
     start: &[TriangleId],
 ) -> bool {
-    let mut seen: std::collections::HashSet<TriangleId> = start.iter().copied().collect();
+    let mut seen: super::FastSet<TriangleId> = start.iter().copied().collect();
     let mut stack: Vec<TriangleId> = start.to_vec();
     while let Some(t) = stack.pop() {
         let tv = tree.triangle(t);
