@@ -166,3 +166,41 @@ fn sagittal_planes_give_a_mesh_in_the_input_frame() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The fallback without internal points is not silent: on the dense rounded sphere of
+/// `psm_shapes::dense_rounded_sphere_falls_back_to_no_internal_points` (written as SLC), the
+/// CLI writes the mesh and a note naming the fallback and the first failure.
+#[test]
+fn fallback_without_internal_points_is_a_note() {
+    let dir = std::env::temp_dir().join(format!("delone-psm-cli-noint-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (big_r, levels, n) = (20.0f64, 9, 1500);
+    let dz = 2.0 * big_r / levels as f64;
+    let q = |v: f64| (v * 1000.0).round() / 1000.0;
+    let mut slc = format!("SLC 0\nS {levels}\n");
+    for i in 0..levels {
+        let z = -big_r + dz * (i as f64 + 0.5);
+        let r = (big_r * big_r - z * z).sqrt();
+        slc += &format!("v {n} z {:?}\n{{\n", q(z));
+        for k in 0..n {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            slc += &format!("{:?} {:?}\n", q(r * a.cos()), q(r * a.sin()));
+        }
+        slc += "}\n";
+    }
+    std::fs::write(dir.join("sphere.slc"), slc).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+        .args(["reconstruct", "sphere.slc", "-o", "sphere.ply", "-q"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("reconstructed without the internal points")
+            && err.contains("fails the check"),
+        "{err}"
+    );
+    assert!(check(&read_mesh(dir.join("sphere.ply")).unwrap()).is_ok());
+    let _ = std::fs::remove_dir_all(&dir);
+}

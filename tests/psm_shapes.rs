@@ -137,6 +137,7 @@ fn squares_that_do_not_overlap_are_not_joined() {
     assert_eq!(r.stats.repairs.island_caps, 2, "{:?}", r.stats.repairs);
     let off = delone::psm::PsmOptions {
         overlap_threshold: None,
+        ..Default::default()
     };
     let joined = delone::psm::reconstruct_with(&stack, None, &off).unwrap();
     assert_eq!(joined.stats.shells.len(), 1, "{:?}", joined.stats.shells);
@@ -198,6 +199,7 @@ fn overlap_threshold_out_of_range_is_refused() {
     for t in [0.0, 0.5, 0.7, -0.1, f64::NAN] {
         let o = delone::psm::PsmOptions {
             overlap_threshold: Some(t),
+            ..Default::default()
         };
         match delone::psm::reconstruct_with(&stack, None, &o) {
             Err(delone::psm::PsmError::Threshold(x)) => assert!(x.is_nan() || x == t),
@@ -396,6 +398,48 @@ fn dense_rounded_concentric_circles_give_a_checked_mesh() {
     };
     let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
     eprintln!("repairs {:?}", r.stats.repairs);
+    assert_cross_section_stats(&stack, &r);
+    let g: Vec<i64> = r.stats.shells.iter().map(|s| s.genus).collect();
+    assert_eq!(g, [0], "{:?}", r.stats.repairs);
+}
+
+/// A sphere as an RT structure set at 0.001 mm might hold it: 9 levels of 1,500 points on
+/// circles of radius 9–20 mm, the coordinates rounded to 0.001. The rounding dents the
+/// circles, and the dents' external triangles have Voronoi vertices far out from their contour;
+/// inserted as internal points into the neighbouring levels they leave non-manifold places no
+/// repair resolves (the reconstruction with them fails its check). `psm::reconstruct_with`
+/// then reconstructs the stack without internal points, and says so in
+/// `stats.internal_points_fallback`: the result must be the sphere (genus 0), every input
+/// vertex on it, its departures from the cross-sections reported exactly.
+#[test]
+fn dense_rounded_sphere_falls_back_to_no_internal_points() {
+    use delone::predicates::Point2;
+    let (big_r, levels, n) = (20.0f64, 9, 1500);
+    let dz = 2.0 * big_r / levels as f64;
+    let q = |v: f64| (v * 1000.0).round() / 1000.0;
+    let stack = ContourStack {
+        levels: (0..levels)
+            .map(|i| {
+                let z = -big_r + dz * (i as f64 + 0.5);
+                let r = (big_r * big_r - z * z).sqrt();
+                let ring: Vec<Point2> = (0..n)
+                    .map(|k| {
+                        let a = std::f64::consts::TAU * k as f64 / n as f64;
+                        Point2::new(q(r * a.cos()), q(r * a.sin()))
+                    })
+                    .collect();
+                slicer::level(q(z), vec![ring])
+            })
+            .collect(),
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
+    let why = r
+        .stats
+        .internal_points_fallback
+        .as_deref()
+        .expect("the reconstruction with internal points passed its check");
+    assert!(why.contains("fails the check"), "{why}");
+    assert_eq!(r.stats.internal_points, 0);
     assert_cross_section_stats(&stack, &r);
     let g: Vec<i64> = r.stats.shells.iter().map(|s| s.genus).collect();
     assert_eq!(g, [0], "{:?}", r.stats.repairs);

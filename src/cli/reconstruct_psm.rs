@@ -81,10 +81,19 @@ pub fn run(args: ReconstructArgs) -> CliResult {
                 .unwrap_or(crate::psm::similarity::DEFAULT_THRESHOLD),
         )
         .filter(|&t| t != 0.0),
+        ..PsmOptions::default()
     };
     let result = reconstruct_with(stack, Some(cbr), &psm);
     bar.finish_and_clear();
-    let mut r = result?;
+    let mut r = result.map_err(|e| match e {
+        // A mesh that no fallback made right: name the other method, which does not build on
+        // the levels' Voronoi diagrams (README, known limits).
+        crate::psm::PsmError::Check(_) | crate::psm::PsmError::LostVertex { .. } => format!(
+            "{e} (the implicit method, --method ism, does not build on the contours' Voronoi \
+             diagrams and may reconstruct this input)"
+        ),
+        e => e.to_string(),
+    })?;
     // Parallel planes that are not z = const were rotated to z = const for the PSM
     // (`CrossSections::to_stack`): the mesh goes back to the input's frame, p = x' e1 + y' e2
     // + z' e3 (exact for axis-aligned planes, whose frame entries are 0 and ±1; rounded once
@@ -127,6 +136,13 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         eprintln!(
             "delone: note: reconstructed without the 2DSS mapping groups: with them the \
              reconstruction failed ({why})"
+        );
+    }
+    if let Some(why) = &r.stats.internal_points_fallback {
+        // Not silent: the slabs have only the contours' points (module docs of psm).
+        eprintln!(
+            "delone: note: reconstructed without the internal points (EVS vertices of the \
+             neighbouring levels): with them the reconstruction failed ({why})"
         );
     }
     let rp = &r.stats.repairs;

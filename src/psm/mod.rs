@@ -119,12 +119,17 @@ pub struct PsmOptions {
     /// is capped there, not joined, and no tetrahedron joins two groups (`elimination`, rule
     /// 0). `None`: no 2DSS, every contour may join any.
     pub overlap_threshold: Option<f64>,
+    /// The internal points of Algorithm 6 (§5.3): the EVS vertices of each level's neighbours
+    /// that fall inside its material. `false`: none, as in the fallback of
+    /// [`reconstruct_with`].
+    pub internal_points: bool,
 }
 
 impl Default for PsmOptions {
     fn default() -> Self {
         PsmOptions {
             overlap_threshold: Some(similarity::DEFAULT_THRESHOLD),
+            internal_points: true,
         }
     }
 }
@@ -155,6 +160,16 @@ pub fn reconstruct(
 /// reconstructed without the 2DSS (for every slab), and the first failure is kept in
 /// `stats.mapping_groups.fallback`; if that fails too, its error names both. The CLI prints
 /// both lists.
+///
+/// Last, if the result still fails its checks (or loses a contour vertex) and the levels got
+/// internal points, the stack is reconstructed once more, as above, without them
+/// ([`PsmOptions::internal_points`]); the first failure is kept in
+/// `stats.internal_points_fallback` (the CLI prints a note), and if that fails too its error
+/// names both. Why: an internal point is an EVS vertex, and a densely sampled contour whose
+/// coordinates are rounded (an RT structure set at 0.001 mm, 2,000 points a contour) has
+/// thousands of flat notches whose EVS vertices lie far out from the contour; inserted into the
+/// neighbouring levels and lifted, they leave places no repair makes manifold (the RT probe's
+/// sphere, 9 levels × 2,000 points: 11 non-manifold vertices with them, a clean mesh without).
 pub fn reconstruct_with(
     stack: &ContourStack,
     progress: Option<Progress>,
@@ -165,10 +180,45 @@ pub fn reconstruct_with(
     {
         return Err(PsmError::Threshold(t));
     }
+    let mut internal = 0;
+    let e = match reconstruct_2dss(stack, progress, options, &mut internal) {
+        Ok(r) => return Ok(r),
+        Err(e) => e,
+    };
+    if !(options.internal_points
+        && internal > 0
+        && matches!(e, PsmError::Check(_) | PsmError::LostVertex { .. }))
+    {
+        return Err(e);
+    }
+    let without = PsmOptions {
+        internal_points: false,
+        ..*options
+    };
+    match reconstruct_2dss(stack, progress, &without, &mut internal) {
+        Ok(mut r) => {
+            r.stats.internal_points_fallback = Some(e.to_string());
+            Ok(r)
+        }
+        Err(PsmError::Check(second) | PsmError::LostVertex { what: second, .. }) => Err(
+            PsmError::Check(format!("{second}; with the internal points too: {e}")),
+        ),
+        Err(other) => Err(other),
+    }
+}
+
+/// [`reconstruct_with`] up to the fallback without internal points; `internal` receives the
+/// number of internal points of the last attempt.
+fn reconstruct_2dss(
+    stack: &ContourStack,
+    progress: Option<Progress>,
+    options: &PsmOptions,
+    internal: &mut usize,
+) -> Result<Reconstruction, PsmError> {
     let mut unmapped = 0;
     let mut joined: Vec<[usize; 2]> = Vec::new();
     let e = loop {
-        match reconstruct_once(stack, progress, options, &joined, &mut unmapped) {
+        match reconstruct_once(stack, progress, options, &joined, &mut unmapped, internal) {
             Ok(mut r) => {
                 r.stats.mapping_groups.joined = joined;
                 return Ok(r);
@@ -191,8 +241,9 @@ pub fn reconstruct_with(
     }
     let off = PsmOptions {
         overlap_threshold: None,
+        ..*options
     };
-    match reconstruct_once(stack, progress, &off, &[], &mut unmapped) {
+    match reconstruct_once(stack, progress, &off, &[], &mut unmapped, internal) {
         Ok(mut r) => {
             r.stats.mapping_groups.fallback = Some(e.to_string());
             Ok(r)
@@ -210,13 +261,15 @@ pub const MAX_JOINED: usize = 4;
 
 /// One reconstruction; rule 0 is off in the slabs beside the contours `joined`
 /// (`[level, contour]`);
-/// `unmapped` receives the number of tetrahedra eliminated by rule 0.
+/// `unmapped` receives the number of tetrahedra eliminated by rule 0, `internal` the number
+/// of internal points.
 fn reconstruct_once(
     stack: &ContourStack,
     progress: Option<Progress>,
     options: &PsmOptions,
     joined: &[[usize; 2]],
     unmapped: &mut usize,
+    internal: &mut usize,
 ) -> Result<Reconstruction, PsmError> {
     let t0 = Instant::now();
     let mut prepared = stack.clone();
@@ -295,7 +348,9 @@ fn reconstruct_once(
             if i + 1 < evs.len() {
                 cand.extend_from_slice(&evs[i + 1]);
             }
-            b.add_internal_points(&cand)?;
+            if options.internal_points {
+                b.add_internal_points(&cand)?;
+            }
             Ok(())
         })?;
     for b in &builders {
@@ -303,6 +358,7 @@ fn reconstruct_once(
         stats.points_condition2 += b.counts.condition2;
         stats.internal_points += b.counts.internal;
     }
+    *internal = stats.internal_points;
     let levels: Vec<RefinedLevel> = builders
         .par_iter()
         .map(|b| b.snapshot())

@@ -100,6 +100,9 @@ pub struct Stats {
     pub points_condition2: usize,
     /// Internal points (EVS vertices of a neighbour level, §5.3).
     pub internal_points: usize,
+    /// Set when the reconstruction with internal points failed its checks and was redone
+    /// without them (`psm::reconstruct_with`): the first failure.
+    pub internal_points_fallback: Option<String>,
     /// 2DSS (chapter 3) over all slabs: kept mapping groups, those with Φ on one side (a
     /// contour that ends or starts there), and groups dropped by the filters of §3.3.
     pub mapping_groups: MappingGroupCounts,
