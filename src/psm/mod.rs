@@ -428,66 +428,118 @@ fn reconstruct_once(
         }
     }
     let total: usize = slabs.iter().map(|s| s.1.len()).sum();
-    let mut ctets = Vec::with_capacity(total);
-    let mut nb: Vec<[u32; 4]> = Vec::with_capacity(total);
-    // Per level and triangle: the T2 of the slab below and the T1 of the slab above on it
-    // (global ids), to link the face adjacency across the level.
-    let mut under: Vec<Vec<(u32, u32, u8)>> = vec![Vec::new(); nl];
-    let mut over: Vec<Vec<(u32, u32, u8)>> = vec![Vec::new(); nl];
-    for (i, tets, fates, jc, ec, mg) in slabs {
+    for (_, _, _, jc, ec, mg) in &slabs {
         stats.mapping_groups.groups += mg.groups;
         stats.mapping_groups.phi += mg.phi;
         stats.mapping_groups.filtered += mg.filtered;
         stats.tetrahedra.t1 += jc.t1;
         stats.tetrahedra.t2 += jc.t2;
         stats.tetrahedra.t12 += jc.t12;
-        stats.special_cases.add(&jc);
-        stats.elimination.add(&ec);
-        let n1 = levels[i].points.len() as u32;
-        let (o1, o2) = (offset[i], offset[i + 1]);
-        let t0 = ctets.len() as u32;
-        for (t, f) in tets.iter().zip(fates) {
-            let v = t.v.map(|x| if x < n1 { o1 + x } else { o2 + (x - n1) });
-            let id = ctets.len() as u32;
-            nb.push(t.nb.map(|m| if m == slab::NO_TET { m } else { t0 + m }));
-            match t.kind {
-                TetKind::T1 => {
-                    let apex = t.v.iter().position(|&x| x >= n1).unwrap_or(0);
-                    over[i].push((t.base, id, apex as u8));
-                }
-                TetKind::T2 => {
-                    let apex = t.v.iter().position(|&x| x < n1).unwrap_or(0);
-                    under[i + 1].push((t.base, id, apex as u8));
-                }
-                TetKind::T12 => {}
-            }
-            ctets.push(CTet {
-                v,
+        stats.special_cases.add(jc);
+        stats.elimination.add(ec);
+    }
+    // The complex's arrays are filled in parallel, straight into their memory (tens of
+    // millions of tetrahedra on a large stack: a serial push loop was mostly page faults);
+    // each slab lists its T1 by base triangle on the level below it and its T2 on the level
+    // above, to link the face adjacency across the levels.
+    let mut starts: Vec<usize> = Vec::with_capacity(slabs.len() + 1);
+    starts.push(0);
+    for sl in &slabs {
+        starts.push(starts[starts.len() - 1] + sl.1.len());
+    }
+    let locate = |g: usize| -> (usize, usize) {
+        let k = starts.partition_point(|&s| s <= g) - 1;
+        (k, g - starts[k])
+    };
+    let mut ctets: Vec<CTet> = Vec::new();
+    (0..total)
+        .into_par_iter()
+        .with_min_len(1 << 14)
+        .map(|g| {
+            let (k, j) = locate(g);
+            let (i, tets, fates, ..) = &slabs[k];
+            let (t, f) = (&tets[j], fates[j]);
+            let n1 = levels[*i].points.len() as u32;
+            let (o1, o2) = (offset[*i], offset[*i + 1]);
+            CTet {
+                v: t.v.map(|x| if x < n1 { o1 + x } else { o2 + (x - n1) }),
                 kind: t.kind,
                 fate: f,
-                slab: i as u32,
+                slab: *i as u32,
                 kept: f == Fate::Kept,
                 repaired: false,
-            });
-        }
-    }
-    for (li, l) in levels.iter().enumerate() {
-        if under[li].is_empty() || over[li].is_empty() {
-            continue;
-        }
-        let mut by_tri = vec![(u32::MAX, 0u8); l.triangles.len()];
-        for &(t, id, slot) in &under[li] {
-            by_tri[t as usize] = (id, slot);
-        }
-        for &(t, id, slot) in &over[li] {
-            let (other, oslot) = by_tri[t as usize];
-            if other != u32::MAX {
-                nb[id as usize][slot as usize] = other;
-                nb[other as usize][oslot as usize] = id;
             }
-        }
+        })
+        .collect_into_vec(&mut ctets);
+    let mut nb: Vec<[u32; 4]> = Vec::new();
+    (0..total)
+        .into_par_iter()
+        .with_min_len(1 << 14)
+        .map(|g| {
+            let (k, j) = locate(g);
+            let t0 = starts[k] as u32;
+            slabs[k].1[j]
+                .nb
+                .map(|m| if m == slab::NO_TET { m } else { t0 + m })
+        })
+        .collect_into_vec(&mut nb);
+    type Bases = Vec<(u32, u32, u8)>;
+    let listed: Vec<(usize, Bases, Bases)> = slabs
+        .par_iter()
+        .zip(&starts)
+        .map(|((i, tets, ..), &t0)| {
+            let n1 = levels[*i].points.len() as u32;
+            let (mut over, mut under) = (Vec::new(), Vec::new());
+            for (k, t) in tets.iter().enumerate() {
+                let id = (t0 + k) as u32;
+                match t.kind {
+                    TetKind::T1 => {
+                        let apex = t.v.iter().position(|&x| x >= n1).unwrap_or(0);
+                        over.push((t.base, id, apex as u8));
+                    }
+                    TetKind::T2 => {
+                        let apex = t.v.iter().position(|&x| x < n1).unwrap_or(0);
+                        under.push((t.base, id, apex as u8));
+                    }
+                    TetKind::T12 => {}
+                }
+            }
+            (*i, over, under)
+        })
+        .collect();
+    drop(slabs);
+    // Per level and triangle: the T2 of the slab below and the T1 of the slab above on it.
+    let mut under: Vec<Bases> = vec![Vec::new(); nl];
+    let mut over: Vec<Bases> = vec![Vec::new(); nl];
+    for (i, o, u) in listed {
+        over[i] = o;
+        under[i + 1] = u;
     }
+    let links: Vec<Vec<(u32, u8, u32, u8)>> = levels
+        .par_iter()
+        .enumerate()
+        .map(|(li, l)| {
+            if under[li].is_empty() || over[li].is_empty() {
+                return Vec::new();
+            }
+            let mut by_tri = vec![(u32::MAX, 0u8); l.triangles.len()];
+            for &(t, id, slot) in &under[li] {
+                by_tri[t as usize] = (id, slot);
+            }
+            over[li]
+                .iter()
+                .filter_map(|&(t, id, slot)| {
+                    let (other, oslot) = by_tri[t as usize];
+                    (other != u32::MAX).then_some((id, slot, other, oslot))
+                })
+                .collect()
+        })
+        .collect();
     drop((under, over));
+    for (id, slot, other, oslot) in links.into_iter().flatten() {
+        nb[id as usize][slot as usize] = other;
+        nb[other as usize][oslot as usize] = id;
+    }
     let mut cx = Complex {
         positions,
         vertex_level,
