@@ -325,17 +325,35 @@ impl Complex {
     /// Resolves non-manifold edges and vertices of the boundary (module docs).
     /// Per vertex: whether it is a vertex of some kept tetrahedron, and of any tetrahedron.
     fn vertex_use(&self) -> (Vec<bool>, Vec<bool>) {
-        let mut kept = vec![false; self.positions.len()];
-        let mut any = vec![false; self.positions.len()];
-        for t in &self.tets {
-            for &x in &t.v {
-                any[x as usize] = true;
-                if t.kept {
-                    kept[x as usize] = true;
-                }
+        use rayon::prelude::*;
+        let n = self.positions.len();
+        // Per chunk of tetrahedra, then or-ed (a serial pass over tens of millions of
+        // tetrahedra was a measurable part of the assembly).
+        let or = |mut a: (Vec<bool>, Vec<bool>), b: (Vec<bool>, Vec<bool>)| {
+            for (x, y) in a.0.iter_mut().zip(b.0) {
+                *x |= y;
             }
-        }
-        (kept, any)
+            for (x, y) in a.1.iter_mut().zip(b.1) {
+                *x |= y;
+            }
+            a
+        };
+        self.tets
+            .par_chunks(1 << 22)
+            .map(|c| {
+                let mut kept = vec![false; n];
+                let mut any = vec![false; n];
+                for t in c {
+                    for &x in &t.v {
+                        any[x as usize] = true;
+                        if t.kept {
+                            kept[x as usize] = true;
+                        }
+                    }
+                }
+                (kept, any)
+            })
+            .reduce(|| (vec![false; n], vec![false; n]), or)
     }
 
     pub fn repair(&mut self, counts: &mut RepairCounts) {
@@ -1512,13 +1530,20 @@ impl Complex {
         // Stars of the internal points only (one pass, no global face map): the boundary faces
         // at p are the faces through p of the kept tetrahedra of its star that no other kept
         // tetrahedron of the star shares.
+        use rayon::prelude::*;
+        let pairs: Vec<(u32, u32)> = self
+            .tets
+            .par_iter()
+            .enumerate()
+            .flat_map_iter(|(i, t)| {
+                t.v.into_iter()
+                    .filter(|&x| self.vertex_internal[x as usize])
+                    .map(move |x| (x, i as u32))
+            })
+            .collect();
         let mut vt: Vec<Vec<u32>> = vec![Vec::new(); self.positions.len()];
-        for (i, t) in self.tets.iter().enumerate() {
-            for &x in &t.v {
-                if self.vertex_internal[x as usize] {
-                    vt[x as usize].push(i as u32);
-                }
-            }
+        for (x, i) in pairs {
+            vt[x as usize].push(i);
         }
         let nlev = self.level_z.len() as u32;
         // The points to move: id -> (target height, candidate index).
@@ -1747,37 +1772,57 @@ fn components(set: &[u32], v: u32, tets: &[CTet]) -> Vec<Vec<u32>> {
 /// Non-manifold edges (more than two faces) and vertices (more than one fan) of a closed
 /// triangle set.
 pub fn non_manifold(faces: &[[u32; 3]], nv: usize) -> (Vec<(u32, u32)>, Vec<u32>) {
-    let mut ecount: HashMap<(u32, u32), u32> = HashMap::default();
-    for f in faces {
-        for i in 0..3 {
-            let (a, b) = (f[i], f[(i + 1) % 3]);
-            *ecount.entry((a.min(b), a.max(b))).or_insert(0) += 1;
-        }
-    }
-    let mut bad_edges: Vec<(u32, u32)> = ecount
-        .iter()
-        .filter(|(_, n)| **n > 2)
-        .map(|(e, _)| *e)
+    use rayon::prelude::*;
+    // Edges in more than two faces: sorted undirected edges, runs longer than two.
+    let mut edges: Vec<(u32, u32)> = faces
+        .par_iter()
+        .flat_map_iter(|f| {
+            (0..3).map(move |i| {
+                let (a, b) = (f[i], f[(i + 1) % 3]);
+                (a.min(b), a.max(b))
+            })
+        })
+        .collect();
+    edges.par_sort_unstable();
+    let mut bad_edges: Vec<(u32, u32)> = edges
+        .chunk_by(|x, y| x == y)
+        .filter(|run| run.len() > 2)
+        .map(|run| run[0])
         .collect();
     bad_edges.sort_unstable();
-    // Fans: around v, faces are linked through shared edges at v.
-    let mut vf: Vec<Vec<usize>> = vec![Vec::new(); nv];
+    drop(edges);
+    // Fans: around v, faces are linked through shared edges at v (the faces at each vertex in
+    // one flat array, indexed by vertex).
+    let mut start = vec![0usize; nv + 1];
+    for f in faces {
+        for &x in f {
+            start[x as usize + 1] += 1;
+        }
+    }
+    for v in 0..nv {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut at_vertex = vec![0u32; start[nv]];
     for (i, f) in faces.iter().enumerate() {
         for &x in f {
-            vf[x as usize].push(i);
+            at_vertex[fill[x as usize]] = i as u32;
+            fill[x as usize] += 1;
         }
     }
-    let mut bad_vertices = Vec::new();
-    for (v, fl) in vf.iter().enumerate() {
-        if fl.len() < 3 {
-            continue;
-        }
-        let v = v as u32;
-        let at: Vec<[u32; 3]> = fl.iter().map(|&fi| faces[fi]).collect();
-        if fans_at(v, &at).1 > 1 {
-            bad_vertices.push(v);
-        }
-    }
+    drop(fill);
+    let bad_vertices: Vec<u32> = (0..nv as u32)
+        .into_par_iter()
+        .with_min_len(1 << 12)
+        .filter(|&v| {
+            let fl = &at_vertex[start[v as usize]..start[v as usize + 1]];
+            if fl.len() < 3 {
+                return false;
+            }
+            let at: Vec<[u32; 3]> = fl.iter().map(|&fi| faces[fi as usize]).collect();
+            fans_at(v, &at).1 > 1
+        })
+        .collect();
     (bad_edges, bad_vertices)
 }
 
@@ -1827,4 +1872,76 @@ pub fn shells(report: &crate::mesh::MeshReport) -> Vec<ShellInfo> {
         .collect();
     out.sort_by_key(|o| std::cmp::Reverse(o.faces));
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The reference: edge counts in an ordered map, each vertex's faces by a full scan.
+    fn brute(faces: &[[u32; 3]], nv: usize) -> (Vec<(u32, u32)>, Vec<u32>) {
+        let mut ec = std::collections::BTreeMap::new();
+        for f in faces {
+            for i in 0..3 {
+                let (a, b) = (f[i], f[(i + 1) % 3]);
+                *ec.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+            }
+        }
+        let e = ec.into_iter().filter(|x| x.1 > 2).map(|x| x.0).collect();
+        let v = (0..nv as u32)
+            .filter(|&v| {
+                let at: Vec<[u32; 3]> = faces.iter().filter(|f| f.contains(&v)).copied().collect();
+                at.len() >= 3 && fans_at(v, &at).1 > 1
+            })
+            .collect();
+        (e, v)
+    }
+
+    fn tet_surface(o: u32) -> Vec<[u32; 3]> {
+        let [a, b, c, d] = [o, o + 1, o + 2, o + 3];
+        vec![[a, c, b], [a, b, d], [b, c, d], [a, d, c]]
+    }
+
+    #[test]
+    fn non_manifold_finds_pinched_vertices_and_edges_of_three_faces() {
+        // Two tetrahedra sharing vertex 0 (ids 0..4 and 0, 4, 5, 6).
+        let mut faces = tet_surface(0);
+        faces.extend(
+            tet_surface(3)
+                .into_iter()
+                .map(|f| f.map(|x| if x == 3 { 0 } else { x })),
+        );
+        assert_eq!(non_manifold(&faces, 7), (vec![], vec![0]));
+        // A third face on edge (0, 1).
+        faces.push([0, 1, 6]);
+        let got = non_manifold(&faces, 7);
+        assert_eq!(got.0, vec![(0, 1), (0, 6)]);
+        assert_eq!(got, brute(&faces, 7));
+        assert_eq!(non_manifold(&tet_surface(0), 4), (vec![], vec![]));
+    }
+
+    #[test]
+    fn non_manifold_equals_the_reference_on_random_face_sets() {
+        let mut s = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = |n: u32| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % n as u64) as u32
+        };
+        for round in 0..200 {
+            let nv = 4 + round % 12;
+            let faces: Vec<[u32; 3]> = (0..1 + round % 40)
+                .filter_map(|_| {
+                    let f = [next(nv), next(nv), next(nv)];
+                    (f[0] != f[1] && f[1] != f[2] && f[0] != f[2]).then_some(f)
+                })
+                .collect();
+            assert_eq!(
+                non_manifold(&faces, nv as usize),
+                brute(&faces, nv as usize),
+                "{faces:?}"
+            );
+        }
+    }
 }
