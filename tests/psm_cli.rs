@@ -105,6 +105,10 @@ fn overlap_threshold_zero_turns_the_2dss_off() {
         ),
         (&["--cell", "0.1"][..], "--cell"),
         (&["--method", "psm", "--solver", "dense"][..], "--solver"),
+        (
+            &["--method", "ism", "--no-internal-points"][..],
+            "--no-internal-points",
+        ),
     ] {
         let _ = std::fs::remove_file(dir.join("foreign.ply"));
         let out = Command::new(env!("CARGO_BIN_EXE_delone"))
@@ -202,5 +206,47 @@ fn fallback_without_internal_points_is_a_note() {
         "{err}"
     );
     assert!(check(&read_mesh(dir.join("sphere.ply")).unwrap()).is_ok());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `--no-internal-points` runs the PSM without the internal points of §5.3: the bundled knot
+/// sample has some by default, none with the option, and both runs write a checked mesh of the
+/// knot's genus 1.
+#[test]
+fn no_internal_points_option_drops_them() {
+    let dir = std::env::temp_dir().join(format!("delone-psm-cli-noip-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |extra: &[&str]| -> serde_json::Value {
+        let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+            .args(["reconstruct", "-o", "knot.ply", "-q", "--stats", "s.json"])
+            .args(extra)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(check(&read_mesh(dir.join("knot.ply")).unwrap()).is_ok());
+        serde_json::from_str(&std::fs::read_to_string(dir.join("s.json")).unwrap()).unwrap()
+    };
+    let with = run(&[]);
+    let without = run(&["--no-internal-points"]);
+    assert!(
+        with["internal_points"].as_u64().unwrap() > 0,
+        "{}",
+        with["internal_points"]
+    );
+    assert_eq!(without["internal_points"].as_u64(), Some(0));
+    for s in [&with, &without] {
+        let g: Vec<i64> = s["shells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x["genus"].as_i64().unwrap())
+            .collect();
+        assert_eq!(g, [1]);
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -89,6 +89,11 @@ pub struct ReconstructArgs {
     /// 0.1]
     #[arg(long)]
     pub overlap_threshold: Option<f64>,
+    /// PSM: no internal points (the EVS vertices of the neighbouring levels, thesis §5.3); the
+    /// slabs then have the contours' points only. By default they are used, and dropped only
+    /// when the result with them fails its checks (a note says so).
+    #[arg(long)]
+    pub no_internal_points: bool,
     /// ISM: polygoniser cell size (default: derived from the data's extent).
     #[arg(long)]
     pub cell: Option<f64>,

@@ -9,7 +9,10 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             ("--cell", args.cell.is_some()),
             ("--solver", args.solver.is_some()),
         ],
-        Method::Ism => &[("--overlap-threshold", args.overlap_threshold.is_some())],
+        Method::Ism => &[
+            ("--overlap-threshold", args.overlap_threshold.is_some()),
+            ("--no-internal-points", args.no_internal_points),
+        ],
     };
     if let Some((name, _)) = foreign.iter().find(|(_, given)| *given) {
         let (method, other) = match args.method {

@@ -10,6 +10,8 @@
 //!   check is an error (one line, exit status 2).
 //! * `--overlap-threshold T` (default 0.1; 0: off): the 2DSS threshold of the PSM
 //!   ([`crate::psm::PsmOptions`]); a fallback without the 2DSS is reported by a note.
+//! * `--no-internal-points`: the PSM without the internal points of §5.3
+//!   ([`crate::psm::PsmOptions::internal_points`]).
 //! * A progress bar on stderr (indicatif), hidden when stderr is not a terminal or with
 //!   `--quiet`. `--stats FILE` writes the run statistics ([`crate::psm::stats::Stats`]) as JSON.
 
@@ -81,7 +83,7 @@ pub fn run(args: ReconstructArgs) -> CliResult {
                 .unwrap_or(crate::psm::similarity::DEFAULT_THRESHOLD),
         )
         .filter(|&t| t != 0.0),
-        ..PsmOptions::default()
+        internal_points: !args.no_internal_points,
     };
     let result = reconstruct_with(stack, Some(cbr), &psm);
     bar.finish_and_clear();
