@@ -2,7 +2,8 @@
 //! and tiny magnitudes are all reachable from the byte encoding below) the Delone tree passes
 //! `is_valid()` (exact empty-circle test included), every admissible inserted point is a
 //! vertex at exactly its coordinates, duplicates share one id, and refused points leave the
-//! tree unchanged. Both construction paths (history DAG and walking) are exercised.
+//! tree unchanged. Both construction paths (history DAG and walking) are exercised. Chained
+//! point location (`locate_from`) agrees with `locate`.
 #![no_main]
 
 use arbitrary::Arbitrary;
@@ -77,4 +78,31 @@ fuzz_target!(|input: Input| {
     distinct.sort_unstable();
     distinct.dedup();
     assert_eq!(dt.num_vertices(), distinct.len());
+    // Chained location (`locate_from`, each walk from where the previous ended) finds what
+    // `locate` finds: the inserted points (in Hilbert order and as inserted), and the
+    // midpoints of consecutive ones (on edges, in triangles, outside the hull).
+    let sorted = |l: Location| match l {
+        Location::OnEdge(a, b) => Location::OnEdge(a.min(b), a.max(b)),
+        l => l,
+    };
+    // (At most 32 of each: the oracle must not dominate the target's executions.)
+    let mut queries: Vec<Point2> = inserted.iter().take(32).map(|(p, _)| *p).collect();
+    for w in inserted.windows(2).take(32) {
+        queries.push(Point2::new(
+            0.5 * (w[0].0.x + w[1].0.x),
+            0.5 * (w[0].0.y + w[1].0.y),
+        ));
+    }
+    for order in [
+        DeloneTree::hilbert_order(&queries),
+        (0..queries.len() as u32).collect(),
+    ] {
+        let mut hint = None;
+        for &i in &order {
+            let q = queries[i as usize];
+            let (loc, h) = dt.locate_from(q, hint);
+            hint = h;
+            assert_eq!(sorted(loc), sorted(dt.locate(q)), "query {q:?}");
+        }
+    }
 });
