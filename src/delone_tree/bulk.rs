@@ -56,10 +56,9 @@ fn hilbert_index(mut x: u32, mut y: u32) -> u32 {
     d
 }
 
-/// The indices of `points` sorted along a Hilbert curve over their bounding box (ties by
-/// index): consecutive points are near each other, so a sequence of point locations that
-/// starts each walk where the previous one ended walks a short way.
-pub(super) fn hilbert_order(points: &[Point2]) -> Vec<u32> {
+/// The Hilbert index of every point on the 2^16 × 2^16 grid over their bounding box (scaled in
+/// f64 for ordering only; a constant axis when the box is flat).
+fn hilbert_keys(points: &[Point2]) -> Vec<u32> {
     let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
     for p in points {
         x0 = x0.min(p.x);
@@ -69,14 +68,24 @@ pub(super) fn hilbert_order(points: &[Point2]) -> Vec<u32> {
     }
     let sx = if x1 > x0 { 65535.0 / (x1 - x0) } else { 0.0 };
     let sy = if y1 > y0 { 65535.0 / (y1 - y0) } else { 0.0 };
-    let mut keys: Vec<(u32, u32)> = points
+    points
         .iter()
-        .enumerate()
-        .map(|(i, p)| {
+        .map(|p| {
             let gx = (((p.x - x0) * sx) as u32).min(65535);
             let gy = (((p.y - y0) * sy) as u32).min(65535);
-            (hilbert_index(gx, gy), i as u32)
+            hilbert_index(gx, gy)
         })
+        .collect()
+}
+
+/// The indices of `points` sorted along a Hilbert curve over their bounding box (ties by
+/// index): consecutive points are near each other, so a sequence of point locations that
+/// starts each walk where the previous one ended walks a short way.
+pub(super) fn hilbert_order(points: &[Point2]) -> Vec<u32> {
+    let mut keys: Vec<(u32, u32)> = hilbert_keys(points)
+        .into_iter()
+        .enumerate()
+        .map(|(i, h)| (h, i as u32))
         .collect();
     keys.sort_unstable();
     keys.into_iter().map(|k| k.1).collect()
@@ -93,27 +102,15 @@ pub(super) fn brio_order(points: &[Point2], seed: u64) -> Vec<u32> {
     if n < 2 {
         return (0..n as u32).collect();
     }
-    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-    for p in points {
-        x0 = x0.min(p.x);
-        y0 = y0.min(p.y);
-        x1 = x1.max(p.x);
-        y1 = y1.max(p.y);
-    }
-    // Scale to the grid; computed in f64 for ordering only (a constant when the box is flat).
-    let sx = if x1 > x0 { 65535.0 / (x1 - x0) } else { 0.0 };
-    let sy = if y1 > y0 { 65535.0 / (y1 - y0) } else { 0.0 };
-    let mut keys: Vec<u64> = points
-        .iter()
+    let mut keys: Vec<u64> = hilbert_keys(points)
+        .into_iter()
         .enumerate()
-        .map(|(i, p)| {
-            let gx = (((p.x - x0) * sx) as u32).min(65535);
-            let gy = (((p.y - y0) * sy) as u32).min(65535);
-            let mut h = SplitMix64::new(seed ^ (i as u64).wrapping_mul(0xD6E8_FEB8_6659_FD93));
-            let r = h.next_u64();
+        .map(|(i, h)| {
+            let mut rng = SplitMix64::new(seed ^ (i as u64).wrapping_mul(0xD6E8_FEB8_6659_FD93));
+            let r = rng.next_u64();
             // Level = number of leading 3-bit groups that are zero (probability 1/8 each).
             let level = ((r.leading_zeros() / 3) as u64).min(7);
-            ((7 - level) << 60) | (u64::from(hilbert_index(gx, gy)) << 28) | i as u64
+            ((7 - level) << 60) | (u64::from(h) << 28) | i as u64
         })
         .collect();
     keys.sort_unstable();
