@@ -195,14 +195,30 @@ pub fn reconstruct_with(
         internal_points: false,
         ..*options
     };
-    match reconstruct_2dss(stack, progress, &without, &mut internal) {
+    after_fallback(
+        reconstruct_2dss(stack, progress, &without, &mut internal),
+        e,
+        "the internal points",
+        |s, why| s.internal_points_fallback = Some(why),
+    )
+}
+
+/// The outcome of a fallback run after the failure `first`: a success keeps `first` in its
+/// statistics (`record`); a failed check names both failures (`with`: what the first run had).
+fn after_fallback(
+    second: Result<Reconstruction, PsmError>,
+    first: PsmError,
+    with: &str,
+    record: impl FnOnce(&mut Stats, String),
+) -> Result<Reconstruction, PsmError> {
+    match second {
         Ok(mut r) => {
-            r.stats.internal_points_fallback = Some(e.to_string());
+            record(&mut r.stats, first.to_string());
             Ok(r)
         }
-        Err(PsmError::Check(second) | PsmError::LostVertex { what: second, .. }) => Err(
-            PsmError::Check(format!("{second}; with the internal points too: {e}")),
-        ),
+        Err(PsmError::Check(s) | PsmError::LostVertex { what: s, .. }) => {
+            Err(PsmError::Check(format!("{s}; with {with} too: {first}")))
+        }
         Err(other) => Err(other),
     }
 }
@@ -243,16 +259,12 @@ fn reconstruct_2dss(
         overlap_threshold: None,
         ..*options
     };
-    match reconstruct_once(stack, progress, &off, &[], &mut unmapped, internal) {
-        Ok(mut r) => {
-            r.stats.mapping_groups.fallback = Some(e.to_string());
-            Ok(r)
-        }
-        Err(PsmError::Check(second) | PsmError::LostVertex { what: second, .. }) => Err(
-            PsmError::Check(format!("{second}; with the 2DSS mapping groups too: {e}")),
-        ),
-        Err(other) => Err(other),
-    }
+    after_fallback(
+        reconstruct_once(stack, progress, &off, &[], &mut unmapped, internal),
+        e,
+        "the 2DSS mapping groups",
+        |s, why| s.mapping_groups.fallback = Some(why),
+    )
 }
 
 /// How many contours [`reconstruct_with`] exempts from the 2DSS rule one by one before it
@@ -451,7 +463,7 @@ fn reconstruct_once(
         let k = starts.partition_point(|&s| s <= g) - 1;
         (k, g - starts[k])
     };
-    let mut ctets: Vec<CTet> = Vec::new();
+    let (mut ctets, mut nb): (Vec<CTet>, Vec<[u32; 4]>) = (Vec::new(), Vec::new());
     (0..total)
         .into_par_iter()
         .with_min_len(1 << 14)
@@ -461,28 +473,18 @@ fn reconstruct_once(
             let (t, f) = (&tets[j], fates[j]);
             let n1 = levels[*i].points.len() as u32;
             let (o1, o2) = (offset[*i], offset[*i + 1]);
-            CTet {
+            let t0 = starts[k] as u32;
+            let ct = CTet {
                 v: t.v.map(|x| if x < n1 { o1 + x } else { o2 + (x - n1) }),
                 kind: t.kind,
                 fate: f,
                 slab: *i as u32,
                 kept: f == Fate::Kept,
                 repaired: false,
-            }
+            };
+            (ct, t.nb.map(|m| if m == slab::NO_TET { m } else { t0 + m }))
         })
-        .collect_into_vec(&mut ctets);
-    let mut nb: Vec<[u32; 4]> = Vec::new();
-    (0..total)
-        .into_par_iter()
-        .with_min_len(1 << 14)
-        .map(|g| {
-            let (k, j) = locate(g);
-            let t0 = starts[k] as u32;
-            slabs[k].1[j]
-                .nb
-                .map(|m| if m == slab::NO_TET { m } else { t0 + m })
-        })
-        .collect_into_vec(&mut nb);
+        .unzip_into_vecs(&mut ctets, &mut nb);
     type Bases = Vec<(u32, u32, u8)>;
     let listed: Vec<(usize, Bases, Bases)> = slabs
         .par_iter()
