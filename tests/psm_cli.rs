@@ -1,9 +1,24 @@
 //! `delone reconstruct` with no argument: the README's first command. It must write a mesh that
 //! passes the checker, with the bundled knot's genus, and say where it went.
 
+#[path = "support/slicer.rs"]
+mod slicer;
+
 use delone::io::mesh_formats::read_mesh;
 use delone::mesh::check;
 use std::process::Command;
+
+/// Runs `delone ARGS` in `dir`; the run must succeed. Returns its stderr (notes).
+fn run_ok(dir: &std::path::Path, args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{args:?}: {err}");
+    err
+}
 
 #[test]
 fn reconstruct_without_argument_writes_a_checked_mesh() {
@@ -64,25 +79,16 @@ fn overlap_threshold_zero_turns_the_2dss_off() {
     )
     .unwrap();
     let shells = |extra: &[&str]| -> usize {
-        let out = Command::new(env!("CARGO_BIN_EXE_delone"))
-            .args([
-                "reconstruct",
-                "apart.slc",
-                "-o",
-                "apart.ply",
-                "-q",
-                "--stats",
-                "s.json",
-            ])
-            .args(extra)
-            .current_dir(&dir)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let args = [
+            "reconstruct",
+            "apart.slc",
+            "-o",
+            "apart.ply",
+            "-q",
+            "--stats",
+            "s.json",
+        ];
+        run_ok(&dir, &[&args[..], extra].concat());
         let stats: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(dir.join("s.json")).unwrap()).unwrap();
         assert!(check(&read_mesh(dir.join("apart.ply")).unwrap()).is_ok());
@@ -150,16 +156,7 @@ fn sagittal_planes_give_a_mesh_in_the_input_frame() {
         slc += "}\n";
     }
     std::fs::write(dir.join("sag.slc"), slc).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
-        .args(["reconstruct", "sag.slc", "-o", "sag.ply", "-q"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run_ok(&dir, &["reconstruct", "sag.slc", "-o", "sag.ply", "-q"]);
     let mesh = read_mesh(dir.join("sag.ply")).unwrap();
     assert!(check(&mesh).is_ok());
     for p in &points {
@@ -178,28 +175,20 @@ fn sagittal_planes_give_a_mesh_in_the_input_frame() {
 fn fallback_without_internal_points_is_a_note() {
     let dir = std::env::temp_dir().join(format!("delone-psm-cli-noint-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let (big_r, levels, n) = (20.0f64, 9, 1500);
-    let dz = 2.0 * big_r / levels as f64;
-    let q = |v: f64| (v * 1000.0).round() / 1000.0;
-    let mut slc = format!("SLC 0\nS {levels}\n");
-    for i in 0..levels {
-        let z = -big_r + dz * (i as f64 + 0.5);
-        let r = (big_r * big_r - z * z).sqrt();
-        slc += &format!("v {n} z {:?}\n{{\n", q(z));
-        for k in 0..n {
-            let a = std::f64::consts::TAU * k as f64 / n as f64;
-            slc += &format!("{:?} {:?}\n", q(r * a.cos()), q(r * a.sin()));
+    let rings = slicer::rounded_sphere_rings(20.0, 9, 1500);
+    let mut slc = format!("SLC 0\nS {}\n", rings.len());
+    for (z, ring) in &rings {
+        slc += &format!("v {} z {z:?}\n{{\n", ring.len());
+        for p in ring {
+            slc += &format!("{:?} {:?}\n", p.x, p.y);
         }
         slc += "}\n";
     }
     std::fs::write(dir.join("sphere.slc"), slc).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
-        .args(["reconstruct", "sphere.slc", "-o", "sphere.ply", "-q"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{err}");
+    let err = run_ok(
+        &dir,
+        &["reconstruct", "sphere.slc", "-o", "sphere.ply", "-q"],
+    );
     assert!(
         err.contains("reconstructed without the internal points")
             && err.contains("fails the check"),
@@ -217,17 +206,8 @@ fn no_internal_points_option_drops_them() {
     let dir = std::env::temp_dir().join(format!("delone-psm-cli-noip-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let run = |extra: &[&str]| -> serde_json::Value {
-        let out = Command::new(env!("CARGO_BIN_EXE_delone"))
-            .args(["reconstruct", "-o", "knot.ply", "-q", "--stats", "s.json"])
-            .args(extra)
-            .current_dir(&dir)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let args = ["reconstruct", "-o", "knot.ply", "-q", "--stats", "s.json"];
+        run_ok(&dir, &[&args[..], extra].concat());
         assert!(check(&read_mesh(dir.join("knot.ply")).unwrap()).is_ok());
         serde_json::from_str(&std::fs::read_to_string(dir.join("s.json")).unwrap()).unwrap()
     };

@@ -413,23 +413,10 @@ fn dense_rounded_concentric_circles_give_a_checked_mesh() {
 /// vertex on it, its departures from the cross-sections reported exactly.
 #[test]
 fn dense_rounded_sphere_falls_back_to_no_internal_points() {
-    use delone::predicates::Point2;
-    let (big_r, levels, n) = (20.0f64, 9, 1500);
-    let dz = 2.0 * big_r / levels as f64;
-    let q = |v: f64| (v * 1000.0).round() / 1000.0;
     let stack = ContourStack {
-        levels: (0..levels)
-            .map(|i| {
-                let z = -big_r + dz * (i as f64 + 0.5);
-                let r = (big_r * big_r - z * z).sqrt();
-                let ring: Vec<Point2> = (0..n)
-                    .map(|k| {
-                        let a = std::f64::consts::TAU * k as f64 / n as f64;
-                        Point2::new(q(r * a.cos()), q(r * a.sin()))
-                    })
-                    .collect();
-                slicer::level(q(z), vec![ring])
-            })
+        levels: slicer::rounded_sphere_rings(20.0, 9, 1500)
+            .into_iter()
+            .map(|(z, ring)| slicer::level(z, vec![ring]))
             .collect(),
     };
     let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));

@@ -260,3 +260,24 @@ pub fn star_blob(coef: &[(f64, f64)], m: usize, n: usize) -> ContourStack {
             .collect(),
     }
 }
+
+/// A sphere of radius `big_r` as an RT structure set at 0.001 mm might hold it: `levels`
+/// circles at the mid-heights of equal slabs, `n` points each, every coordinate (z included)
+/// rounded to 0.001. Returns `(z, ring)` per level, bottom to top.
+pub fn rounded_sphere_rings(big_r: f64, levels: usize, n: usize) -> Vec<(f64, Vec<Point2>)> {
+    let dz = 2.0 * big_r / levels as f64;
+    let q = |v: f64| (v * 1000.0).round() / 1000.0;
+    (0..levels)
+        .map(|i| {
+            let z = -big_r + dz * (i as f64 + 0.5);
+            let r = (big_r * big_r - z * z).sqrt();
+            let ring = (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / n as f64;
+                    Point2::new(q(r * a.cos()), q(r * a.sin()))
+                })
+                .collect();
+            (q(z), ring)
+        })
+        .collect()
+}
