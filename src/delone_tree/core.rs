@@ -270,11 +270,22 @@ impl DeloneTree {
             }
             v += stride;
         }
-        let t = self.vtri[best as usize];
+        self.finite_at(best)
+    }
+
+    /// A finite simplex with vertex `v`: its stored simplex, or, for (a, b, ∞), the finite
+    /// simplex across the visible edge.
+    fn finite_at(&self, v: u32) -> u32 {
+        let t = self.vtri[v as usize];
         if self.is_finite(t) {
-            return t;
+            t
+        } else {
+            self.finite_across(t)
         }
-        // (a, b, ∞): the finite simplex across its visible edge.
+    }
+
+    /// The finite simplex across the visible edge of the infinite simplex `t`.
+    fn finite_across(&self, t: u32) -> u32 {
         self.tn[t as usize][self.index_in(t, INF)]
     }
 
@@ -482,19 +493,8 @@ impl DeloneTree {
 
     fn locate_walking(&self, p: Point2, start: u32) -> (Location, u32) {
         match self.walk(start, p) {
-            Walk::OnVertex(v) => {
-                let t = self.vtri[v as usize];
-                let t = if self.is_finite(t) {
-                    t
-                } else {
-                    self.tn[t as usize][self.index_in(t, INF)]
-                };
-                (Location::OnVertex(VertexId(v)), t)
-            }
-            Walk::Outside(t) => (
-                Location::OutsideHull,
-                self.tn[t as usize][self.index_in(t, INF)],
-            ),
+            Walk::OnVertex(v) => (Location::OnVertex(VertexId(v)), self.finite_at(v)),
+            Walk::Outside(t) => (Location::OutsideHull, self.finite_across(t)),
             Walk::Inside(t) => {
                 let v = self.tv[t as usize];
                 for i in 0..3 {
