@@ -1784,12 +1784,12 @@ pub fn non_manifold(faces: &[[u32; 3]], nv: usize) -> (Vec<(u32, u32)>, Vec<u32>
         })
         .collect();
     edges.par_sort_unstable();
-    let mut bad_edges: Vec<(u32, u32)> = edges
+    // (In order: the runs of a sorted list.)
+    let bad_edges: Vec<(u32, u32)> = edges
         .chunk_by(|x, y| x == y)
         .filter(|run| run.len() > 2)
         .map(|run| run[0])
         .collect();
-    bad_edges.sort_unstable();
     drop(edges);
     // Fans: around v, faces are linked through shared edges at v (the faces at each vertex in
     // one flat array, indexed by vertex).
