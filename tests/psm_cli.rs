@@ -230,3 +230,36 @@ fn no_internal_points_option_drops_them() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--fix-repeated` removals are notes that name the place as errors do (file, the removed
+/// vertex's own line, level, contour), for both methods, not a debug dump of the record.
+#[test]
+fn repeated_point_notes_name_file_and_line() {
+    let dir = std::env::temp_dir().join(format!("delone-psm-cli-rep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // Level 0's contour repeats its vertex 2 (1 0) on line 7; level 1 is a plain square.
+    let slc = "SLC 0\nS 2\nv 5 z 0.0\n{\n0 0\n1 0\n1 0\n1 1\n0 1\n}\n\
+               v 4 z 1.0\n{\n0 0\n1 0\n1 1\n0 1\n}\n";
+    std::fs::write(dir.join("rep.slc"), slc).unwrap();
+    for method in ["psm", "ism"] {
+        let err = run_ok(
+            &dir,
+            &[
+                "reconstruct",
+                "rep.slc",
+                "-o",
+                "rep.ply",
+                "--fix-repeated",
+                "--method",
+                method,
+            ],
+        );
+        assert!(
+            err.contains("note: rep.slc:7: level 0, contour 0: removed repeated vertex 2"),
+            "{method}: {err}"
+        );
+        assert!(!err.contains("RemovedRepeated"), "{method}: {err}");
+        assert!(check(&read_mesh(dir.join("rep.ply")).unwrap()).is_ok());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -71,7 +71,7 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     let sections = read.sections;
     if !args.quiet {
         for r in &read.repairs {
-            bar.suspend(|| eprintln!("{}: note: {r:?}", input.display()));
+            bar.suspend(|| eprintln!("delone: note: {r}"));
         }
     }
     let t_read = t_start.elapsed().as_secs_f64();

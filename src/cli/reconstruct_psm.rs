@@ -50,7 +50,7 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     };
     for r in &input.repairs {
         if !args.quiet {
-            eprintln!("delone: note: {r:?}");
+            eprintln!("delone: note: {r}");
         }
     }
     let stack = input.stack_or_err()?;

@@ -264,7 +264,21 @@ pub enum Repair {
     Rotated { levels: usize, max_offset: f64 },
 }
 
+/// `file:line: ` of a [`SourceRef`], when it names a file (as [`ContourError`] writes it).
+fn write_place(f: &mut fmt::Formatter<'_>, source: &SourceRef) -> fmt::Result {
+    if let Some(file) = &source.file {
+        write!(f, "{}", file.display())?;
+        if let Some(line) = source.line {
+            write!(f, ":{line}")?;
+        }
+        write!(f, ": ")?;
+    }
+    Ok(())
+}
+
 impl fmt::Display for Repair {
+    /// One line, led by the file and line when known (the reader sets the line of the removed
+    /// vertex itself where the format has one vertex per line).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Repair::RemovedRepeated {
@@ -272,22 +286,28 @@ impl fmt::Display for Repair {
                 source,
                 vertex,
                 ..
-            } => write!(
-                f,
-                "level {level}, contour {}: removed repeated vertex {vertex}",
-                source.contour_index
-            ),
+            } => {
+                write_place(f, source)?;
+                write!(
+                    f,
+                    "level {level}, contour {}: removed repeated vertex {vertex}",
+                    source.contour_index
+                )
+            }
             Repair::NotExactlyPlanar {
                 level,
                 source,
                 vertices,
                 max_distance,
                 ..
-            } => write!(
-                f,
-                "level {level}, contour {}: {vertices} vertices not exactly on the plane (max distance {max_distance:e}); accepted",
-                source.contour_index
-            ),
+            } => {
+                write_place(f, source)?;
+                write!(
+                    f,
+                    "level {level}, contour {}: {vertices} vertices not exactly on the plane (max distance {max_distance:e}); accepted",
+                    source.contour_index
+                )
+            }
             Repair::Rotated { levels, max_offset } => write!(
                 f,
                 "{levels} oblique parallel levels rotated to z = const (max offset {max_offset:e})"

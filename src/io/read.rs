@@ -227,6 +227,24 @@ pub(crate) fn finish(
             sections = cs;
         }
     }
+    // The notes name the place as the errors do: the file, and the removed vertex's own line.
+    for r in &mut repairs {
+        let (source, vertex) = match r {
+            Repair::RemovedRepeated { source, vertex, .. } => (source, Some(*vertex)),
+            Repair::NotExactlyPlanar { source, .. } => (source, None),
+            Repair::Rotated { .. } => continue,
+        };
+        if source.file.is_none() {
+            source.file = file.map(Path::to_path_buf);
+        }
+        if let Some(l) = vertex.and_then(|v| {
+            lines
+                .and_then(|t| t.get(source.contour_index))
+                .and_then(|l| l.get(v))
+        }) {
+            source.line = Some(*l as usize);
+        }
+    }
     Ok(ContourInput {
         format,
         sections,
