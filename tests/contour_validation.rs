@@ -480,3 +480,147 @@ proptest! {
         }
     }
 }
+
+/// Validates one contour on one level with `fix_repeated`; returns the validated points and
+/// the removals as (vertex, is a spike tip).
+fn fixed(pts: &[(f64, f64)]) -> (Vec<Point2>, Vec<(usize, bool)>) {
+    let mut s = stack(vec![(0.0, vec![contour(0, pts)])]);
+    let repairs = s
+        .validate(&ValidationOptions {
+            fix_repeated: true,
+            ..Default::default()
+        })
+        .unwrap();
+    let removed = repairs
+        .iter()
+        .map(|r| match r {
+            Repair::RemovedRepeated { vertex, .. } => (*vertex, false),
+            Repair::RemovedSpike { vertex, .. } => (*vertex, true),
+            other => panic!("unexpected {other:?}"),
+        })
+        .collect();
+    (s.levels[0].contours[0].points.clone(), removed)
+}
+
+/// A zero-width spike (the contour runs out to a tip and back over the same segment) is refused
+/// by default as a fold, and with `fix_repeated` its tip goes (reported as such) and so does
+/// the repeat the removal leaves; nested spikes go too, and so does a fold back over part of
+/// the previous edge. What is left bounds the same region.
+#[test]
+fn spikes_are_refused_or_removed_with_consent() {
+    // Square with a spike (2,1) → (3,1) → (2,1) on its right side.
+    let spiked = [
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (2.0, 1.0),
+        (3.0, 1.0),
+        (2.0, 1.0),
+        (2.0, 2.0),
+        (0.0, 2.0),
+    ];
+    let (_, _, d) = defect_of(vec![contour(0, &spiked)]);
+    assert_eq!(
+        d,
+        ContourDefect::SelfIntersection {
+            edge: 2,
+            other_edge: 3,
+            proper: false
+        }
+    );
+    assert!(d.to_string().contains("fix-repeated option removes"), "{d}");
+    let (pts, removed) = fixed(&spiked);
+    let want = [(0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (2.0, 2.0), (0.0, 2.0)];
+    assert_eq!(pts, want.map(|(x, y)| p(x, y)));
+    assert_eq!(removed, vec![(3, true), (4, false)]);
+
+    // A spike of two segments out and back: (4,1) → (6,1) → (7,1) → (6,1) → (4,1).
+    let nested = [
+        (0.0, 0.0),
+        (4.0, 0.0),
+        (4.0, 1.0),
+        (6.0, 1.0),
+        (7.0, 1.0),
+        (6.0, 1.0),
+        (4.0, 1.0),
+        (4.0, 2.0),
+        (0.0, 2.0),
+    ];
+    let (pts, removed) = fixed(&nested);
+    let want = [(0.0, 0.0), (4.0, 0.0), (4.0, 1.0), (4.0, 2.0), (0.0, 2.0)];
+    assert_eq!(pts, want.map(|(x, y)| p(x, y)));
+    assert_eq!(removed.len(), 4);
+    assert_eq!(removed.iter().filter(|r| r.1).count(), 2, "{removed:?}");
+
+    // Folding back over part of the previous edge: (0,0) → (2,0) → (1,0) → (1,1).
+    let (pts, removed) = fixed(&[(0.0, 0.0), (2.0, 0.0), (1.0, 0.0), (1.0, 1.0)]);
+    assert_eq!(pts, [p(0.0, 0.0), p(1.0, 0.0), p(1.0, 1.0)]);
+    assert_eq!(removed, vec![(1, true)]);
+
+    // A contour that is all spike is still refused (nothing of it bounds an area).
+    let mut s = stack(vec![(
+        0.0,
+        vec![contour(
+            0,
+            &[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (1.0, 0.0)],
+        )],
+    )]);
+    assert!(
+        s.validate(&ValidationOptions {
+            fix_repeated: true,
+            ..Default::default()
+        })
+        .is_err()
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    /// Spikes spliced into a star-shaped polygon (after a vertex `a`: out to tips and back
+    /// over the same points to `a`) are removed exactly with `fix_repeated`: the validated
+    /// contour is the polygon itself, and one spike tip is reported per spike.
+    #[test]
+    fn spliced_spikes_are_removed_exactly(
+        radii in prop::collection::vec(1u32..8, 5..12),
+        spikes in prop::collection::vec((0usize..12, prop::collection::vec((-20i32..20, -20i32..20), 1..4)), 1..4),
+    ) {
+        let n = radii.len();
+        let poly: Vec<(f64, f64)> = (0..n)
+            .map(|i| {
+                let t = i as f64 / n as f64 * std::f64::consts::TAU;
+                let r = radii[i] as f64;
+                (r * t.cos(), r * t.sin())
+            })
+            .collect();
+        let mut spiked = Vec::new();
+        let mut tips = 0;
+        for (i, &a) in poly.iter().enumerate() {
+            spiked.push(a);
+            for (at, path) in &spikes {
+                if at % n != i {
+                    continue;
+                }
+                // Out along `path`, back along it reversed, to `a`; a path point equal to its
+                // predecessor would be a plain repeat, not a spike.
+                let mut out: Vec<(f64, f64)> = Vec::new();
+                for &(x, y) in path {
+                    let q = (x as f64 * 0.5, y as f64 * 0.5);
+                    if Some(&q) != out.last().or(Some(&a)) {
+                        out.push(q);
+                    }
+                }
+                if out.is_empty() {
+                    continue;
+                }
+                tips += 1;
+                spiked.extend(&out);
+                spiked.extend(out.iter().rev().skip(1));
+                spiked.push(a);
+            }
+        }
+        let (pts, removed) = fixed(&spiked);
+        prop_assert_eq!(pts, poly.iter().map(|&(x, y)| p(x, y)).collect::<Vec<_>>());
+        prop_assert_eq!(removed.len(), spiked.len() - n);
+        // Each spike has at least one tip; collinear paths fold at several points.
+        prop_assert!(removed.iter().filter(|r| r.1).count() >= tips);
+    }
+}

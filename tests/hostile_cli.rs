@@ -276,3 +276,46 @@ fn cli_catalogue_rtstruct_inputs() {
     );
     assert!(l.contains("4294967280"), "{l}");
 }
+
+/// Standard output closed or full (`> /dev/full`) is a one-line error with exit status 2 for
+/// `check` (text and `--json`) and `reconstruct`, not a panic; so is standard error full too
+/// (the message is lost, the status stays).
+#[test]
+fn cli_stdout_full_is_an_error_not_a_panic() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        panic!("/dev/full is needed (Linux)");
+    };
+    let mesh = tmp(
+        "tet.off",
+        b"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
+    );
+    let out_dir = std::env::temp_dir().join(format!("delone-hostile-cli-{}", std::process::id()));
+    let runs: [Vec<&std::ffi::OsStr>; 3] = [
+        vec!["check".as_ref(), mesh.as_os_str()],
+        vec!["check".as_ref(), "--json".as_ref(), mesh.as_os_str()],
+        vec!["reconstruct".as_ref(), "-o".as_ref(), "knot.ply".as_ref()],
+    ];
+    for args in &runs {
+        let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+            .args(args)
+            .current_dir(&out_dir)
+            .stdout(full.try_clone().unwrap())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("cannot write to standard output"),
+            "{args:?}: {stderr}"
+        );
+        let both = Command::new(env!("CARGO_BIN_EXE_delone"))
+            .args(args)
+            .current_dir(&out_dir)
+            .stdout(full.try_clone().unwrap())
+            .stderr(full.try_clone().unwrap())
+            .status()
+            .unwrap();
+        assert_eq!(both.code(), Some(2), "{args:?}");
+    }
+}

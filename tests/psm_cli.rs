@@ -231,15 +231,35 @@ fn no_internal_points_option_drops_them() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// `--fix-repeated` removals are notes that name the place as errors do (file, the removed
-/// vertex's own line, level, contour), for both methods, not a debug dump of the record.
+/// `--fix-repeated` removals (a repeated point, a spike's tip and the repeat it leaves) are
+/// notes that name the place as errors do (file, the removed vertex's own line, level,
+/// contour), for both methods, not a debug dump of the record; without the option the spike
+/// is refused with a hint.
 #[test]
 fn repeated_point_notes_name_file_and_line() {
     let dir = std::env::temp_dir().join(format!("delone-psm-cli-rep-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    // Level 0's contour repeats its vertex 2 (1 0) on line 7; level 1 is a plain square.
+    // Level 0's contour repeats its vertex 2 (1 0) on line 7; level 1's square has a spike out
+    // to its vertex 3 (1.5 0.5, line 16) and back (vertex 4, line 17).
     let slc = "SLC 0\nS 2\nv 5 z 0.0\n{\n0 0\n1 0\n1 0\n1 1\n0 1\n}\n\
-               v 4 z 1.0\n{\n0 0\n1 0\n1 1\n0 1\n}\n";
+               v 7 z 1.0\n{\n0 0\n1 0\n1 0.5\n1.5 0.5\n1 0.5\n1 1\n0 1\n}\n";
+    std::fs::write(
+        dir.join("rep.slc"),
+        slc.replace("v 5 z 0.0\n{\n0 0\n1 0\n1 0\n", "v 4 z 0.0\n{\n0 0\n1 0\n"),
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+        .args(["reconstruct", "rep.slc", "-o", "rep.ply", "-q"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("rep.slc:14: contour 1: level 1: self-intersection")
+            && err.contains("folds back on itself at vertex 3"),
+        "{err}"
+    );
     std::fs::write(dir.join("rep.slc"), slc).unwrap();
     for method in ["psm", "ism"] {
         let err = run_ok(
@@ -252,10 +272,18 @@ fn repeated_point_notes_name_file_and_line() {
                 "--fix-repeated",
                 "--method",
                 method,
+                // Notes are printed with --quiet too.
+                "-q",
             ],
         );
         assert!(
-            err.contains("note: rep.slc:7: level 0, contour 0: removed repeated vertex 2"),
+            err.contains("note: rep.slc:7: contour 0: level 0: removed repeated vertex 2"),
+            "{method}: {err}"
+        );
+        assert!(
+            err.contains(
+                "note: rep.slc:16: contour 1: level 1: removed vertex 3, the tip of a zero-width spike"
+            ) && err.contains("note: rep.slc:17: contour 1: level 1: removed repeated vertex 4"),
             "{method}: {err}"
         );
         assert!(!err.contains("RemovedRepeated"), "{method}: {err}");

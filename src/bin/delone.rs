@@ -11,7 +11,7 @@ fn main() -> ExitCode {
             // One line whatever the message holds (a file name or a string from the file
             // with a line break in it): line breaks are shown escaped.
             let msg = e.to_string().replace('\r', "\\r").replace('\n', "\\n");
-            eprintln!("delone: error: {msg}");
+            delone::errln!("delone: error: {msg}");
             ExitCode::from(2)
         }
     }

@@ -21,10 +21,10 @@ pub fn run(args: CheckArgs) -> CliResult {
                 serde_json::Value::String(args.mesh.display().to_string()),
             );
         }
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?)?;
     } else {
-        println!("{}: {report}", args.mesh.display());
-        print_examples(&report);
+        outln!("{}: {report}", args.mesh.display())?;
+        print_examples(&report)?;
     }
     Ok(if report.is_ok() {
         ExitCode::SUCCESS
@@ -34,15 +34,15 @@ pub fn run(args: CheckArgs) -> CliResult {
 }
 
 /// The first few offending elements of each defect list (all of them are in `--json`).
-fn print_examples(r: &crate::mesh::MeshReport) {
+fn print_examples(r: &crate::mesh::MeshReport) -> Result<(), String> {
     const SHOWN: usize = 5;
-    fn show<T: std::fmt::Debug>(what: &str, items: &[T]) {
+    fn show<T: std::fmt::Debug>(what: &str, items: &[T]) -> Result<(), String> {
         if items.is_empty() {
-            return;
+            return Ok(());
         }
         let list: Vec<String> = items.iter().take(SHOWN).map(|i| format!("{i:?}")).collect();
         let more = if items.len() > SHOWN { ", …" } else { "" };
-        println!("  {what}: {}{more}", list.join(", "));
+        outln!("  {what}: {}{more}", list.join(", "))
     }
     let ids = |v: &[[crate::mesh::VertexId; 2]]| -> Vec<[u32; 2]> {
         v.iter().map(|e| [e[0].0, e[1].0]).collect()
@@ -57,26 +57,27 @@ fn print_examples(r: &crate::mesh::MeshReport) {
             .iter()
             .map(|v| v.0)
             .collect::<Vec<_>>(),
-    );
-    show("faces with an index out of range", &one(&r.bad_index_faces));
+    )?;
+    show("faces with an index out of range", &one(&r.bad_index_faces))?;
     show(
         "faces with a repeated vertex",
         &one(&r.repeated_vertex_faces),
-    );
-    show("boundary edges (vertex pairs)", &ids(&r.boundary_edges));
-    show("non-manifold edges", &ids(&r.non_manifold_edges));
+    )?;
+    show("boundary edges (vertex pairs)", &ids(&r.boundary_edges))?;
+    show("non-manifold edges", &ids(&r.non_manifold_edges))?;
     show(
         "non-manifold vertices",
         &r.non_manifold_vertices
             .iter()
             .map(|v| v.0)
             .collect::<Vec<_>>(),
-    );
-    show("inconsistently oriented edges", &ids(&r.inconsistent_edges));
-    show("zero-area faces", &one(&r.zero_area_faces));
-    show("duplicate faces (face pairs)", &faces(&r.duplicate_faces));
+    )?;
+    show("inconsistently oriented edges", &ids(&r.inconsistent_edges))?;
+    show("zero-area faces", &one(&r.zero_area_faces))?;
+    show("duplicate faces (face pairs)", &faces(&r.duplicate_faces))?;
     show(
         "self-intersecting faces (face pairs)",
         &faces(&r.self_intersections),
-    );
+    )?;
+    Ok(())
 }

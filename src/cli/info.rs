@@ -120,7 +120,13 @@ fn summarise(path: &std::path::Path, input: &ContourInput) -> Summary {
             + input
                 .repairs
                 .iter()
-                .filter(|r| matches!(r, crate::contour::Repair::RemovedRepeated { .. }))
+                .filter(|r| {
+                    matches!(
+                        r,
+                        crate::contour::Repair::RemovedRepeated { .. }
+                            | crate::contour::Repair::RemovedSpike { .. }
+                    )
+                })
                 .count(),
         max_depth: per_level.iter().map(|l| l.max_depth).max().unwrap_or(0),
         holes: per_level.iter().map(|l| l.holes).sum(),

@@ -2,6 +2,28 @@
 //! holds the argument definitions and the dispatch. Errors are one line on stderr and exit
 //! status 2 (`bin/delone.rs`).
 
+/// `println!` that does not panic when standard output is closed or full (a pipe to `head`,
+/// `/dev/full`): evaluates to a `Result` whose error names the failed write, for the
+/// command's one-line error.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)
+            .map_err(|e| format!("cannot write to standard output: {e}"))
+    }};
+}
+
+/// `eprintln!` that does not panic when standard error is closed or full; a note that cannot
+/// be written is lost (there is nowhere left to say so).
+#[macro_export]
+#[doc(hidden)]
+macro_rules! errln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), $($arg)*);
+    }};
+}
+
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -103,10 +125,11 @@ pub struct ReconstructArgs {
     /// Render the result to this PNG after writing it.
     #[arg(long)]
     pub preview: Option<PathBuf>,
-    /// Remove repeated consecutive points (each removal is reported).
+    /// Remove repeated consecutive points and the tips of zero-width spikes, where a contour
+    /// folds back on itself (each removal is reported; the regions are unchanged).
     #[arg(long)]
     pub fix_repeated: bool,
-    /// No progress bar.
+    /// No progress bar and no summary line (notes and errors are still printed).
     #[arg(short, long)]
     pub quiet: bool,
 }

@@ -58,6 +58,6 @@ pub fn run(args: PlotArgs) -> CliResult {
             }
         ));
     }
-    println!("{line}");
+    outln!("{line}")?;
     Ok(ExitCode::SUCCESS)
 }

@@ -69,10 +69,9 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         },
     )?;
     let sections = read.sections;
-    if !args.quiet {
-        for r in &read.repairs {
-            bar.suspend(|| eprintln!("delone: note: {r}"));
-        }
+    // Notes even with --quiet (which hides the progress bar and the summary line only).
+    for r in &read.repairs {
+        bar.suspend(|| crate::errln!("delone: note: {r}"));
     }
     let t_read = t_start.elapsed().as_secs_f64();
     let opts = IsmOptions {
@@ -167,7 +166,7 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             .map_err(|e| format!("{}: {e}", stats.display()))?;
     }
     if !args.quiet {
-        eprintln!(
+        crate::errln!(
             "{}: {} constraints, {} solver, residual {:.2e}, {} triangles in {} shell(s) → {}",
             input.display(),
             cs.constraints.len(),

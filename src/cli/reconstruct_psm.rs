@@ -48,10 +48,10 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             SAMPLE_NAME.to_string(),
         ),
     };
+    // Consented repairs and accepted deviations are notes even with --quiet (which hides the
+    // progress bar and the summary line only), as the PSM's own notes below.
     for r in &input.repairs {
-        if !args.quiet {
-            eprintln!("delone: note: {r}");
-        }
+        crate::errln!("delone: note: {r}");
     }
     let stack = input.stack_or_err()?;
     let out = args
@@ -125,7 +125,7 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             .iter()
             .map(|[l, c]| format!("level {l} contour {c}"))
             .collect();
-        eprintln!(
+        crate::errln!(
             "delone: note: beside {} contour(s) the 2DSS rule was turned off (capping a contour \
              that maps to nothing, or keeping mapping groups apart, would have taken a vertex off \
              the surface), so there contours may join any neighbour: {}",
@@ -135,14 +135,14 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     }
     if let Some(why) = &r.stats.mapping_groups.fallback {
         // Not silent: the contours that map to nothing were joined to their neighbours.
-        eprintln!(
+        crate::errln!(
             "delone: note: reconstructed without the 2DSS mapping groups: with them the \
              reconstruction failed ({why})"
         );
     }
     if let Some(why) = &r.stats.internal_points_fallback {
         // Not silent: the slabs have only the contours' points (module docs of psm).
-        eprintln!(
+        crate::errln!(
             "delone: note: reconstructed without the internal points (EVS vertices of the \
              neighbouring levels): with them the reconstruction failed ({why})"
         );
@@ -150,16 +150,19 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     let rp = &r.stats.repairs;
     if rp.forced_places > 0 || rp.t12_bridges > 0 {
         // Not silent: these repairs change the surface away from the input cross-sections.
-        eprintln!(
+        crate::errln!(
             "delone: note: {} place(s) made manifold by forced repairs ({} tetrahedra filled, {} \
              removed) and {} T12 bridge(s); there the surface does not reproduce the input \
              contours exactly (see --stats, \"repairs\")",
-            rp.forced_places, rp.forced_fills, rp.forced_removals, rp.t12_bridges
+            rp.forced_places,
+            rp.forced_fills,
+            rp.forced_removals,
+            rp.t12_bridges
         );
     }
     let cs = &r.stats.cross_sections;
     if cs.levels_affected > 0 {
-        eprintln!(
+        crate::errln!(
             "delone: note: the surface leaves the input cross-sections on {} level(s): {} contour \
              edge(s) not on it, {} edge(s) on an input plane outside the contours, {} internal \
              point(s) touching an input plane (see --stats, \"cross_sections\")",
@@ -174,13 +177,13 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             Some(p) => p.display().to_string(),
             None => format!("the bundled sample {SAMPLE_NAME}.slc"),
         };
-        println!(
+        outln!(
             "reconstructed {what}: {} vertices, {} faces, {} shell(s) -> {}",
             r.stats.output_vertices,
             r.stats.output_faces,
             r.stats.shells.len(),
             out.display()
-        );
+        )?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -21,7 +21,7 @@ pub fn run(args: RenderArgs) -> CliResult {
         .unwrap_or_default();
     let img = preview::picture(&mesh, &report, &label, args.views, args.width, args.height)?;
     img.save_png(&args.output)?;
-    println!(
+    outln!(
         "{}: {} ({}×{}, {} view{})",
         args.output.display(),
         preview::summary(&report),
@@ -29,6 +29,6 @@ pub fn run(args: RenderArgs) -> CliResult {
         args.height,
         args.views,
         if args.views == 1 { "" } else { "s" }
-    );
+    )?;
     Ok(ExitCode::SUCCESS)
 }

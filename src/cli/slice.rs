@@ -39,7 +39,7 @@ pub fn run(args: SliceArgs) -> CliResult {
         .and_then(|_| w.flush())
         .map_err(|e| format!("{}: cannot write: {e}", args.output.display()))?;
     let contours: usize = slices.iter().map(|s| s.1.len()).sum();
-    eprintln!(
+    crate::errln!(
         "{}: {} planes, {} contours",
         args.output.display(),
         slices.len(),

@@ -452,10 +452,13 @@ fn validate_section(
             }
         }
         let n0 = c.points.len();
-        let kept = super::validate::repeated(&mut c.points, options.fix_repeated).map_err(e)?;
-        if let Some(k) = &kept {
-            report_removals(si, ci, &src, n0, k, repairs);
+        let removed =
+            super::validate::remove_degenerate(&mut c.points, options.fix_repeated, folds_3d)
+                .map_err(e)?;
+        if let Some(r) = &removed {
+            report_removals(si, ci, &src, n0, r, repairs);
         }
+        let kept = removed.map(|r| r.kept);
         let back = |i: usize| kept.as_deref().and_then(|k| k.get(i).copied()).unwrap_or(i);
         let distinct = distinct_up_to_3(&c.points);
         if distinct < 3 {
@@ -538,4 +541,22 @@ fn validate_section(
             d.remap(kept_maps[ci].as_deref()),
         )
     })
+}
+
+/// The fold test of [`super::validate::remove_spikes`] in space: `a, b, c` collinear (exact:
+/// each coordinate-plane projection collinear) and `b` not strictly between `a` and `c`.
+fn folds_3d(a: Point3, b: Point3, c: Point3) -> bool {
+    let proj = |p: Point3, k: usize| match k {
+        0 => Point2::new(p.y, p.z),
+        1 => Point2::new(p.z, p.x),
+        _ => Point2::new(p.x, p.y),
+    };
+    let collinear = (0..3).all(|k| orient2d(proj(a, k), proj(b, k), proj(c, k)) == Sign::Zero);
+    // Collinear points: `p` on the closed segment `[u, v]` iff within its box on every axis.
+    let within = |u: Point3, v: Point3, p: Point3| {
+        [(u.x, v.x, p.x), (u.y, v.y, p.y), (u.z, v.z, p.z)]
+            .iter()
+            .all(|&(u, v, p)| p >= u.min(v) && p <= u.max(v))
+    };
+    collinear && (within(a, b, c) || within(b, c, a))
 }

@@ -165,11 +165,21 @@ impl fmt::Display for ContourDefect {
                 edge,
                 other_edge,
                 proper,
-            } => write!(
-                f,
-                "self-intersection: edges {edge} and {other_edge} {}",
-                if *proper { "cross" } else { "touch" }
-            ),
+            } => {
+                write!(
+                    f,
+                    "self-intersection: edges {edge} and {other_edge} {}",
+                    if *proper { "cross" } else { "touch" }
+                )?;
+                if !*proper && *other_edge == edge + 1 {
+                    write!(
+                        f,
+                        " (the contour folds back on itself at vertex {other_edge}: a zero-width \
+                         spike, which the fix-repeated option removes)"
+                    )?;
+                }
+                Ok(())
+            }
             ContoursMeet {
                 edge,
                 other_contour,
@@ -230,7 +240,8 @@ impl std::error::Error for ContourError {}
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct ValidationOptions {
     /// Remove repeated consecutive points instead of refusing them (each removal is reported as
-    /// [`Repair::RemovedRepeated`]).
+    /// [`Repair::RemovedRepeated`]), and the tips of zero-width spikes, where a contour folds
+    /// back on itself ([`remove_spikes`]; each reported as [`Repair::RemovedSpike`]).
     pub fix_repeated: bool,
     /// What to do with contours on oblique planes that are not exactly coplanar (see
     /// [`super::Planarity`]); irrelevant for a [`ContourStack`].
@@ -242,6 +253,15 @@ pub struct ValidationOptions {
 pub enum Repair {
     /// A repeated consecutive point was removed: `vertex` is its index as read.
     RemovedRepeated {
+        level: usize,
+        contour: usize,
+        source: SourceRef,
+        vertex: usize,
+    },
+    /// The tip of a zero-width spike was removed: at vertex `vertex` (its index as read) the
+    /// contour folded back on itself (its neighbours collinear with it and not on both sides
+    /// of it), so the spike enclosed no area and removing it leaves the region as it was.
+    RemovedSpike {
         level: usize,
         contour: usize,
         source: SourceRef,
@@ -264,7 +284,7 @@ pub enum Repair {
     Rotated { levels: usize, max_offset: f64 },
 }
 
-/// `file:line: ` of a [`SourceRef`], when it names a file (as [`ContourError`] writes it).
+/// `file:line: ` of a [`SourceRef`], when it names a file (as the readers' errors write it).
 fn write_place(f: &mut fmt::Formatter<'_>, source: &SourceRef) -> fmt::Result {
     if let Some(file) = &source.file {
         write!(f, "{}", file.display())?;
@@ -277,8 +297,8 @@ fn write_place(f: &mut fmt::Formatter<'_>, source: &SourceRef) -> fmt::Result {
 }
 
 impl fmt::Display for Repair {
-    /// One line, led by the file and line when known (the reader sets the line of the removed
-    /// vertex itself where the format has one vertex per line).
+    /// One line in the form of the readers' errors (`file:line: contour k: level l: …`; the
+    /// reader sets the line of the removed vertex itself where it knows each vertex's line).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Repair::RemovedRepeated {
@@ -290,7 +310,20 @@ impl fmt::Display for Repair {
                 write_place(f, source)?;
                 write!(
                     f,
-                    "level {level}, contour {}: removed repeated vertex {vertex}",
+                    "contour {}: level {level}: removed repeated vertex {vertex}",
+                    source.contour_index
+                )
+            }
+            Repair::RemovedSpike {
+                level,
+                source,
+                vertex,
+                ..
+            } => {
+                write_place(f, source)?;
+                write!(
+                    f,
+                    "contour {}: level {level}: removed vertex {vertex}, the tip of a zero-width spike (the contour folds back on itself there)",
                     source.contour_index
                 )
             }
@@ -304,7 +337,7 @@ impl fmt::Display for Repair {
                 write_place(f, source)?;
                 write!(
                     f,
-                    "level {level}, contour {}: {vertices} vertices not exactly on the plane (max distance {max_distance:e}); accepted",
+                    "contour {}: level {level}: {vertices} vertices not exactly on the plane (max distance {max_distance:e}); accepted",
                     source.contour_index
                 )
             }
@@ -373,6 +406,94 @@ pub(crate) fn repeated<T: Copy + PartialEq>(
     Ok(Some(kept))
 }
 
+/// What the consented removals took out of a contour: the original indices kept, in order, and
+/// those of the removed spike tips (every other missing index was a repeated point).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct Removed {
+    pub kept: Vec<usize>,
+    pub spikes: Vec<usize>,
+}
+
+/// Removes the tips of zero-width spikes from a closed contour without repeated consecutive
+/// points: a vertex `b` between `a` and `c` where `folds(a, b, c)` (exact: the three are
+/// collinear and `b` is not strictly between the other two, so the contour runs out to `b` and
+/// back over the same segment). Each removal can make a new fold or a repeat (`a b a` leaves
+/// `a a`), which is removed in turn, so what remains has neither (or fewer than 3 vertices,
+/// left for the callers' checks to refuse). `kept` maps `points` to their original indices
+/// and is updated; returns the original indices of the spike tips, in increasing order. Linear
+/// time: a worklist over a cyclic linked list.
+pub(crate) fn remove_spikes<T: Copy + PartialEq>(
+    points: &mut Vec<T>,
+    kept: &mut Vec<usize>,
+    folds: impl Fn(T, T, T) -> bool,
+) -> Vec<usize> {
+    let n = points.len();
+    if n < 3 {
+        return Vec::new();
+    }
+    let mut prev: Vec<usize> = (0..n).map(|i| (i + n - 1) % n).collect();
+    let mut next: Vec<usize> = (0..n).map(|i| (i + 1) % n).collect();
+    let mut alive = vec![true; n];
+    let mut spike = vec![false; n];
+    let mut count = n;
+    let mut work: Vec<usize> = (0..n).rev().collect();
+    while let Some(v) = work.pop() {
+        if !alive[v] || count < 3 {
+            continue;
+        }
+        let (p, q) = (prev[v], next[v]);
+        // Of two equal neighbours the later one goes (as `repeated` keeps the first of a run).
+        let (gone, tip) = if points[v] == points[q] {
+            (q, false)
+        } else if points[p] == points[v] {
+            (v, false)
+        } else if folds(points[p], points[v], points[q]) {
+            (v, true)
+        } else {
+            continue;
+        };
+        spike[gone] = tip;
+        alive[gone] = false;
+        count -= 1;
+        let (p, q) = (prev[gone], next[gone]);
+        next[p] = q;
+        prev[q] = p;
+        work.push(q);
+        work.push(p);
+    }
+    let tips: Vec<usize> = (0..n).filter(|&i| spike[i]).map(|i| kept[i]).collect();
+    if count == n {
+        return tips;
+    }
+    *points = (0..n).filter(|&i| alive[i]).map(|i| points[i]).collect();
+    *kept = (0..n).filter(|&i| alive[i]).map(|i| kept[i]).collect();
+    tips
+}
+
+/// [`remove_spikes`]' fold test for points of a plane: `a, b, c` collinear and `b` not
+/// strictly between `a` and `c` (the consecutive edges overlap, as [`check_level_edges`]
+/// refuses them).
+pub(crate) fn folds_2d(a: Point2, b: Point2, c: Point2) -> bool {
+    orient2d(a, b, c) == Sign::Zero && (on_segment(a, b, c) || on_segment(b, c, a))
+}
+
+/// [`repeated`], then with `fix` [`remove_spikes`] under `folds`: the consented removals of a
+/// contour, `None` when nothing was removed.
+pub(crate) fn remove_degenerate<T: Copy + PartialEq>(
+    points: &mut Vec<T>,
+    fix: bool,
+    folds: impl Fn(T, T, T) -> bool,
+) -> Result<Option<Removed>, ContourDefect> {
+    let n0 = points.len();
+    let kept = repeated(points, fix)?;
+    if !fix {
+        return Ok(None);
+    }
+    let mut kept = kept.unwrap_or_else(|| (0..n0).collect());
+    let spikes = remove_spikes(points, &mut kept, folds);
+    Ok((kept.len() < n0).then_some(Removed { kept, spikes }))
+}
+
 /// Number of distinct values among `points`, counted up to 3.
 pub(crate) fn distinct_up_to_3<T: Copy + PartialEq>(points: &[T]) -> usize {
     let Some(&a) = points.first() else { return 0 };
@@ -398,17 +519,17 @@ pub(crate) fn all_collinear(points: &[Point2]) -> bool {
 }
 
 /// The single-contour checks of a 2D contour, in this order: coordinates, repeated
-/// consecutive points, fewer than 3 distinct vertices, zero area. Returns the kept original
-/// indices when points were removed (with `fix_repeated`).
+/// consecutive points (and, with `fix_repeated`, their removal and that of spike tips), fewer
+/// than 3 distinct vertices, zero area. Returns what was removed (with `fix_repeated`).
 pub(crate) fn check_contour_2d(
     points: &mut Vec<Point2>,
     fix_repeated: bool,
-) -> Result<Option<Vec<usize>>, ContourDefect> {
+) -> Result<Option<Removed>, ContourDefect> {
     for (i, p) in points.iter().enumerate() {
         check_value(i, p.x)?;
         check_value(i, p.y)?;
     }
-    let kept = repeated(points, fix_repeated)?;
+    let kept = remove_degenerate(points, fix_repeated, folds_2d)?;
     let distinct = distinct_up_to_3(points);
     if distinct < 3 {
         return Err(ContourDefect::TooFewVertices { distinct });
@@ -630,11 +751,11 @@ pub fn validate_level(
     for (ci, c) in level.contours.iter_mut().enumerate() {
         let n0 = c.points.len();
         match check_contour_2d(&mut c.points, options.fix_repeated) {
-            Ok(kept) => {
-                if let Some(k) = &kept {
-                    report_removals(level_index, ci, &c.source, n0, k, repairs);
+            Ok(removed) => {
+                if let Some(r) = &removed {
+                    report_removals(level_index, ci, &c.source, n0, r, repairs);
                 }
-                kept_maps.push(kept);
+                kept_maps.push(removed.map(|r| r.kept));
             }
             Err(d) => return Err(err(Some(ci), c.source.clone(), d)),
         }
@@ -669,34 +790,40 @@ pub fn validate_level(
     })
 }
 
-/// Records one [`Repair::RemovedRepeated`] per original index missing from `kept`.
+/// Records one [`Repair::RemovedSpike`] per spike tip and one [`Repair::RemovedRepeated`] per
+/// other original index missing from `removed.kept`, in vertex order.
 pub(crate) fn report_removals(
     level: usize,
     contour: usize,
     source: &SourceRef,
     n_orig: usize,
-    kept: &[usize],
+    removed: &Removed,
     repairs: &mut Vec<Repair>,
 ) {
-    let mut next = 0;
-    for &k in kept {
-        for v in next..k {
+    let mut is_kept = vec![false; n_orig];
+    for &k in &removed.kept {
+        if let Some(x) = is_kept.get_mut(k) {
+            *x = true;
+        }
+    }
+    let mut tips = removed.spikes.iter().peekable();
+    for (vertex, _) in is_kept.iter().enumerate().filter(|(_, k)| !**k) {
+        let source = source.clone();
+        if tips.next_if(|&&t| t == vertex).is_some() {
+            repairs.push(Repair::RemovedSpike {
+                level,
+                contour,
+                source,
+                vertex,
+            });
+        } else {
             repairs.push(Repair::RemovedRepeated {
                 level,
                 contour,
-                source: source.clone(),
-                vertex: v,
+                source,
+                vertex,
             });
         }
-        next = k + 1;
-    }
-    for v in next..n_orig {
-        repairs.push(Repair::RemovedRepeated {
-            level,
-            contour,
-            source: source.clone(),
-            vertex: v,
-        });
     }
 }
 

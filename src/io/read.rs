@@ -230,7 +230,8 @@ pub(crate) fn finish(
     // The notes name the place as the errors do: the file, and the removed vertex's own line.
     for r in &mut repairs {
         let (source, vertex) = match r {
-            Repair::RemovedRepeated { source, vertex, .. } => (source, Some(*vertex)),
+            Repair::RemovedRepeated { source, vertex, .. }
+            | Repair::RemovedSpike { source, vertex, .. } => (source, Some(*vertex)),
             Repair::NotExactlyPlanar { source, .. } => (source, None),
             Repair::Rotated { .. } => continue,
         };

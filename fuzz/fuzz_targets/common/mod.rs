@@ -51,9 +51,10 @@ pub fn check_input(input: &ContourInput, options: &ReadOptions) {
     let mut sections: CrossSections = input.sections.clone();
     match sections.validate(&vopts) {
         Ok(report) => assert!(
-            report
-                .iter()
-                .all(|r| !matches!(r, Repair::RemovedRepeated { .. })),
+            report.iter().all(|r| !matches!(
+                r,
+                Repair::RemovedRepeated { .. } | Repair::RemovedSpike { .. }
+            )),
             "re-validation of the sections needs removals: {report:?}"
         ),
         Err(e) => panic!("accepted sections fail re-validation: {e}"),
@@ -68,10 +69,10 @@ pub fn check_input(input: &ContourInput, options: &ReadOptions) {
     }
     if !options.fix_repeated {
         assert!(
-            input
-                .repairs
-                .iter()
-                .all(|r| !matches!(r, Repair::RemovedRepeated { .. })),
+            input.repairs.iter().all(|r| !matches!(
+                r,
+                Repair::RemovedRepeated { .. } | Repair::RemovedSpike { .. }
+            )),
             "a point was removed without consent"
         );
     }
