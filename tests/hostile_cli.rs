@@ -143,14 +143,75 @@ fn cli_missing_file() {
 fn cli_reconstruct_single_level() {
     let p = tmp("single.slc", b"S 1\nv 4 z 0\n{ 0 0 4 0 4 4 0 4 }\n");
     let out = p.with_extension("ply");
-    fails(&[
+    let line = fails(&[
         "reconstruct".as_ref(),
         p.as_os_str(),
         "-o".as_ref(),
         out.as_os_str(),
         "-q".as_ref(),
     ]);
+    assert!(
+        line.contains("single.slc") && line.contains("at least two levels"),
+        "{line}"
+    );
     assert!(!out.exists(), "a mesh was written for a refused input");
+}
+
+/// `--roi` on a format without ROIs would be ignored: it is refused, naming the file.
+#[test]
+fn cli_roi_on_slc_is_refused() {
+    let p = tmp(
+        "roi.slc",
+        b"S 2\nv 4 z 0\n{ 0 0 4 0 4 4 0 4 }\nv 4 z 1\n{ 0 0 4 0 4 4 0 4 }\n",
+    );
+    for cmd in ["info", "reconstruct"] {
+        let line = fails(&[
+            cmd.as_ref(),
+            p.as_os_str(),
+            "--roi".as_ref(),
+            "BODY".as_ref(),
+        ]);
+        assert!(
+            line.contains("roi.slc") && line.contains("RT Structure Sets (.dcm) only"),
+            "{cmd}: {line}"
+        );
+    }
+}
+
+/// `slice` writes only what `reconstruct` reads: a plane missing the mesh or two equal planes
+/// are refused before anything is written, and so is an unbounded plane count.
+#[test]
+fn cli_slice_refuses_what_the_reader_would() {
+    let mesh = tmp(
+        "slice_tet.off",
+        b"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
+    );
+    let out = mesh.with_file_name("slice_out.slc");
+    for (z, what) in [("0.25,2", "empty"), ("0.25,0.25", "order")] {
+        let _ = std::fs::remove_file(&out);
+        let line = fails(&[
+            "slice".as_ref(),
+            mesh.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+            "--z".as_ref(),
+            z.as_ref(),
+        ]);
+        assert!(
+            line.contains("slice_tet.off") && line.contains("not valid contours"),
+            "{what}: {line}"
+        );
+        assert!(!out.exists(), "{what}: a refused slicing was written");
+    }
+    let line = fails(&[
+        "slice".as_ref(),
+        mesh.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+        "--planes".as_ref(),
+        "4000000000".as_ref(),
+    ]);
+    assert!(line.contains("more than"), "{line}");
 }
 
 #[test]

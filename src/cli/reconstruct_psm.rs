@@ -53,7 +53,15 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     for r in &input.repairs {
         crate::errln!("delone: note: {r}");
     }
-    let stack = input.stack_or_err()?;
+    // Errors after reading name the input as the readers' errors do.
+    let place = match &args.input {
+        Some(p) => p.display().to_string(),
+        None => format!("the bundled sample {SAMPLE_NAME}.slc"),
+    };
+    let stack = input.stack_or_err().map_err(|e| match e.file {
+        Some(_) => e.to_string(),
+        None => format!("{place}: {e}"),
+    })?;
     let out = args
         .output
         .clone()
@@ -91,10 +99,10 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         // A mesh that no fallback made right: name the other method, which does not build on
         // the levels' Voronoi diagrams (README, known limits).
         crate::psm::PsmError::Check(_) | crate::psm::PsmError::LostVertex { .. } => format!(
-            "{e} (the implicit method, --method ism, does not build on the contours' Voronoi \
-             diagrams and may reconstruct this input)"
+            "{place}: {e} (the implicit method, --method ism, does not build on the contours' \
+             Voronoi diagrams and may reconstruct this input)"
         ),
-        e => e.to_string(),
+        e => format!("{place}: {e}"),
     })?;
     // Parallel planes that are not z = const were rotated to z = const for the PSM
     // (`CrossSections::to_stack`): the mesh goes back to the input's frame, p = x' e1 + y' e2
@@ -173,12 +181,8 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         );
     }
     if !args.quiet {
-        let what = match &args.input {
-            Some(p) => p.display().to_string(),
-            None => format!("the bundled sample {SAMPLE_NAME}.slc"),
-        };
         outln!(
-            "reconstructed {what}: {} vertices, {} faces, {} shell(s) -> {}",
+            "reconstructed {place}: {} vertices, {} faces, {} shell(s) -> {}",
             r.stats.output_vertices,
             r.stats.output_faces,
             r.stats.shells.len(),

@@ -3,19 +3,29 @@
 //! ([`crate::mesh::write_slc0`]). `--planes N` spaces N planes evenly strictly inside the
 //! mesh's z extent, moving any that lands on a vertex z value to the midpoint to the next one
 //! ([`crate::mesh::slice::even_planes`]); `--z` gives them explicitly. An explicit plane through
-//! a vertex, or a section that does not close, is an error (exit status 2) naming the plane.
+//! a vertex, or a section that does not close, is an error (exit status 2) naming the plane;
+//! so are slices that the reader would refuse (they are read back before anything is
+//! written) and more than [`MAX_PLANES`] planes.
 
 use super::{CliResult, SliceArgs};
 use crate::io::mesh_formats::read_mesh;
+use crate::io::read::{Format, ReadOptions, read_contours_from_bytes};
 use crate::mesh::slice::{even_planes, slice_z, write_slc0};
 use std::io::Write;
 use std::process::ExitCode;
+
+/// The most planes `--planes` takes (each plane is a pass over the mesh and a level of the
+/// file; far more than any stack the reconstruction is meant for).
+pub const MAX_PLANES: usize = 100_000;
 
 pub fn run(args: SliceArgs) -> CliResult {
     let mesh = read_mesh(&args.mesh)?;
     let planes = if args.z.is_empty() {
         if args.planes == 0 {
             return Err("--planes must be at least 1".into());
+        }
+        if args.planes > MAX_PLANES {
+            return Err(format!("--planes {} is more than {MAX_PLANES}", args.planes).into());
         }
         let p = even_planes(&mesh, args.planes);
         if p.is_empty() {
@@ -32,10 +42,25 @@ pub fn run(args: SliceArgs) -> CliResult {
         let loops = slice_z(&mesh, z).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
         slices.push((z, loops));
     }
+    // What is written must be a contour file that `reconstruct` takes: the slices are read
+    // back (validated exactly) before the file is written. A plane that misses the mesh, two
+    // equal planes, or contours that touch or cross (a self-intersecting mesh, a plane through
+    // a vertex where the surface pinches) are refused here, not left for the reader.
+    let mut buf = Vec::new();
+    write_slc0(&mut buf, &slices)
+        .map_err(|e| format!("{}: cannot write: {e}", args.output.display()))?;
+    if let Err(e) = read_contours_from_bytes(&buf, Format::Slc, &ReadOptions::default()) {
+        return Err(format!(
+            "{}: its slices are not valid contours, so nothing was written ({e}; lines of the \
+             SLC that would have been written)",
+            args.mesh.display()
+        )
+        .into());
+    }
     let file = std::fs::File::create(&args.output)
         .map_err(|e| format!("{}: cannot write: {e}", args.output.display()))?;
     let mut w = std::io::BufWriter::new(file);
-    write_slc0(&mut w, &slices)
+    w.write_all(&buf)
         .and_then(|_| w.flush())
         .map_err(|e| format!("{}: cannot write: {e}", args.output.display()))?;
     let contours: usize = slices.iter().map(|s| s.1.len()).sum();

@@ -294,6 +294,15 @@ fn read_contours_from_bytes_in(
         Some(f) if e.file.is_none() => e.in_file(f),
         _ => e,
     };
+    // An ROI choice that the format cannot honour would be ignored: refuse it instead.
+    if options.roi.is_some() && format != Format::RtStruct {
+        return Err(with_file(ReadError::new(ReadErrorKind::Unsupported(
+            format!(
+                "an ROI is chosen in RT Structure Sets (.dcm) only, and this is a {} file",
+                format.name()
+            ),
+        ))));
+    }
     let raw = match format {
         Format::Slc | Format::Cnt => {
             let text = text_of(bytes).map_err(with_file)?;
