@@ -389,3 +389,38 @@ fn rt_list_rois_of_a_structure_set_without_rois() {
     .unwrap_err();
     assert!(matches!(e.kind, ReadErrorKind::Dicom(_)), "{e}");
 }
+
+/// Sequences nested thousands deep (a bare explicit-VR data set: ROIContourSequence items
+/// each holding the next) used to abort the process: dicom-object builds them by recursion
+/// and ran out of stack. They are refused by the pre-parse walk with a DICOM error, in
+/// `list_rois` and in reading; a nesting as deep as real files have is not refused for it.
+#[test]
+fn sequences_nested_thousands_deep_are_refused_not_a_stack_overflow() {
+    let nested = |depth: usize| {
+        let mut b = Vec::new();
+        for _ in 0..depth {
+            b.extend([
+                0x06, 0x30, 0x39, 0x00, b'S', b'Q', 0, 0, 0xFF, 0xFF, 0xFF, 0xFF,
+            ]);
+            b.extend([0xFE, 0xFF, 0x00, 0xE0, 0xFF, 0xFF, 0xFF, 0xFF]);
+        }
+        for _ in 0..depth {
+            b.extend([0xFE, 0xFF, 0x0D, 0xE0, 0, 0, 0, 0]);
+            b.extend([0xFE, 0xFF, 0xDD, 0xE0, 0, 0, 0, 0]);
+        }
+        b
+    };
+    for depth in [10_000, 200_000] {
+        let b = nested(depth);
+        let e = read_roi(&b, "x").unwrap_err();
+        assert!(
+            matches!(&e.kind, ReadErrorKind::Dicom(m) if m.contains("nested more than 128 deep")),
+            "{depth}: {e}"
+        );
+        assert!(list_rois(&b).is_err(), "{depth}");
+    }
+    // Three levels, as an RT Structure Set has: refused for other reasons (no structure set),
+    // not for its nesting.
+    let e = read_roi(&nested(3), "x").unwrap_err();
+    assert!(!e.to_string().contains("nested more than"), "{e}");
+}

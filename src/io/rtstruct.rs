@@ -763,6 +763,9 @@ mod lengths {
 
     const UNDEFINED: u32 = 0xFFFF_FFFF;
     const PIXEL_DATA: Tag = Tag(0x7FE0, 0x0010);
+    /// The deepest nesting of sequences the walk lets the parser see (an RT Structure Set
+    /// nests 3 deep: ROIContourSequence > ContourSequence > ContourImageSequence).
+    pub(super) const MAX_SEQUENCE_DEPTH: usize = 128;
 
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub(super) enum Encoding {
@@ -905,6 +908,14 @@ mod lengths {
         // Encapsulated pixel data just started: its first item header comes next.
         let mut pixel_start = false;
         loop {
+            // dicom-object builds nested sequences by recursion: a few thousand levels exhaust
+            // the thread's stack, which aborts the process. Real files nest a handful deep.
+            if stack.len() > 2 * MAX_SEQUENCE_DEPTH {
+                return Err(ReadError::new(ReadErrorKind::Dicom(format!(
+                    "sequences nested more than {MAX_SEQUENCE_DEPTH} deep (at byte {pos}): \
+                     refused before parsing, whose recursion would exhaust the stack"
+                ))));
+            }
             while check_end {
                 match stack.last() {
                     Some(&Tok {
