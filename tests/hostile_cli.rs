@@ -380,3 +380,30 @@ fn cli_stdout_full_is_an_error_not_a_panic() {
         assert_eq!(both.code(), Some(2), "{args:?}");
     }
 }
+
+/// A coordinate written with a non-zero digit that rounds to 0 in f64 (`1e-400`) is refused
+/// at its line, not read as 0; an exact `0e5` or `-0.0` is a zero like any other.
+#[test]
+fn cli_underflowing_coordinate_is_refused() {
+    let line = info(
+        "underflow.slc",
+        b"S 2\nv 4 z 0\n{ 0 0 4 0 4 4 0 4 }\nv 4 z 1\n{ 0 0\n4 1e-400\n4 4 0 4 }\n",
+    );
+    assert!(
+        line.contains("underflow.slc:6") && line.contains("too small for a double"),
+        "{line}"
+    );
+    let p = tmp(
+        "zeros.slc",
+        b"S 2\nv 4 z 0\n{ 0e5 -0.0 4 0 4 4 0 4 }\nv 4 z 1\n{ 0 0 4 0 4 4 0 4 }\n",
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+        .args(["info".as_ref(), p.as_os_str()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -152,6 +152,12 @@ impl fmt::Display for ReadErrorKind {
             Io(m) => write!(f, "cannot read: {}", one_line(m)),
             UnexpectedEof { expected } => write!(f, "unexpected end of file: expected {expected}"),
             Syntax(m) => write!(f, "syntax error: {}", one_line(m)),
+            // A token that parses but was refused rounds to 0 from a non-zero value
+            // (`read::parse_f64`).
+            BadNumber { token } if token.parse::<f64>().is_ok() => write!(
+                f,
+                "{token:?} is too small for a double (it would be read as 0)"
+            ),
             BadNumber { token } => write!(f, "not a number: {token:?}"),
             CountMismatch {
                 what,

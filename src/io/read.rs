@@ -437,9 +437,16 @@ impl<'a> Tokens<'a> {
 }
 
 /// A decimal number (Rust's correctly rounded parse; `inf`/`nan` spellings parse and are then
-/// refused by validation as non-finite).
+/// refused by validation as non-finite). A number written with a non-zero digit that rounds to
+/// zero (`1e-400`: below the smallest subnormal) is refused as not a number rather than read
+/// as 0 without a word.
 pub(crate) fn parse_f64(t: &str) -> Option<f64> {
-    t.parse::<f64>().ok()
+    let v = t.parse::<f64>().ok()?;
+    let mantissa = t.split(['e', 'E']).next().unwrap_or("");
+    if v == 0.0 && mantissa.bytes().any(|c| (b'1'..=b'9').contains(&c)) {
+        return None;
+    }
+    Some(v)
 }
 
 /// Refuses a declared count before allocating: `count` items of at least `min_tokens` tokens
