@@ -266,7 +266,7 @@ fn sections(plane: Plane, contours: Vec<PlanarContour>) -> CrossSections {
 #[test]
 fn non_planar_contour_on_oblique_plane() {
     let plane = Plane {
-        origin: Point3::new(0.0, 0.0, 0.0),
+        origin: Point3::new(1.0, 1.0, 1.0),
         normal: Point3::new(1.0, 1.0, 1.0),
     };
     // x + y + z = 3, exactly; vertex 3 is off by 0.25 in z.
@@ -317,22 +317,36 @@ fn contour_off_its_level_plane() {
     let e = cs.validate(&ValidationOptions::default()).unwrap_err();
     assert_eq!(e.contour, Some(1));
     assert_eq!(e.defect, ContourDefect::OffPlane { vertex: 2 });
-    // Oblique plane: the second contour planar by itself but on a parallel plane.
+    // Oblique plane x + y + z = 3: the second contour planar by itself but on a parallel plane.
     let ob = Plane {
-        origin: Point3::new(0.0, 0.0, 0.0),
+        origin: Point3::new(1.0, 1.0, 1.0),
         normal: Point3::new(1.0, 1.0, 1.0),
+    };
+    let strict = ValidationOptions {
+        planarity: Planarity::Exact,
+        ..Default::default()
     };
     let a = planar(0, ob, &[(3.0, 0.0, 0.0), (0.0, 3.0, 0.0), (0.0, 0.0, 3.0)]);
     let b = planar(1, ob, &[(9.0, 0.0, 0.0), (0.0, 9.0, 0.0), (0.0, 0.0, 9.0)]);
-    let mut cs = sections(ob, vec![a, b]);
-    let e = cs
-        .validate(&ValidationOptions {
-            planarity: Planarity::Exact,
-            ..Default::default()
-        })
-        .unwrap_err();
+    let mut cs = sections(ob, vec![a, b.clone()]);
+    let e = cs.validate(&strict).unwrap_err();
     assert_eq!(e.contour, Some(1));
     assert_eq!(e.defect, ContourDefect::OffPlane { vertex: 0 });
+    // A contour alone on its section, planar, but on x + y + z = 9 and not on the declared
+    // plane: refused under `Exact`, reported with its distance (6 / √3) by default.
+    let mut cs = sections(ob, vec![b.clone()]);
+    let e = cs.validate(&strict).unwrap_err();
+    assert_eq!(e.defect, ContourDefect::OffPlane { vertex: 0 });
+    let mut cs = sections(ob, vec![b]);
+    let r = cs.validate(&ValidationOptions::default()).unwrap();
+    assert!(
+        matches!(
+            r.as_slice(),
+            [Repair::NotExactlyPlanar { vertices: 3, max_distance, .. }]
+                if (max_distance - 6.0 / 3f64.sqrt()).abs() < 1e-9
+        ),
+        "{r:?}"
+    );
 }
 
 #[test]

@@ -148,6 +148,30 @@ pub(crate) fn reference_triangle(points: &[Point3]) -> Option<[Point3; 3]> {
 }
 
 /// Distance of `p` from the plane of `t` (f64, for reports only).
+/// Whether `p` lies exactly on the plane through `o` with normal `n`: the exact sign of
+/// `p·n − o·n`, each product summed exactly (the normal's components were checked to be in
+/// the exact range, so no product overflows).
+fn on_declared_plane(o: Point3, n: Point3, p: Point3) -> bool {
+    let mut s = crate::predicates::ExactSum::new();
+    for (a, b) in [(p.x, n.x), (p.y, n.y), (p.z, n.z)] {
+        s.add_product3(a, b, 1.0);
+    }
+    for (a, b) in [(o.x, n.x), (o.y, n.y), (o.z, n.z)] {
+        s.add_product3(-a, b, 1.0);
+    }
+    s.signum() == 0
+}
+
+/// The distance of `p` to the plane through `o` with normal `n`, in f64, for reports only.
+fn distance_to_declared(o: Point3, n: Point3, p: Point3) -> f64 {
+    let n = [n.x, n.y, n.z];
+    let l = norm(n);
+    if l == 0.0 {
+        return 0.0;
+    }
+    (dot(n, sub(p, o)) / l).abs()
+}
+
 fn distance(t: &[Point3; 3], p: Point3) -> f64 {
     let n = cross(sub(t[1], t[0]), sub(t[2], t[0]));
     let l = norm(n);
@@ -435,6 +459,14 @@ fn validate_section(
     let Some(frame) = SectionFrame::of(s.plane.normal) else {
         return Err(err(None, first_source, ContourDefect::DegeneratePlane));
     };
+    // The exact plane tests multiply coordinates by the normal's components.
+    let n = s.plane.normal;
+    if [n.x, n.y, n.z]
+        .iter()
+        .any(|&v| !crate::predicates::EXACT_RANGE.contains(v))
+    {
+        return Err(err(None, first_source, ContourDefect::DegeneratePlane));
+    }
     if s.contours.is_empty() {
         return Err(err(None, first_source, ContourDefect::EmptyLevel));
     }
@@ -474,14 +506,18 @@ fn validate_section(
         let Some(tri) = reference_triangle(&c.points) else {
             return Err(e(ContourDefect::ZeroArea));
         };
-        let mut off = 0usize;
+        // Vertices off the contour's own plane, off the section's (its first contour's), or
+        // off the declared plane (oblique planes; axis-aligned ones were compared above):
+        // refused under `Planarity::Exact`, else counted once each and reported with the
+        // largest distance.
+        let mut off_vertex = vec![false; c.points.len()];
         let mut max_distance: f64 = 0.0;
         for (i, &p) in c.points.iter().enumerate() {
             if orient3d(tri[0], tri[1], tri[2], p) != Sign::Zero {
                 if options.planarity == Planarity::Exact {
                     return Err(e(ContourDefect::NonPlanar { vertex: back(i) }));
                 }
-                off += 1;
+                off_vertex[i] = true;
                 max_distance = max_distance.max(distance(&tri, p));
             }
         }
@@ -493,12 +529,24 @@ fn validate_section(
                         if options.planarity == Planarity::Exact {
                             return Err(e(ContourDefect::OffPlane { vertex: back(i) }));
                         }
-                        off += 1;
+                        off_vertex[i] = true;
                         max_distance = max_distance.max(distance(t, p));
                     }
                 }
             }
         }
+        if !axis_aligned {
+            for (i, &p) in c.points.iter().enumerate() {
+                if !on_declared_plane(o, nrm, p) {
+                    if options.planarity == Planarity::Exact {
+                        return Err(e(ContourDefect::OffPlane { vertex: back(i) }));
+                    }
+                    off_vertex[i] = true;
+                    max_distance = max_distance.max(distance_to_declared(o, nrm, p));
+                }
+            }
+        }
+        let off = off_vertex.iter().filter(|&&b| b).count();
         if off > 0 {
             repairs.push(Repair::NotExactlyPlanar {
                 level: si,

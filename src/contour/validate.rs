@@ -61,7 +61,8 @@ pub enum ContourDefect {
     EmptyLevel,
     /// Levels not in strictly increasing z order (`z` follows `previous`).
     LevelOrder { previous: f64, z: f64 },
-    /// A section plane whose normal is zero or not finite.
+    /// A section plane whose normal is zero, not finite, or has a component outside
+    /// [`EXACT_RANGE`] (or whose origin is not finite).
     DegeneratePlane,
 }
 
@@ -201,7 +202,10 @@ impl fmt::Display for ContourDefect {
                     "levels not in increasing z order: z = {z} after z = {previous}"
                 )
             }
-            DegeneratePlane => write!(f, "plane normal is zero or not finite"),
+            DegeneratePlane => write!(
+                f,
+                "plane normal is zero, not finite, or has a component outside the exact range"
+            ),
         }
     }
 }
