@@ -407,3 +407,39 @@ fn cli_underflowing_coordinate_is_refused() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// Two SLC 1 slices on one plane are not merged into one level (which made the small square a
+/// hole of the large one without a word): the PSM refuses them as SLC 0 refuses equal z, and
+/// the ISM, which takes sections as they are, still reads them.
+#[test]
+fn cli_two_slc1_slices_on_one_plane_are_not_merged() {
+    let p = tmp(
+        "same_plane.slc",
+        b"SLC 1\nS 3\nv 4\no 0 0 0\nn 0 0 1\n{0 0 0 10 0 0 10 10 0 0 10 0}\n\
+          v 4\no 0 0 0\nn 0 0 1\n{4 4 0 6 4 0 6 6 0 4 6 0}\n\
+          v 4\no 0 0 1\nn 0 0 1\n{0 0 1 10 0 1 10 10 1 0 10 1}\n",
+    );
+    let line = fails(&["reconstruct".as_ref(), p.as_os_str(), "-q".as_ref()]);
+    assert!(
+        line.contains("same_plane.slc") && line.contains("z = 0 after z = 0"),
+        "{line}"
+    );
+    let out = p.with_file_name("same_plane_ism.ply");
+    let ism = Command::new(env!("CARGO_BIN_EXE_delone"))
+        .args([
+            "reconstruct".as_ref(),
+            p.as_os_str(),
+            "--method".as_ref(),
+            "ism".as_ref(),
+            "-q".as_ref(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        ism.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ism.stderr)
+    );
+}

@@ -270,8 +270,8 @@ impl CrossSections {
     }
 
     /// The parallel view, when all planes are parallel ([`CrossSections::all_parallel`]):
-    /// levels sorted by z, sections on the same plane merged into one level, contours keeping
-    /// their [`SourceRef`]. If the planes are z = const (normals (0, 0, ±c)) the x, y
+    /// levels sorted by z (two sections on one plane give two levels of equal z, refused by
+    /// the stack's validation), contours keeping their [`SourceRef`]. If the planes are z = const (normals (0, 0, ±c)) the x, y
     /// coordinates are kept exactly and each level's z is its points' (common, validated) z.
     /// Otherwise the points are rotated by an orthonormal frame whose third axis is the first
     /// normal (f64 constructions rounded once, then input; `Rotated` says how far the rotated
@@ -360,15 +360,11 @@ impl CrossSections {
                 max_offset,
             };
         }
+        // Two sections on one plane stay two levels of equal z, which the stack's validation
+        // refuses (`LevelOrder`, as for SLC 0): merging them would make a contour of one a
+        // hole of the other's without a word. The sections themselves stay valid (ISM).
         levels.sort_by(|a, b| a.z.total_cmp(&b.z));
-        let mut merged: Vec<Level> = Vec::with_capacity(levels.len());
-        for l in levels {
-            match merged.last_mut() {
-                Some(last) if last.z == l.z => last.contours.extend(l.contours),
-                _ => merged.push(l),
-            }
-        }
-        Some((ContourStack { levels: merged }, conversion))
+        Some((ContourStack { levels }, conversion))
     }
 }
 
