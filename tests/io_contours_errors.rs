@@ -341,3 +341,60 @@ mod no_panic {
         }
     }
 }
+
+/// `.contour`: a plane of unit squares on z = 0, 1, 2 where the middle one's curves bound
+/// material 2 only (`m` is the label inside the square on plane 1).
+fn three_planes(m: u32, extra_vertex: &str) -> String {
+    let square = |z: u32, label: u32, extra: &str| {
+        let nv = if extra.is_empty() { 4 } else { 5 };
+        format!(
+            "0 0 1 {z}\n{nv} 4\n0 0 {z}\n1 0 {z}\n1 1 {z}\n0 1 {z}\n{extra}\
+             0 1 {label} 0\n1 2 {label} 0\n2 3 {label} 0\n3 0 {label} 0\n"
+        )
+    };
+    format!(
+        "3\n{}{}{}",
+        square(0, 1, extra_vertex),
+        square(1, m, ""),
+        square(2, 1, "")
+    )
+}
+
+/// A plane without the chosen material's boundary gives no section, and says so in a note
+/// naming the plane and its line (it was dropped without a word); with the material there it
+/// is a section like the others. A NaN vertex is refused at its line even when no edge uses
+/// it (it was ignored).
+#[test]
+fn contour_plane_without_the_material_is_a_note_and_nan_is_refused() {
+    let read = |text: &str| {
+        read_contours_from_bytes(text.as_bytes(), Format::Contour, &ReadOptions::default())
+    };
+    let r = read(&three_planes(2, "")).unwrap();
+    assert_eq!(r.sections.sections.len(), 2);
+    let notes: Vec<String> = r.repairs.iter().map(|r| r.to_string()).collect();
+    assert_eq!(notes.len(), 1, "{notes:?}");
+    assert!(
+        notes[0].starts_with("plane 1 (4 vertices, 4 edges) has no boundary of material 1"),
+        "{notes:?}"
+    );
+    assert!(matches!(
+        r.repairs[0],
+        delone::contour::Repair::PlaneWithoutMaterial {
+            plane: 1,
+            material: 1,
+            ..
+        }
+    ));
+    assert_eq!(
+        match &r.repairs[0] {
+            delone::contour::Repair::PlaneWithoutMaterial { source, .. } => source.line,
+            _ => None,
+        },
+        Some(12)
+    );
+    let r = read(&three_planes(1, "")).unwrap();
+    assert_eq!((r.sections.sections.len(), r.repairs.len()), (3, 0));
+    let e = read(&three_planes(1, "7 7 nan\n")).unwrap_err();
+    assert_eq!(e.line, Some(8), "{e}");
+    assert!(e.to_string().contains("not finite"), "{e}");
+}

@@ -271,6 +271,16 @@ pub enum Repair {
         source: SourceRef,
         vertex: usize,
     },
+    /// A plane of a `.contour` file has no boundary of the chosen material, so it gives no
+    /// section: the reconstruction is not constrained there (between two planes that have
+    /// the material, the surface passes through it). `source.line` is the plane's first line.
+    PlaneWithoutMaterial {
+        plane: usize,
+        source: SourceRef,
+        material: u32,
+        vertices: usize,
+        edges: usize,
+    },
     /// The contour's vertices are not exactly coplanar (or not exactly on their oblique section
     /// plane); accepted under [`super::Planarity::Report`]. `max_distance` is the largest
     /// distance of a vertex to the plane of the reference triangle, computed in f64 for the
@@ -343,6 +353,20 @@ impl fmt::Display for Repair {
                     f,
                     "contour {}: level {level}: {vertices} vertices not exactly on the plane (max distance {max_distance:e}); accepted",
                     source.contour_index
+                )
+            }
+            Repair::PlaneWithoutMaterial {
+                plane,
+                source,
+                material,
+                vertices,
+                edges,
+            } => {
+                write_place(f, source)?;
+                write!(
+                    f,
+                    "plane {plane} ({vertices} vertices, {edges} edges) has no boundary of material \
+                     {material}: it gives no section, so nothing constrains the surface there"
                 )
             }
             Repair::Rotated { levels, max_offset } => write!(

@@ -21,15 +21,19 @@
 //!   refused with [`ReadErrorKind::Junction`]. Junctions of the full network (degree-3
 //!   vertices where three materials meet) are fine as long as the chosen material's boundary
 //!   passes through them once. A file without any edge names no material and is refused
-//!   (a syntax error at its first line).
+//!   (a syntax error at its first line). A plane with no boundary of the chosen material
+//!   gives no section and is reported (`Repair::PlaneWithoutMaterial`, with its line); a
+//!   non-finite coordinate is refused on every vertex, on the material's curves or not.
 
 use super::error::{ReadError, ReadErrorKind};
 use super::read::{LineTable, Raw, RawInput, Tokens, check_count};
-use crate::contour::{CrossSections, PlanarContour, Plane, Section, SourceRef};
+use crate::contour::{CrossSections, PlanarContour, Plane, Repair, Section, SourceRef};
 use crate::predicates::Point3;
 
 struct RawPlane {
     coef: [f64; 4],
+    /// The line of its coefficients.
+    line: u32,
     verts: Vec<Point3>,
     vlines: Vec<u32>,
     edges: Vec<(usize, usize, u32, u32, u32)>, // i, j, m1, m2, line
@@ -44,6 +48,7 @@ pub(crate) fn parse(text: &str, material: Option<u32>) -> Result<RawInput, ReadE
     let mut planes = Vec::with_capacity(np);
     for _ in 0..np {
         let mut coef = [0.0; 4];
+        let pl = t.line() as u32;
         for c in &mut coef {
             *c = t.number("plane coefficient")?.0;
         }
@@ -84,6 +89,7 @@ pub(crate) fn parse(text: &str, material: Option<u32>) -> Result<RawInput, ReadE
         }
         planes.push(RawPlane {
             coef,
+            line: pl,
             verts,
             vlines,
             edges,
@@ -127,9 +133,25 @@ pub(crate) fn parse(text: &str, material: Option<u32>) -> Result<RawInput, ReadE
     let mut sections = Vec::new();
     let mut lines: LineTable = Vec::new();
     let mut contour_index = 0usize;
+    let mut notes = Vec::new();
     for (pi, p) in planes.iter().enumerate() {
         let plane = plane_of(p);
         let loops = chain(pi, p, chosen)?;
+        // The vertices of the chosen material's curves are validated as contour points; the
+        // others are checked here: a file with a NaN is malformed wherever it is.
+        let mut used = vec![false; p.verts.len()];
+        for &v in loops.iter().flatten() {
+            used[v] = true;
+        }
+        for (k, v) in p.verts.iter().enumerate().filter(|&(k, _)| !used[k]) {
+            if let Some(c) = [v.x, v.y, v.z].into_iter().find(|c| !c.is_finite()) {
+                return Err(ReadError::new(ReadErrorKind::Syntax(format!(
+                    "vertex {k} of plane {pi} (on no curve of material {chosen}): coordinate \
+                     {c} is not finite"
+                )))
+                .at_line(p.vlines[k] as usize));
+            }
+        }
         let mut contours = Vec::with_capacity(loops.len());
         for lp in loops {
             let vl: Vec<u32> = lp.iter().map(|&v| p.vlines[v]).collect();
@@ -146,8 +168,20 @@ pub(crate) fn parse(text: &str, material: Option<u32>) -> Result<RawInput, ReadE
             contour_index += 1;
         }
         // A plane where the material does not occur gives no section (the material's object
-        // does not reach that plane).
-        if !contours.is_empty() {
+        // does not reach that plane); not silently: a note names it.
+        if contours.is_empty() {
+            notes.push(Repair::PlaneWithoutMaterial {
+                plane: pi,
+                source: SourceRef {
+                    file: None,
+                    line: Some(p.line as usize),
+                    contour_index,
+                },
+                material: chosen,
+                vertices: p.verts.len(),
+                edges: p.edges.len(),
+            });
+        } else {
             sections.push(Section { plane, contours });
         }
     }
@@ -157,6 +191,7 @@ pub(crate) fn parse(text: &str, material: Option<u32>) -> Result<RawInput, ReadE
         materials,
         material: Some(chosen),
         roi: None,
+        notes,
     })
 }
 

@@ -160,6 +160,8 @@ pub(crate) struct RawInput {
     pub materials: Vec<u32>,
     pub material: Option<u32>,
     pub roi: Option<String>,
+    /// What the reader itself left out or accepted, reported with the validation's repairs.
+    pub notes: Vec<Repair>,
 }
 
 /// Validates and orients a reader's result into both views.
@@ -172,7 +174,7 @@ pub(crate) fn finish(
     let vopts = options.validation();
     let lines = input.lines.as_ref();
     let loc = |e: ContourError| locate(e, lines, file);
-    let mut repairs = Vec::new();
+    let mut repairs = input.notes;
     let (sections, section_forests, stack, stack_forests, conversion, stack_refusal);
     match input.raw {
         Raw::Stack(mut st) => {
@@ -232,7 +234,8 @@ pub(crate) fn finish(
         let (source, vertex) = match r {
             Repair::RemovedRepeated { source, vertex, .. }
             | Repair::RemovedSpike { source, vertex, .. } => (source, Some(*vertex)),
-            Repair::NotExactlyPlanar { source, .. } => (source, None),
+            Repair::NotExactlyPlanar { source, .. }
+            | Repair::PlaneWithoutMaterial { source, .. } => (source, None),
             Repair::Rotated { .. } => continue,
         };
         if source.file.is_none() {

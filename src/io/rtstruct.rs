@@ -743,6 +743,7 @@ pub(crate) fn parse_for_surface(bytes: &[u8], roi: Option<&str>) -> Result<RawIn
         materials: Vec::new(),
         material: None,
         roi: Some(name),
+        notes: Vec::new(),
     })
 }
 

@@ -194,6 +194,7 @@ pub(crate) fn parse(text: &str) -> Result<RawInput, ReadError> {
         materials: Vec::new(),
         material: None,
         roi: None,
+        notes: Vec::new(),
     })
 }
 
