@@ -149,3 +149,41 @@ fn slc0_output_reads_back_exactly() {
     }
     assert_eq!(lines.next(), None);
 }
+
+/// A closed mesh from OFF text (the sweep's reproducers, session 10).
+fn off(text: &str) -> TriMesh {
+    let p = std::env::temp_dir().join(format!(
+        "delone-mesh-slice-{}-{}.off",
+        std::process::id(),
+        text.len()
+    ));
+    std::fs::write(&p, text).unwrap();
+    let m = read_mesh(&p).unwrap();
+    let _ = std::fs::remove_file(&p);
+    m
+}
+
+/// The automatic planes are never refused by the slicer and never repeat: an octahedron with
+/// vertices at z = −0 (one) and +0 (others) gets a plane off both zeros (it got 0.0, which
+/// then passes through the −0 vertex), and a bipyramid whose second plane lands on a vertex
+/// and moves onto the next plane gets that plane once.
+#[test]
+fn even_planes_see_one_zero_and_do_not_repeat() {
+    let octa = off(
+        "OFF\n6 8 0\n1 0 0\n0 1 0\n-1 0 -0.0\n0 -1 0\n0 0 1\n0 0 -1\n\
+                    3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 4\n3 1 0 5\n3 2 1 5\n3 3 2 5\n3 0 3 5\n",
+    );
+    let planes = even_planes(&octa, 1);
+    assert_eq!(planes.len(), 1);
+    assert!(planes[0] != 0.0, "{planes:?}");
+    for &z in &planes {
+        assert!(slice_z(&octa, z).is_ok(), "plane {z} refused");
+    }
+    let bipyramid = off("OFF\n6 8 0\n1 0 1\n0 1 1\n-1 0 1\n0 -1 1\n0 0 3\n0 0 0\n\
+                         3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 4\n3 1 0 5\n3 2 1 5\n3 3 2 5\n3 0 3 5\n");
+    let planes = even_planes(&bipyramid, 2);
+    assert!(planes.windows(2).all(|w| w[0] < w[1]), "{planes:?}");
+    for &z in &planes {
+        assert!(slice_z(&bipyramid, z).is_ok(), "plane {z} refused");
+    }
+}

@@ -120,15 +120,17 @@ pub fn slice_z(mesh: &TriMesh, z: f64) -> Result<Vec<Vec<Point2>>, SliceError> {
 /// `z_k = z_min + (k + 1) (z_max − z_min) / (n + 1)`, except that a plane landing exactly on a
 /// vertex z value is moved to the midpoint between that value and the next larger vertex z
 /// value (so the automatic planes are never refused; a plane is dropped in the pathological
-/// case that no f64 lies strictly between two adjacent vertex z values). Empty for an empty or
-/// flat mesh.
+/// case that no f64 lies strictly between two adjacent vertex z values, and a moved plane that
+/// lands on another is kept once). Empty for an empty or flat mesh. Vertex z values −0 and +0
+/// are one value (the slicer compares with `==`).
 pub fn even_planes(mesh: &TriMesh, n: usize) -> Vec<f64> {
     let mut zs: Vec<f64> = mesh
         .triangles
         .iter()
         .flatten()
         .filter_map(|&i| mesh.vertices.get(i as usize))
-        .map(|p| p.z)
+        // `+ 0.0` maps −0 to +0, so the searches below (by `total_cmp`) see one zero.
+        .map(|p| p.z + 0.0)
         .filter(|z| z.is_finite())
         .collect();
     zs.sort_by(f64::total_cmp);
@@ -139,16 +141,19 @@ pub fn even_planes(mesh: &TriMesh, n: usize) -> Vec<f64> {
     if lo >= hi {
         return Vec::new();
     }
-    (0..n)
+    let mut planes: Vec<f64> = (0..n)
         .map(|k| {
-            let z = lo + (k + 1) as f64 * (hi - lo) / (n + 1) as f64;
+            let z = lo + (k + 1) as f64 * (hi - lo) / (n + 1) as f64 + 0.0;
             match zs.binary_search_by(|v| v.total_cmp(&z)) {
-                Ok(i) if i + 1 < zs.len() => 0.5 * (zs[i] + zs[i + 1]),
+                Ok(i) if i + 1 < zs.len() => 0.5 * (zs[i] + zs[i + 1]) + 0.0,
                 _ => z,
             }
         })
         .filter(|z| zs.binary_search_by(|v| v.total_cmp(z)).is_err())
-        .collect()
+        .collect();
+    planes.sort_by(f64::total_cmp);
+    planes.dedup();
+    planes
 }
 
 /// Writes slices in the SLC 0 format: `SLC 0`, `S <slices>`, per slice
