@@ -225,9 +225,11 @@ fn contours_of_one_level_crossing_or_touching() {
 
 #[test]
 fn empty_level_and_level_order() {
+    // A level without contours is a plane the object does not meet (session 10; it was
+    // refused as `EmptyLevel`): valid in a stack, and kept.
     let mut s = stack(vec![(0.0, vec![square(0, 0.0, 0.0, 1.0)]), (1.0, vec![])]);
-    let e = s.validate(&ValidationOptions::default()).unwrap_err();
-    assert_eq!((e.level, e.defect), (1, ContourDefect::EmptyLevel));
+    assert_eq!(s.validate(&ValidationOptions::default()), Ok(vec![]));
+    assert!(s.levels[1].contours.is_empty());
     let mut s = stack(vec![
         (1.0, vec![square(0, 0.0, 0.0, 1.0)]),
         (1.0, vec![square(1, 0.0, 0.0, 1.0)]),

@@ -178,8 +178,9 @@ fn cli_roi_on_slc_is_refused() {
     }
 }
 
-/// `slice` writes only what `reconstruct` reads: a plane missing the mesh or two equal planes
-/// are refused before anything is written, and so is an unbounded plane count.
+/// `slice` writes only what `reconstruct` reads: two equal planes are refused before anything
+/// is written, and so is an unbounded plane count; a plane missing the mesh is a level without
+/// contours, which the reader takes (a plane the object does not meet).
 #[test]
 fn cli_slice_refuses_what_the_reader_would() {
     let mesh = tmp(
@@ -187,22 +188,44 @@ fn cli_slice_refuses_what_the_reader_would() {
         b"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
     );
     let out = mesh.with_file_name("slice_out.slc");
-    for (z, what) in [("0.25,2", "empty"), ("0.25,0.25", "order")] {
-        let _ = std::fs::remove_file(&out);
-        let line = fails(&[
+    let _ = std::fs::remove_file(&out);
+    let line = fails(&[
+        "slice".as_ref(),
+        mesh.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+        "--z".as_ref(),
+        "0.25,0.25".as_ref(),
+    ]);
+    assert!(
+        line.contains("slice_tet.off") && line.contains("not valid contours"),
+        "{line}"
+    );
+    assert!(!out.exists(), "a refused slicing was written");
+    let wrote = Command::new(env!("CARGO_BIN_EXE_delone"))
+        .args([
             "slice".as_ref(),
             mesh.as_os_str(),
             "-o".as_ref(),
             out.as_os_str(),
-            "--z".as_ref(),
-            z.as_ref(),
-        ]);
-        assert!(
-            line.contains("slice_tet.off") && line.contains("not valid contours"),
-            "{what}: {line}"
-        );
-        assert!(!out.exists(), "{what}: a refused slicing was written");
-    }
+        ])
+        .args(["--z", "0.25,2"])
+        .output()
+        .unwrap();
+    assert!(
+        wrote.status.success(),
+        "{}",
+        String::from_utf8_lossy(&wrote.stderr)
+    );
+    let info = Command::new(env!("CARGO_BIN_EXE_delone"))
+        .args(["info".as_ref(), out.as_os_str()])
+        .output()
+        .unwrap();
+    assert!(
+        info.status.success(),
+        "{}",
+        String::from_utf8_lossy(&info.stderr)
+    );
     let line = fails(&[
         "slice".as_ref(),
         mesh.as_os_str(),

@@ -75,11 +75,16 @@ fn level_at_infinity() {
 
 #[test]
 fn empty_level_in_the_middle() {
+    // A level without contours is valid (a plane the object does not meet); the PSM then has
+    // two levels with contours that are each alone between it and the stack's ends, and
+    // names the first.
     let mut st = stack(&[0.0, 1.0, 2.0]);
     st.levels[1].contours.clear();
-    let e = validate(st).unwrap_err();
-    assert_eq!(e.defect, ContourDefect::EmptyLevel);
-    assert_eq!((e.level, e.contour), (1, None));
+    let st = validate(st).unwrap();
+    match delone::psm::reconstruct(&st, None) {
+        Err(delone::psm::PsmError::IsolatedLevel { index, z }) => assert_eq!((index, z), (0, 0.0)),
+        other => panic!("{:?}", other.map(|r| r.stats)),
+    }
 }
 
 #[test]

@@ -351,10 +351,20 @@ fn slc_two_contours_crossing() {
 
 #[test]
 fn slc_empty_slice() {
-    let e = slc_err("S 2\nv 0 z 0\nv 3 z 1\n{ 0 0 4 0 0 4 }\n");
-    let (level, d) = defect(&e);
-    assert_eq!(d, &ContourDefect::EmptyLevel);
-    assert_eq!((level, e.contour), (0, None));
+    // An empty slice is read as a level without contours, and reported.
+    let i = read(b"S 2\nv 0 z 0\nv 3 z 1\n{ 0 0 4 0 0 4 }\n", Format::Slc).unwrap();
+    let st = i.stack.as_ref().unwrap();
+    assert_eq!(st.levels.len(), 2);
+    assert!(st.levels[0].contours.is_empty());
+    assert_eq!(
+        i.sections.sections.len(),
+        1,
+        "no section for the empty level"
+    );
+    assert!(matches!(
+        i.repairs.as_slice(),
+        [delone::contour::Repair::LevelWithoutContours { level: 0, z }] if *z == 0.0
+    ));
 }
 
 #[test]

@@ -121,9 +121,13 @@ fn contours_meet_at_line() {
 
 #[test]
 fn empty_level() {
-    let e = slc(&with_second_slice("v 0 z 1\n")).unwrap_err();
-    assert_eq!(defect(&e), &ContourDefect::EmptyLevel);
-    assert_eq!(e.contour, None);
+    // Read as a level without contours (a plane the object does not meet), with a note.
+    let i = slc(&with_second_slice("v 0 z 1\n")).unwrap();
+    let notes: Vec<String> = i.repairs.iter().map(|r| r.to_string()).collect();
+    assert!(
+        notes.iter().any(|n| n.contains("has no contours")),
+        "{notes:?}"
+    );
 }
 
 #[test]

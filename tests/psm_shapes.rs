@@ -431,3 +431,61 @@ fn dense_rounded_sphere_falls_back_to_no_internal_points() {
     let g: Vec<i64> = r.stats.shells.iter().map(|s| s.genus).collect();
     assert_eq!(g, [0], "{:?}", r.stats.repairs);
 }
+
+/// A level without contours between two cylinders (a plane the object does not meet): the
+/// runs of levels on either side are reconstructed apart, each closed by its own caps, giving
+/// two genus-0 shells that contain every input vertex and keep off the empty plane (they were
+/// refused as "level without contours"); the statistics count all five levels and both runs'
+/// slabs. A level with contours alone between empty ones is refused by name.
+#[test]
+fn empty_level_separates_two_parts() {
+    let disc = |z: f64, x: f64| slicer::level(z, vec![slicer::circle(x, 0.0, 1.0, 12, 0.1)]);
+    let empty = delone::contour::Level {
+        z: 1.0,
+        contours: Vec::new(),
+    };
+    let stack = ContourStack {
+        levels: vec![
+            disc(0.0, 0.0),
+            disc(0.5, 0.2),
+            empty.clone(),
+            disc(1.5, 0.0),
+            disc(2.0, 0.3),
+        ],
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
+    assert_genus(&r, &[0, 0]);
+    assert_eq!((r.stats.levels, r.stats.slabs), (5, 2));
+    assert!(r.report.is_ok());
+    for l in &stack.levels {
+        for p in l.contours.iter().flat_map(|c| &c.points) {
+            assert!(
+                r.mesh
+                    .vertices
+                    .iter()
+                    .any(|v| v.x == p.x && v.y == p.y && v.z == l.z),
+                "input vertex {p:?} at z = {} is not a mesh vertex",
+                l.z
+            );
+        }
+    }
+    assert!(r.mesh.vertices.iter().all(|v| v.z != 1.0));
+    // Each run on its own gives the same shells.
+    for run in [&stack.levels[0..2], &stack.levels[3..5]] {
+        let one = run_sub(run);
+        assert_genus(&one, &[0]);
+    }
+    let alone = ContourStack {
+        levels: vec![disc(0.0, 0.0), disc(0.5, 0.0), empty, disc(1.5, 0.0)],
+    };
+    match reconstruct(&alone, None) {
+        Err(delone::psm::PsmError::IsolatedLevel { index: 3, z }) => assert_eq!(z, 1.5),
+        other => panic!("{:?}", other.map(|r| r.stats.shells)),
+    }
+}
+
+fn run_sub(levels: &[delone::contour::Level]) -> Reconstruction {
+    run(&ContourStack {
+        levels: levels.to_vec(),
+    })
+}

@@ -2,8 +2,9 @@
 //! (`ContourStack::prepare`, a typed `ContourError`) or reconstructed by the PSM
 //! (`psm::reconstruct`) into a mesh that passes `mesh::check` (closed, manifold, oriented
 //! outward, no self-intersection) and contains every input contour vertex at exactly its lifted
-//! coordinates (nothing lost). A validated stack of at least two levels must not be refused:
-//! any `PsmError` fails the run, unless `DELONE_FUZZ_LENIENT=1` is set (then only panics and
+//! coordinates (nothing lost). A validated stack of at least two levels with contours, none of
+//! them isolated between levels without contours, must not be refused: any `PsmError` fails
+//! the run, unless `DELONE_FUZZ_LENIENT=1` is set (then only panics and
 //! wrong `Ok`s fail, to keep exploring past a known refusal).
 #![no_main]
 
@@ -25,15 +26,22 @@ fuzz_target!(|spec: shapes::StackSpec| {
     match delone::psm::reconstruct(&stack, None) {
         Err(e) => {
             let lenient = std::env::var_os("DELONE_FUZZ_LENIENT").is_some();
-            // Fewer than two levels is the only refusal a validated stack may get.
-            let too_few = matches!(e, delone::psm::PsmError::TooFewLevels(_));
-            assert!(
-                lenient || (too_few && stack.levels.len() < 2),
-                "validated stack refused: {e}"
-            );
+            // The only refusals a validated stack may get: fewer than two levels with
+            // contours, or a level with contours between levels (or ends) without any.
+            let full: Vec<bool> = stack.levels.iter().map(|l| !l.contours.is_empty()).collect();
+            let n = full.len();
+            let isolated = (0..n).any(|i| {
+                full[i] && !(i > 0 && full[i - 1]) && !(i + 1 < n && full[i + 1])
+            });
+            let allowed = match e {
+                delone::psm::PsmError::TooFewLevels(_) => full.iter().filter(|&&f| f).count() < 2,
+                delone::psm::PsmError::IsolatedLevel { .. } => isolated,
+                _ => false,
+            };
+            assert!(lenient || allowed, "validated stack refused: {e}");
         }
         Ok(rec) => {
-            assert!(stack.levels.len() >= 2);
+            assert!(stack.levels.iter().filter(|l| !l.contours.is_empty()).count() >= 2);
             let report = check(&rec.mesh);
             assert!(report.is_ok(), "PSM mesh fails the check: {report:?}");
             let have: HashSet<(u64, u64, u64)> = rec

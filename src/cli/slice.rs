@@ -43,9 +43,10 @@ pub fn run(args: SliceArgs) -> CliResult {
         slices.push((z, loops));
     }
     // What is written must be a contour file that `reconstruct` takes: the slices are read
-    // back (validated exactly) before the file is written. A plane that misses the mesh, two
-    // equal planes, or contours that touch or cross (a self-intersecting mesh, a plane through
-    // a vertex where the surface pinches) are refused here, not left for the reader.
+    // back (validated exactly) before the file is written. Two equal planes, or contours that
+    // touch or cross (a self-intersecting mesh, a plane through a vertex where the surface
+    // pinches) are refused here, not left for the reader (a plane that misses the mesh is a
+    // level without contours, which the reader takes).
     let mut buf = Vec::new();
     write_slc0(&mut buf, &slices)
         .map_err(|e| format!("{}: cannot write: {e}", args.output.display()))?;

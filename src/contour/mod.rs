@@ -25,11 +25,14 @@
 //!   [`CrossSections`] ↔ [`ContourStack`].
 //!
 //! Design choices where the issue is silent:
-//! * Validation does not reorder or drop anything; the only change it may make is the removal
-//!   of repeated consecutive points, with consent, each reported.
-//! * A level without contours, or two levels with the same z, or levels out of increasing z
-//!   order, are refused ([`ContourDefect::EmptyLevel`], [`ContourDefect::LevelOrder`]): readers
-//!   sort levels by z before validating.
+//! * Validation does not reorder or drop anything; the only changes it may make are the
+//!   removals of repeated consecutive points and of zero-width spikes' tips, with consent,
+//!   each reported.
+//! * Two levels with the same z, or levels out of increasing z order, are refused
+//!   ([`ContourDefect::LevelOrder`]): readers sort levels by z before validating. A level
+//!   without contours is valid in a stack (a plane the object does not meet; readers report
+//!   it, the PSM reconstructs the levels on either side of it apart); a section without
+//!   contours is refused ([`ContourDefect::EmptyLevel`]).
 //! * "Zero area" means all vertices collinear. A polygon whose vertices are not collinear but
 //!   whose signed area is zero (a figure eight) is self-intersecting and reported as such.
 

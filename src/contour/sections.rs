@@ -401,13 +401,15 @@ impl StackConversion {
 }
 
 impl ContourStack {
-    /// The arbitrary-plane view of a stack (for the ISM): one section per level, plane
-    /// z = level.z with normal +z, points lifted exactly.
+    /// The arbitrary-plane view of a stack (for the ISM): one section per level with contours
+    /// (a level without any gives none), plane z = level.z with normal +z, points lifted
+    /// exactly.
     pub fn to_sections(&self) -> CrossSections {
         CrossSections {
             sections: self
                 .levels
                 .iter()
+                .filter(|l| !l.contours.is_empty())
                 .map(|l| {
                     let plane = Plane {
                         origin: Point3::new(0.0, 0.0, l.z),

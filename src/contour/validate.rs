@@ -271,6 +271,10 @@ pub enum Repair {
         source: SourceRef,
         vertex: usize,
     },
+    /// A level of a stack has no contours: a plane the object does not meet. The PSM
+    /// reconstructs the levels on either side of it apart; the ISM, which has no section
+    /// there, does not use it.
+    LevelWithoutContours { level: usize, z: f64 },
     /// A plane of a `.contour` file has no boundary of the chosen material, so it gives no
     /// section: the reconstruction is not constrained there (between two planes that have
     /// the material, the surface passes through it). `source.line` is the plane's first line.
@@ -369,6 +373,12 @@ impl fmt::Display for Repair {
                      {material}: it gives no section, so nothing constrains the surface there"
                 )
             }
+            Repair::LevelWithoutContours { level, z } => write!(
+                f,
+                "level {level} (z = {z}) has no contours: the object does not meet that plane \
+                 (the PSM reconstructs the levels on either side of it apart; the ISM does not \
+                 use it)"
+            ),
             Repair::Rotated { levels, max_offset } => write!(
                 f,
                 "{levels} oblique parallel levels rotated to z = const (max offset {max_offset:e})"
@@ -772,8 +782,10 @@ pub fn validate_level(
         source,
         defect,
     };
+    // A level without contours is a plane the object does not meet (the PSM reconstructs the
+    // levels on either side of it apart); a section without contours is still refused.
     if level.contours.is_empty() {
-        return Err(err(None, SourceRef::default(), ContourDefect::EmptyLevel));
+        return Ok(());
     }
     let mut kept_maps: Vec<Option<Vec<usize>>> = Vec::with_capacity(level.contours.len());
     for (ci, c) in level.contours.iter_mut().enumerate() {

@@ -181,6 +181,11 @@ pub(crate) fn finish(
             st.levels.sort_by(|a, b| a.z.total_cmp(&b.z));
             let (forests, r) = st.prepare(&vopts).map_err(loc)?;
             repairs.extend(r);
+            for (level, l) in st.levels.iter().enumerate() {
+                if l.contours.is_empty() {
+                    repairs.push(Repair::LevelWithoutContours { level, z: l.z });
+                }
+            }
             let mut cs = st.to_sections();
             section_forests = cs.orient();
             sections = cs;
@@ -236,7 +241,7 @@ pub(crate) fn finish(
             | Repair::RemovedSpike { source, vertex, .. } => (source, Some(*vertex)),
             Repair::NotExactlyPlanar { source, .. }
             | Repair::PlaneWithoutMaterial { source, .. } => (source, None),
-            Repair::Rotated { .. } => continue,
+            Repair::Rotated { .. } | Repair::LevelWithoutContours { .. } => continue,
         };
         if source.file.is_none() {
             source.file = file.map(Path::to_path_buf);

@@ -199,6 +199,28 @@ pub struct RepairCounts {
     pub island_caps_refused: usize,
 }
 
+impl RepairCounts {
+    /// Adds another run's counts (`rounds` too: the rounds of all runs).
+    pub fn add(&mut self, o: &RepairCounts) {
+        self.non_manifold_edges_found += o.non_manifold_edges_found;
+        self.non_manifold_vertices_found += o.non_manifold_vertices_found;
+        self.tetrahedra_filled += o.tetrahedra_filled;
+        self.tetrahedra_removed += o.tetrahedra_removed;
+        self.t12_bridges += o.t12_bridges;
+        self.steiner_points += o.steiner_points;
+        self.forced_fills += o.forced_fills;
+        self.forced_removals += o.forced_removals;
+        self.forced_places += o.forced_places;
+        self.forced_chains += o.forced_chains;
+        self.rounds += o.rounds;
+        self.unresolved += o.unresolved;
+        self.lifted_points += o.lifted_points;
+        self.lifting_refused += o.lifting_refused;
+        self.island_caps += o.island_caps;
+        self.island_caps_refused += o.island_caps_refused;
+    }
+}
+
 /// The stack complex.
 pub struct Complex {
     pub positions: Vec<Point3>,

@@ -61,6 +61,13 @@ use std::time::Instant;
 pub enum PsmError {
     #[error("the PSM needs at least two levels with contours (got {0})")]
     TooFewLevels(usize),
+    /// A level with contours whose neighbours (or the stack's end) have none: between planes
+    /// the object does not meet, it has no other level to be joined to.
+    #[error(
+        "level {index} (z = {z}) has contours, but the levels beside it have none: the PSM \
+         joins consecutive levels with contours and has nothing to join this one to"
+    )]
+    IsolatedLevel { index: usize, z: f64 },
     #[error("levels are not sorted by strictly increasing z (level {index}: z = {z})")]
     UnsortedLevels { index: usize, z: f64 },
     #[error(transparent)]
@@ -180,6 +187,9 @@ pub fn reconstruct_with(
     {
         return Err(PsmError::Threshold(t));
     }
+    if stack.levels.iter().any(|l| l.contours.is_empty()) {
+        return reconstruct_runs(stack, progress, options);
+    }
     let mut internal = 0;
     let e = match reconstruct_2dss(stack, progress, options, &mut internal) {
         Ok(r) => return Ok(r),
@@ -201,6 +211,76 @@ pub fn reconstruct_with(
         "the internal points",
         |s, why| s.internal_points_fallback = Some(why),
     )
+}
+
+/// A stack with levels without contours (planes the object does not meet): the runs of
+/// consecutive levels with contours are reconstructed apart, each closed by its own caps, and
+/// their shells put together (they lie between different empty planes, so they are disjoint;
+/// the whole is checked again). A run of a single level cannot be reconstructed (nothing to
+/// join it to): refused with its z. Statistics are summed; `levels` counts the empty levels
+/// too, level indices (`mapping_groups.joined`) are the stack's.
+fn reconstruct_runs(
+    stack: &ContourStack,
+    progress: Option<Progress>,
+    options: &PsmOptions,
+) -> Result<Reconstruction, PsmError> {
+    let t0 = Instant::now();
+    let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
+    let mut start = None;
+    for (i, l) in stack.levels.iter().enumerate() {
+        match (l.contours.is_empty(), start) {
+            (false, None) => start = Some(i),
+            (true, Some(s)) => {
+                runs.push(s..i);
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(s) = start {
+        runs.push(s..stack.levels.len());
+    }
+    if runs.is_empty() {
+        return Err(PsmError::TooFewLevels(0));
+    }
+    if let Some(r) = runs.iter().find(|r| r.len() == 1) {
+        return Err(PsmError::IsolatedLevel {
+            index: r.start,
+            z: stack.levels[r.start].z,
+        });
+    }
+    let mut mesh = TriMesh::default();
+    let mut stats = Stats::default();
+    let mut levels = Vec::new();
+    for r in runs {
+        let sub = ContourStack {
+            levels: stack.levels[r.clone()].to_vec(),
+        };
+        let mut one = reconstruct_with(&sub, progress, options)?;
+        let base = mesh.vertices.len() as u32;
+        mesh.vertices.append(&mut one.mesh.vertices);
+        mesh.triangles
+            .extend(one.mesh.triangles.iter().map(|t| t.map(|v| v + base)));
+        for j in &mut one.stats.mapping_groups.joined {
+            j[0] += r.start;
+        }
+        stats.merge(&one.stats);
+        levels.append(&mut one.levels);
+    }
+    let t_check = Instant::now();
+    let report = crate::mesh::require_ok(&mesh).map_err(|e| PsmError::Check(e.to_string()))?;
+    stats.levels = stack.levels.len();
+    stats.shells = assembly::shells(&report);
+    stats.output_vertices = mesh.vertices.len();
+    stats.output_faces = mesh.triangles.len();
+    stats.seconds.check += t_check.elapsed().as_secs_f64();
+    stats.seconds.total = t0.elapsed().as_secs_f64();
+    Ok(Reconstruction {
+        mesh,
+        report,
+        stats,
+        levels,
+    })
 }
 
 /// The outcome of a fallback run after the failure `first`: a success keeps `first` in its

@@ -116,3 +116,59 @@ pub struct Stats {
     pub shells: Vec<ShellInfo>,
     pub seconds: Seconds,
 }
+
+impl Stats {
+    /// Adds the statistics of another run (a separate part of the stack, see
+    /// `psm::reconstruct_with`): counts and seconds summed, shells and joined contours
+    /// appended, the first fallback reason kept. `levels`, `shells` and the output counts are
+    /// the caller's to set for the whole.
+    pub fn merge(&mut self, o: &Stats) {
+        self.levels += o.levels;
+        self.slabs += o.slabs;
+        self.contours += o.contours;
+        self.contour_vertices += o.contour_vertices;
+        self.points_condition01 += o.points_condition01;
+        self.points_condition2 += o.points_condition2;
+        self.internal_points += o.internal_points;
+        if self.internal_points_fallback.is_none() {
+            self.internal_points_fallback = o.internal_points_fallback.clone();
+        }
+        let (m, n) = (&mut self.mapping_groups, &o.mapping_groups);
+        m.groups += n.groups;
+        m.phi += n.phi;
+        m.filtered += n.filtered;
+        m.joined.extend(&n.joined);
+        if m.fallback.is_none() {
+            m.fallback = n.fallback.clone();
+        }
+        self.tetrahedra.t1 += o.tetrahedra.t1;
+        self.tetrahedra.t2 += o.tetrahedra.t2;
+        self.tetrahedra.t12 += o.tetrahedra.t12;
+        let (a, b) = (&mut self.special_cases, &o.special_cases);
+        a.vertex_on_edge[0] += b.vertex_on_edge[0];
+        a.vertex_on_edge[1] += b.vertex_on_edge[1];
+        a.vertex_on_vertex_1a2b3c += b.vertex_on_vertex_1a2b3c;
+        a.vertex_on_vertex_1ab23c += b.vertex_on_vertex_1ab23c;
+        a.vertex_on_vertex_aligned += b.vertex_on_vertex_aligned;
+        a.vertex_on_vertex_more += b.vertex_on_vertex_more;
+        a.nearest_ties += b.nearest_ties;
+        a.crossing_ties += b.crossing_ties;
+        a.parallel_pairs += b.parallel_pairs;
+        self.elimination.add(&o.elimination);
+        self.repairs.add(&o.repairs);
+        let (c, d) = (&mut self.cross_sections, &o.cross_sections);
+        c.contour_edges_missing += d.contour_edges_missing;
+        c.level_edges_outside += d.level_edges_outside;
+        c.internal_points_on_levels += d.internal_points_on_levels;
+        c.levels_affected += d.levels_affected;
+        self.output_vertices += o.output_vertices;
+        self.output_faces += o.output_faces;
+        self.shells.extend(o.shells.iter().cloned());
+        let (s, t) = (&mut self.seconds, &o.seconds);
+        s.refine += t.refine;
+        s.jvd_and_elimination += t.jvd_and_elimination;
+        s.assembly += t.assembly;
+        s.check += t.check;
+        s.total += t.total;
+    }
+}
