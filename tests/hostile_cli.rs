@@ -466,3 +466,14 @@ fn cli_two_slc1_slices_on_one_plane_are_not_merged() {
         String::from_utf8_lossy(&ism.stderr)
     );
 }
+
+/// Files with lone CR line endings (old Mac) name the right line in errors (they all said
+/// line 1): the second slice's contour has a stray number on line 6.
+#[test]
+fn cli_cr_only_line_endings_name_the_line() {
+    let line = info(
+        "cr.slc",
+        b"SLC 0\rS 2\rv 4 z 0\r{0 0 1 0 1 1 0 1}\rv 4 z 1\r{0 0 1 0 1 1 1 0 1}\r",
+    );
+    assert!(line.contains("cr.slc:6:"), "{line}");
+}

@@ -367,7 +367,15 @@ impl<'a> Tokens<'a> {
     pub(crate) fn new(text: &'a str) -> Self {
         let mut toks = Vec::new();
         let mut last_line = 1;
-        for (i, line) in text.lines().enumerate() {
+        // Lines end with LF, CR LF or a lone CR (old Mac files), so that errors name the
+        // right line whatever the file's line endings.
+        // (`lines` takes LF and CR LF, dropping a final one; a final lone CR is dropped here.)
+        let lines = text
+            .strip_suffix('\r')
+            .unwrap_or(text)
+            .lines()
+            .flat_map(|l| l.split('\r'));
+        for (i, line) in lines.enumerate() {
             let ln = (i + 1) as u32;
             last_line = ln;
             // `#` comments are not part of SLC/CNT or .contour; none are accepted.
