@@ -176,6 +176,18 @@ fn ply_reader_handles_other_properties_and_big_endian() {
     // Truncated binary body.
     let e = parse_ply(&be[..be.len() - 2]).unwrap_err();
     assert!(matches!(e.kind, ReadErrorKind::UnexpectedEof { .. }), "{e}");
+    // Data after the declared elements is refused (it was ignored), binary and ASCII (at its
+    // line; trailing whitespace is fine); so is an integer out of its type's range.
+    let mut longer = be.clone();
+    longer.extend_from_slice(&[0, 0, 0, 0]);
+    let e = parse_ply(&longer).unwrap_err();
+    assert!(e.to_string().contains("4 byte(s) of data after"), "{e}");
+    assert!(parse_ply(format!("{ascii}\n  \n").as_bytes()).is_ok());
+    let e = parse_ply(format!("{ascii}3 0 1 2\n").as_bytes()).unwrap_err();
+    assert_eq!(e.line, Some(17), "{e}");
+    let e = parse_ply(ascii.replace("0 0 255 0", "0 0 256 0").as_bytes()).unwrap_err();
+    assert!(e.to_string().contains("256 is out of range"), "{e}");
+    assert_eq!(e.line, Some(13), "{e}");
 }
 
 #[test]

@@ -154,7 +154,7 @@ impl fmt::Display for ReadErrorKind {
             Syntax(m) => write!(f, "syntax error: {}", one_line(m)),
             // A token that parses but was refused rounds to 0 from a non-zero value
             // (`read::parse_f64`).
-            BadNumber { token } if token.parse::<f64>().is_ok() => write!(
+            BadNumber { token } if token.parse::<f64>() == Ok(0.0) => write!(
                 f,
                 "{token:?} is too small for a double (it would be read as 0)"
             ),

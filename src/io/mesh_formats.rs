@@ -733,10 +733,30 @@ impl PlyBody<'_> {
                     ));
                 }
                 let tok = String::from_utf8_lossy(&self.b[start..self.pos]).into_owned();
-                let v = if matches!(t, PlyType::F32 | PlyType::F64) {
-                    tok.parse::<f64>().ok()
-                } else {
-                    tok.parse::<i64>().ok().map(|i| i as f64)
+                // An integer must fit its declared type (a `uchar` of -1 or 256 is refused).
+                let range = match t {
+                    PlyType::I8 => Some((i8::MIN as i64, i8::MAX as i64)),
+                    PlyType::U8 => Some((0, u8::MAX as i64)),
+                    PlyType::I16 => Some((i16::MIN as i64, i16::MAX as i64)),
+                    PlyType::U16 => Some((0, u16::MAX as i64)),
+                    PlyType::I32 => Some((i32::MIN as i64, i32::MAX as i64)),
+                    PlyType::U32 => Some((0, u32::MAX as i64)),
+                    PlyType::F32 | PlyType::F64 => None,
+                };
+                let v = match range {
+                    None => tok.parse::<f64>().ok(),
+                    Some((lo, hi)) => match tok.parse::<i64>() {
+                        Ok(i) if !(lo..=hi).contains(&i) => {
+                            return Err(err(
+                                ReadErrorKind::Syntax(format!(
+                                    "{i} is out of range for its type ({lo} to {hi})"
+                                )),
+                                self.line,
+                            ));
+                        }
+                        Ok(i) => Some(i as f64),
+                        Err(_) => None,
+                    },
                 };
                 v.ok_or_else(|| err(ReadErrorKind::BadNumber { token: tok }, self.line))
             }
@@ -974,6 +994,24 @@ pub fn parse_ply(b: &[u8]) -> Result<TriMesh, ReadError> {
         return Err(ReadError::new(ReadErrorKind::Syntax(
             "a PLY mesh needs a vertex and a face element".into(),
         )));
+    }
+    // Nothing may follow the last element (it would be data the header does not declare).
+    let rest = &body.b[body.pos..];
+    let extra = match body.enc {
+        PlyEncoding::Ascii => rest.iter().position(|c| !c.is_ascii_whitespace()),
+        _ => (!rest.is_empty()).then_some(0),
+    };
+    if let Some(k) = extra {
+        let line = body.line + rest[..k].iter().filter(|&&c| c == b'\n').count();
+        let e = ReadErrorKind::Syntax(format!(
+            "{} byte(s) of data after the elements the header declares (from byte {})",
+            rest.len() - k,
+            body.pos + k
+        ));
+        return Err(match body.enc {
+            PlyEncoding::Ascii => err(e, line),
+            _ => ReadError::new(e),
+        });
     }
     let n = m.vertices.len();
     if let Some((f, t)) = m
