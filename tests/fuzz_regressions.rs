@@ -408,3 +408,14 @@ fn regression_rtstruct_every_listed_roi_is_selectable() {
         }
     }
 }
+
+/// read_contour (`tests/data/fuzz/contour_lone_cr_352140e6.contour`: LF, CR, NUL): the NUL
+/// is on line 3 once a lone CR ends a line as LF does (session 10); the error says line 3, in
+/// one line, and the fuzz oracle counts lines the same way.
+#[test]
+fn regression_contour_lone_cr_counts_as_a_line() {
+    let b = include_bytes!("data/fuzz/contour_lone_cr_352140e6.contour");
+    let e = read_contours_from_bytes(b, Format::Contour, &ReadOptions::default()).unwrap_err();
+    assert_eq!(e.line, Some(3), "{e}");
+    assert!(!e.to_string().contains('\n'), "{e}");
+}

@@ -28,11 +28,14 @@ fuzz_target!(|spec: shapes::StackSpec| {
             let lenient = std::env::var_os("DELONE_FUZZ_LENIENT").is_some();
             // The only refusals a validated stack may get: fewer than two levels with
             // contours, or a level with contours between levels (or ends) without any.
-            let full: Vec<bool> = stack.levels.iter().map(|l| !l.contours.is_empty()).collect();
+            let full: Vec<bool> = stack
+                .levels
+                .iter()
+                .map(|l| !l.contours.is_empty())
+                .collect();
             let n = full.len();
-            let isolated = (0..n).any(|i| {
-                full[i] && !(i > 0 && full[i - 1]) && !(i + 1 < n && full[i + 1])
-            });
+            let isolated =
+                (0..n).any(|i| full[i] && !(i > 0 && full[i - 1]) && !(i + 1 < n && full[i + 1]));
             let allowed = match e {
                 delone::psm::PsmError::TooFewLevels(_) => full.iter().filter(|&&f| f).count() < 2,
                 delone::psm::PsmError::IsolatedLevel { .. } => isolated,
@@ -41,7 +44,14 @@ fuzz_target!(|spec: shapes::StackSpec| {
             assert!(lenient || allowed, "validated stack refused: {e}");
         }
         Ok(rec) => {
-            assert!(stack.levels.iter().filter(|l| !l.contours.is_empty()).count() >= 2);
+            assert!(
+                stack
+                    .levels
+                    .iter()
+                    .filter(|l| !l.contours.is_empty())
+                    .count()
+                    >= 2
+            );
             let report = check(&rec.mesh);
             assert!(report.is_ok(), "PSM mesh fails the check: {report:?}");
             let have: HashSet<(u64, u64, u64)> = rec

@@ -19,7 +19,14 @@ pub fn check_error(e: &ReadError, text: Option<&str>) {
     );
     assert!(!msg.is_empty());
     if let (Some(line), Some(text)) = (e.line, text) {
-        let lines = text.split('\n').count();
+        // Lines as the text readers count them: LF, CR LF or a lone CR ends a line.
+        let lines = text.split('\n').count().max(
+            text.strip_suffix('\r')
+                .unwrap_or(text)
+                .lines()
+                .flat_map(|l| l.split('\r'))
+                .count(),
+        );
         assert!(
             line >= 1 && line <= lines,
             "error line {line} outside 1..={lines}: {msg}"
