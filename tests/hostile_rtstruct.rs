@@ -299,6 +299,34 @@ fn rt_nan_x() {
     assert_eq!(e.contour, Some(1));
 }
 
+/// A NaN z on a later point of a contour is reported as not finite at that vertex (it was
+/// "off its level's plane").
+#[test]
+fn rt_nan_z_on_a_later_point() {
+    let r = roi(
+        1,
+        "Body",
+        vec![
+            Item::closed(&square(0.0)),
+            Item::closed(&square(2.0))
+                .with_declared("3")
+                .with_data(VR::DS, "0\\0\\2\\4\\0\\nan\\4\\4\\2"),
+        ],
+    );
+    let e = err(&rtstruct(&[r]), "Body");
+    match &e.kind {
+        ReadErrorKind::Contour {
+            level: 1,
+            defect: ContourDefect::NonFinite { vertex: 1, .. },
+        } => {}
+        // A DS parser may refuse "nan" itself: then the DICOM layer says so, for contour 1.
+        ReadErrorKind::Dicom(_) => {}
+        k => panic!("{k:?}"),
+    }
+    assert!(!e.to_string().contains("off its level"), "{e}");
+    assert_eq!(e.contour, Some(1));
+}
+
 #[test]
 fn rt_1e308_coordinate() {
     let mut pts = square(2.0);

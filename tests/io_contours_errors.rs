@@ -402,3 +402,20 @@ fn contour_plane_without_the_material_is_a_note_and_nan_is_refused() {
     assert_eq!(e.line, Some(8), "{e}");
     assert!(e.to_string().contains("not finite"), "{e}");
 }
+
+/// `.contour` where no plane has a boundary of the material read (only material 0 labels):
+/// refused at the first line, naming the material and the labels (it said "not on parallel
+/// planes", with no section at all).
+#[test]
+fn contour_without_any_boundary_of_the_material_is_refused() {
+    let text = "1\n0 0 1 0\n4 4\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n\
+                0 1 0 0\n1 2 0 0\n2 3 0 0\n3 0 0 0\n";
+    let e = read_contours_from_bytes(text.as_bytes(), Format::Contour, &ReadOptions::default())
+        .unwrap_err();
+    assert_eq!(e.line, Some(1), "{e}");
+    assert!(
+        e.to_string()
+            .contains("no plane has a boundary of material 0 (labels: [0])"),
+        "{e}"
+    );
+}

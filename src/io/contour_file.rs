@@ -185,6 +185,13 @@ pub(crate) fn parse(text: &str, material: Option<u32>) -> Result<RawInput, ReadE
             sections.push(Section { plane, contours });
         }
     }
+    // No plane with the material: nothing to reconstruct (and no parallel view to speak of).
+    if sections.is_empty() {
+        return Err(ReadError::new(ReadErrorKind::Syntax(format!(
+            "no plane has a boundary of material {chosen} (labels: {materials:?})"
+        )))
+        .at_line(l as usize));
+    }
     Ok(RawInput {
         raw: Raw::Sections(CrossSections { sections }),
         lines: Some(lines),

@@ -625,6 +625,22 @@ fn read_roi_in(obj: &InMemDicomObject, roi: Option<&str>) -> Result<(Raw, String
         if !z.is_finite() {
             return Err(ReadError::new(ReadErrorKind::NonFinite { value: z }).in_contour(ci));
         }
+        // A later z that is not finite is that, not "off the plane" (x and y are checked with
+        // the contour's validation, which names the vertex too).
+        if let Some((k, c)) = data
+            .chunks_exact(3)
+            .enumerate()
+            .find(|(_, c)| !c[2].is_finite())
+        {
+            return Err(ReadError::new(ReadErrorKind::Contour {
+                level: levels.iter().filter(|l| l.z < z).count(),
+                defect: crate::contour::ContourDefect::NonFinite {
+                    vertex: k,
+                    value: c[2],
+                },
+            })
+            .in_contour(ci));
+        }
         // Group by exact z; a contour must lie on one z.
         if let Some(k) = data.chunks_exact(3).position(|c| c[2] != z) {
             // A sagittal or coronal contour (every point with the first one's x, or y): say so.
