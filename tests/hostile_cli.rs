@@ -429,6 +429,12 @@ fn cli_underflowing_coordinate_is_refused() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // A count that is not an integer is not a number for its grammar, not "too small".
+    let line = info("count.slc", b"SLC 0\nS 0.0\n");
+    assert!(
+        line.contains("not a number") && !line.contains("too small"),
+        "{line}"
+    );
 }
 
 /// Two SLC 1 slices on one plane are not merged into one level (which made the small square a

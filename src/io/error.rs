@@ -25,6 +25,8 @@ pub enum ReadErrorKind {
     Syntax(String),
     /// A token that should be a number and is not.
     BadNumber { token: String },
+    /// A number written with a non-zero digit that rounds to 0 in f64 (`1e-400`).
+    TooSmall { token: String },
     /// A declared count disagrees with the data.
     CountMismatch {
         what: String,
@@ -152,13 +154,11 @@ impl fmt::Display for ReadErrorKind {
             Io(m) => write!(f, "cannot read: {}", one_line(m)),
             UnexpectedEof { expected } => write!(f, "unexpected end of file: expected {expected}"),
             Syntax(m) => write!(f, "syntax error: {}", one_line(m)),
-            // A token that parses but was refused rounds to 0 from a non-zero value
-            // (`read::parse_f64`).
-            BadNumber { token } if token.parse::<f64>() == Ok(0.0) => write!(
+            BadNumber { token } => write!(f, "not a number: {token:?}"),
+            TooSmall { token } => write!(
                 f,
                 "{token:?} is too small for a double (it would be read as 0)"
             ),
-            BadNumber { token } => write!(f, "not a number: {token:?}"),
             CountMismatch {
                 what,
                 declared,

@@ -447,7 +447,14 @@ impl<'a> Tokens<'a> {
     pub(crate) fn number(&mut self, what: &str) -> Result<(f64, u32), ReadError> {
         let (t, l) = self.next(what)?;
         parse_f64(t).map(|v| (v, l)).ok_or_else(|| {
-            ReadError::new(ReadErrorKind::BadNumber { token: t.into() }).at_line(l as usize)
+            // `parse_f64` refuses what Rust parses only when it rounds to 0 from non-zero.
+            let token = t.into();
+            let kind = if t.parse::<f64>().is_ok() {
+                ReadErrorKind::TooSmall { token }
+            } else {
+                ReadErrorKind::BadNumber { token }
+            };
+            ReadError::new(kind).at_line(l as usize)
         })
     }
 }
