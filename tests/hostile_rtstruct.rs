@@ -274,8 +274,9 @@ fn rt_contour_with_varying_z() {
     assert_eq!(e.contour, Some(1));
 }
 
-#[test]
-fn rt_nan_x() {
+/// A NaN in contour 1's vertex 1 (its ContourData as given) is reported as not finite at that
+/// vertex of level 1 (or refused by the DS parser, naming contour 1).
+fn nan_at_vertex_1(data: &str) -> ReadError {
     let r = roi(
         1,
         "Body",
@@ -283,7 +284,7 @@ fn rt_nan_x() {
             Item::closed(&square(0.0)),
             Item::closed(&square(2.0))
                 .with_declared("3")
-                .with_data(VR::DS, "0\\0\\2\\nan\\0\\2\\4\\4\\2"),
+                .with_data(VR::DS, data),
         ],
     );
     let e = err(&rtstruct(&[r]), "Body");
@@ -297,34 +298,20 @@ fn rt_nan_x() {
         k => panic!("{k:?}"),
     }
     assert_eq!(e.contour, Some(1));
+    e
+}
+
+#[test]
+fn rt_nan_x() {
+    nan_at_vertex_1("0\\0\\2\\nan\\0\\2\\4\\4\\2");
 }
 
 /// A NaN z on a later point of a contour is reported as not finite at that vertex (it was
 /// "off its level's plane").
 #[test]
 fn rt_nan_z_on_a_later_point() {
-    let r = roi(
-        1,
-        "Body",
-        vec![
-            Item::closed(&square(0.0)),
-            Item::closed(&square(2.0))
-                .with_declared("3")
-                .with_data(VR::DS, "0\\0\\2\\4\\0\\nan\\4\\4\\2"),
-        ],
-    );
-    let e = err(&rtstruct(&[r]), "Body");
-    match &e.kind {
-        ReadErrorKind::Contour {
-            level: 1,
-            defect: ContourDefect::NonFinite { vertex: 1, .. },
-        } => {}
-        // A DS parser may refuse "nan" itself: then the DICOM layer says so, for contour 1.
-        ReadErrorKind::Dicom(_) => {}
-        k => panic!("{k:?}"),
-    }
+    let e = nan_at_vertex_1("0\\0\\2\\4\\0\\nan\\4\\4\\2");
     assert!(!e.to_string().contains("off its level"), "{e}");
-    assert_eq!(e.contour, Some(1));
 }
 
 #[test]
