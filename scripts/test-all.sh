@@ -21,10 +21,23 @@ fi
 # A CI build is cold: incremental artefacts would only cost disk (several GB) and time.
 export CARGO_INCREMENTAL=0
 
+# Free disk space, in GiB, where the builds go. A cold run needs about 4 GiB: the test build
+# (about 2) and the instrumented fuzz build (about 2); the CI machine's disk has filled before.
+free_gib() { df -Pk "${CARGO_TARGET_DIR:-.}" | awk 'NR == 2 { printf "%d", $4 / 1048576 }'; }
+echo "disk: $(free_gib) GiB free before the build"
+
 cargo fmt --all --check
 cargo clippy --all-targets --features cgal -- -D warnings
 cargo test --features cgal
 
 # The fuzz targets (fuzz/, cargo-fuzz on nightly): builds them and runs each for FUZZ_SECONDS
 # (default 30 s) so that they keep compiling and keep passing; see fuzz/README.md.
+# The fuzz build does not reuse the test build. When the disk is short, the test build (no
+# longer needed) is removed first, and the run says so.
+echo "disk: $(free_gib) GiB free after the tests"
+if [ "$(free_gib)" -lt 4 ]; then
+    echo "disk: under 4 GiB free; removing the test build (cargo clean) before the fuzz build"
+    cargo clean
+fi
 bash fuzz/run-short.sh
+echo "disk: $(free_gib) GiB free at the end"
