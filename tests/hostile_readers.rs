@@ -769,6 +769,23 @@ fn obj_face_index_out_of_range() {
 }
 
 #[test]
+fn obj_relative_index_before_the_first_vertex_is_named_as_written() {
+    // `-4` after three vertices reaches before the first one; the message gives `-4`, not the
+    // index it would have been turned into (0).
+    let e = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n").unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::Syntax(_)), "{e}");
+    assert_eq!(e.line, Some(4));
+    let msg = e.to_string();
+    assert!(
+        msg.contains("-4") && msg.contains("3 vertices read so far"),
+        "{msg}"
+    );
+    // Relative indices inside the range still read.
+    let m = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n").unwrap();
+    assert_eq!(m.triangles, vec![[0, 1, 2]]);
+}
+
+#[test]
 fn stl_truncated() {
     let mut b = vec![b' '; 80];
     b.extend_from_slice(&2u32.to_le_bytes());
@@ -816,4 +833,18 @@ fn ply_vertex_count_1e12() {
     );
     // The PLY reader gives no line for a header count (the "element vertex" line is 3).
     assert!(e.line.is_none() || e.line == Some(3), "{e}");
+}
+
+#[test]
+fn ply_property_declared_twice_is_refused() {
+    // Two `x` properties: which one is the vertex's x cannot be known, so the file is refused
+    // at the second declaration (line 5), not read with one of them.
+    let text = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n9 0 0 0\n9 1 0 0\n9 0 1 0\n3 0 1 2\n";
+    let e = parse_ply(text.as_bytes()).unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::Syntax(_)), "{e}");
+    assert_eq!(e.line, Some(5), "{e}");
+    assert!(e.to_string().contains("\"x\" twice"), "{e}");
+    // Without the second x the same data reads.
+    let ok = text.replacen("property float x\n", "property float w\n", 1);
+    assert_eq!(parse_ply(ok.as_bytes()).unwrap().triangles.len(), 1);
 }

@@ -453,7 +453,21 @@ pub fn parse_obj(s: &str) -> Result<TriMesh, ReadError> {
                         )
                     })?;
                     if idx[k] < 0 {
-                        idx[k] += m.vertices.len() as i64 + 1; // relative to the vertices so far
+                        // Relative to the vertices read so far; checked here, where the
+                        // message can give the index as written.
+                        let so_far = m.vertices.len();
+                        if idx[k] < -(so_far as i64) {
+                            return Err(err(
+                                ReadErrorKind::Syntax(format!(
+                                    "face {}: relative vertex index {} reaches before the \
+                                     first vertex ({so_far} vertices read so far)",
+                                    pending.len(),
+                                    idx[k]
+                                )),
+                                line,
+                            ));
+                        }
+                        idx[k] += so_far as i64 + 1;
                     }
                 }
                 pending.push((line, idx));
@@ -883,6 +897,20 @@ pub fn parse_ply(b: &[u8]) -> Result<TriMesh, ReadError> {
                         ));
                     }
                 };
+                let name = |p: &PlyProp| match p {
+                    PlyProp::Scalar(_, n) | PlyProp::List(_, _, n) => n.clone(),
+                };
+                if el.props.iter().any(|q| name(q) == name(&p)) {
+                    // Which of the two would be the vertex's x? Neither guess is safe.
+                    return Err(err(
+                        ReadErrorKind::Syntax(format!(
+                            "element {:?} declares property {:?} twice",
+                            el.name,
+                            name(&p)
+                        )),
+                        l,
+                    ));
+                }
                 el.props.push(p);
             }
             Some("end_header") => {
