@@ -21,8 +21,8 @@ fi
 # A CI build is cold: incremental artefacts would only cost disk (several GB) and time.
 export CARGO_INCREMENTAL=0
 
-# Free disk space, in GiB, where the builds go. A cold run needs about 4 GiB: the test build
-# (about 2) and the instrumented fuzz build (about 2); the CI machine's disk has filled before.
+# Free disk space, in GiB, where the builds go. A cold run takes about 3.3 GiB: the test build
+# (1.0) and the instrumented fuzz build (2.1); the CI machine's disk has filled before.
 free_gib() { df -Pk "${CARGO_TARGET_DIR:-.}" | awk 'NR == 2 { printf "%d", $4 / 1048576 }'; }
 echo "disk: $(free_gib) GiB free before the build"
 
