@@ -33,3 +33,4 @@ pub mod psm;
 #[cfg(feature = "cgal")]
 pub mod reference;
 pub mod render;
+pub(crate) mod sweep;

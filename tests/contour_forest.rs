@@ -232,3 +232,78 @@ fn oblique_parallel_sections_rotate_and_non_parallel_refuse() {
     assert!(!cs.all_parallel());
     assert!(cs.to_stack().is_none());
 }
+
+/// The forest from its definition, in O(m²): contour i's containers are the contours holding
+/// its vertex 0 (exact point test), its depth their number, its parent the deepest of them.
+fn brute_force_forest(contours: &[&[Point2]]) -> Vec<(u32, Option<usize>)> {
+    let containers: Vec<Vec<usize>> = (0..contours.len())
+        .map(|i| {
+            (0..contours.len())
+                .filter(|&j| {
+                    j != i && point_in_contour(contours[j], contours[i][0]) != Location::Outside
+                })
+                .collect()
+        })
+        .collect();
+    containers
+        .iter()
+        .map(|c| {
+            let parent = c.iter().copied().max_by_key(|&j| containers[j].len());
+            (c.len() as u32, parent)
+        })
+        .collect()
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+    /// The sweep of `NestingForest::build` against the definition, on a grid of cells each
+    /// holding a chain of nested squares (0 to 4), sometimes all inside one big square. The
+    /// squares of a column share their x-range, each square's vertex 0 is its box's corner,
+    /// and column 0 may sit at x = -0.0: the sweep's boundary cases, where a box that should
+    /// hold a query point enters or leaves one step too late or too early.
+    #[test]
+    fn sweep_forest_agrees_with_the_definition(
+        chains in proptest::collection::vec(0usize..5, 1..40),
+        cols in 1usize..7,
+        enclose in proptest::bool::ANY,
+        negative_zero in proptest::bool::ANY,
+    ) {
+        let mut contours: Vec<Vec<Point2>> = Vec::new();
+        for (cell, &k) in chains.iter().enumerate() {
+            let (col, row) = ((cell % cols) as f64, (cell / cols) as f64);
+            for d in 0..k {
+                let o = d as f64;
+                let mut x0 = col * 10.0 + o;
+                if x0 == 0.0 && negative_zero {
+                    x0 = -0.0;
+                }
+                let y0 = row * 10.0 + o;
+                let s = 9.0 - 2.0 * o;
+                contours.push(vec![
+                    Point2::new(x0, y0),
+                    Point2::new(x0 + s, y0),
+                    Point2::new(x0 + s, y0 + s),
+                    Point2::new(x0, y0 + s),
+                ]);
+            }
+        }
+        if enclose {
+            let rows = chains.len().div_ceil(cols) as f64;
+            let (w, h) = (cols as f64 * 10.0 + 1.0, rows * 10.0 + 1.0);
+            contours.push(vec![
+                Point2::new(-1.0, -1.0),
+                Point2::new(w, -1.0),
+                Point2::new(w, h),
+                Point2::new(-1.0, h),
+            ]);
+        }
+        let refs: Vec<&[Point2]> = contours.iter().map(|c| c.as_slice()).collect();
+        let f = delone::contour::NestingForest::build(&refs);
+        let want = brute_force_forest(&refs);
+        for (i, &(depth, parent)) in want.iter().enumerate() {
+            let id = ContourId(i as u32);
+            proptest::prop_assert_eq!(f.depth(id), depth, "contour {}", i);
+            proptest::prop_assert_eq!(f.parent(id).map(|p| p.index()), parent, "contour {}", i);
+        }
+    }
+}

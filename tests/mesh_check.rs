@@ -190,6 +190,48 @@ fn a_cavity_must_be_inward_and_an_outer_shell_outward() {
 }
 
 #[test]
+fn nesting_depths_of_many_shells_side_by_side() {
+    // One big sphere around three columns of nested spheres (1, 2 and 3 deep), built in
+    // this order; the depths follow from the construction. Each shell's orientation must
+    // alternate with its depth; one shell of a column turned the wrong way is caught.
+    let s = data("sphere966.off");
+    let mut m = translated(&scaled(&s, 4.0), 25.0);
+    let mut want = vec![Some(0)];
+    for (column, deep) in [(0.0, 1), (25.0, 2), (50.0, 3)] {
+        for d in 0..deep {
+            let shell = translated(&scaled(&s, 0.7f64.powi(d)), column);
+            let depth = d as u32 + 1;
+            m.append(&if depth % 2 == 1 {
+                shell.flipped()
+            } else {
+                shell
+            });
+            want.push(Some(depth));
+        }
+    }
+    let r = check(&m);
+    assert!(r.is_ok(), "{r}");
+    let depths: Vec<Option<u32>> = r.components.iter().map(|c| c.nesting_depth).collect();
+    assert_eq!(depths, want);
+
+    let mut wrong = translated(&scaled(&s, 4.0), 25.0);
+    for (column, deep) in [(0.0, 1), (25.0, 2), (50.0, 3)] {
+        for d in 0..deep {
+            let shell = translated(&scaled(&s, 0.7f64.powi(d)), column);
+            // The innermost shell of the last column keeps the outer orientation.
+            let flip = (d % 2 == 0) != (column == 50.0 && d == 2);
+            wrong.append(&if flip { shell.flipped() } else { shell });
+        }
+    }
+    let r = check(&wrong);
+    assert!(!r.outward && !r.is_ok(), "{r}");
+    let bad: Vec<usize> = (0..r.components.len())
+        .filter(|&k| r.components[k].outward == Some(false))
+        .collect();
+    assert_eq!(bad, vec![6]);
+}
+
+#[test]
 fn a_zero_area_face_is_reported() {
     // A tetrahedron with vertex m = midpoint of edge ab; face (a, m, b) is collinear.
     let v = vec![

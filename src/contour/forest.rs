@@ -15,11 +15,13 @@
 //! by the crossing-number test whose every decision is an exact [`orient2d`] sign or a
 //! comparison of input coordinates. A single vertex suffices because the contours of a
 //! validated level neither cross nor touch. Candidate pairs are filtered by bounding boxes
-//! (exact comparisons), so the forest costs O(m²) box tests plus the polygon tests that pass
-//! them for m contours.
+//! (exact comparisons) in a sweep over x ([`crate::sweep`]), so a contour's vertex is tested
+//! only against the contours whose x-range holds it: O(m log m) plus the boxes each vertical
+//! line crosses, instead of m² box tests (90,000 small contours on one level took 23 s).
 
 use super::{ContourId, ContourStack, Level};
 use crate::predicates::{Point2, Sign, on_segment, orient2d};
+use crate::sweep::for_each_x_overlap;
 
 /// Where a point lies with respect to a closed polygon.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -155,23 +157,23 @@ impl NestingForest {
         let m = contours.len();
         let boxes: Vec<Bbox> = contours.iter().map(|c| bbox(c)).collect();
         let mut containers: Vec<Vec<usize>> = vec![Vec::new(); m];
-        for i in 0..m {
-            let Some(&q) = contours[i].first() else {
-                continue;
-            };
-            for j in 0..m {
-                if i == j {
-                    continue;
-                }
-                let b = boxes[j];
-                if q.x < b.minx || q.x > b.maxx || q.y < b.miny || q.y > b.maxy {
-                    continue;
-                }
-                if point_in_contour(contours[j], q) != Location::Outside {
-                    containers[i].push(j);
-                }
+        // Contour j is a candidate for contour i's vertex 0, q, iff q is in j's box: the
+        // sweep pairs q with the boxes whose x-range holds it, then y is tested.
+        let lo: Vec<f64> = boxes.iter().map(|b| b.minx).collect();
+        let hi: Vec<f64> = boxes.iter().map(|b| b.maxx).collect();
+        let queries: Vec<(usize, f64)> = (0..m)
+            .filter_map(|i| contours[i].first().map(|q| (i, q.x)))
+            .collect();
+        for_each_x_overlap(&lo, &hi, &queries, |i, j| {
+            let (q, b) = (contours[i][0], boxes[j]);
+            if j != i
+                && q.y >= b.miny
+                && q.y <= b.maxy
+                && point_in_contour(contours[j], q) != Location::Outside
+            {
+                containers[i].push(j);
             }
-        }
+        });
         let mut nodes: Vec<NestingNode> = containers
             .iter()
             .map(|c| NestingNode {

@@ -522,19 +522,31 @@ pub fn check(mesh: &TriMesh) -> MeshReport {
         }
     }
     let mut outward = !solid.is_empty() && solid.len() == nc;
-    for &a in &solid {
-        let q = mesh.vertices[tris[comp_faces[a][0] as usize][0] as usize];
-        let mut depth = Some(0u32);
-        for &b in &solid {
-            if b == a || !comp_box[b].contains_box(&comp_box[a]) {
-                continue;
-            }
-            match point_inside(mesh, &comp_faces[b], &comp_box[b], q) {
-                Some(true) => depth = depth.map(|d| d + 1),
-                Some(false) => {}
-                None => depth = None,
-            }
+    // The shells whose box holds shell a's box, found by a sweep over x (a's min x lies in
+    // their x-range), then tested exactly with a vertex of a: 90,000 small shells would
+    // otherwise cost 8·10⁹ box tests.
+    let mut depth_of: Vec<Option<u32>> = vec![Some(0); nc];
+    let lo: Vec<f64> = solid.iter().map(|&b| comp_box[b].min[0]).collect();
+    let hi: Vec<f64> = solid.iter().map(|&b| comp_box[b].max[0]).collect();
+    let queries: Vec<(usize, f64)> = solid
+        .iter()
+        .enumerate()
+        .map(|(k, &a)| (k, comp_box[a].min[0]))
+        .collect();
+    crate::sweep::for_each_x_overlap(&lo, &hi, &queries, |ka, kb| {
+        let (a, b) = (solid[ka], solid[kb]);
+        if b == a || !comp_box[b].contains_box(&comp_box[a]) {
+            return;
         }
+        let q = mesh.vertices[tris[comp_faces[a][0] as usize][0] as usize];
+        match point_inside(mesh, &comp_faces[b], &comp_box[b], q) {
+            Some(true) => depth_of[a] = depth_of[a].map(|d| d + 1),
+            Some(false) => {}
+            None => depth_of[a] = None,
+        }
+    });
+    for &a in &solid {
+        let depth = depth_of[a];
         let sign = comps[a].volume_sign.unwrap_or(0);
         let ok = match depth {
             Some(d) if d % 2 == 0 => sign > 0,
