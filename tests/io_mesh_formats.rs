@@ -16,7 +16,7 @@ fn data(rel: &str) -> PathBuf {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("delone-io-mesh-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-io-mesh");
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }

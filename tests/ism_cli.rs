@@ -8,7 +8,7 @@ use ism_common::*;
 use std::process::Command;
 
 fn run(input: &str, extra: &[&str]) -> (std::path::PathBuf, serde_json::Value) {
-    let dir = std::env::temp_dir().join(format!("delone-ism-cli-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-ism-cli");
     std::fs::create_dir_all(&dir).unwrap();
     let name = std::path::Path::new(input)
         .file_name()
@@ -119,7 +119,7 @@ fn tamarind_slc1_with_cell_option() {
 
 #[test]
 fn bad_input_is_one_line_exit_2() {
-    let dir = std::env::temp_dir().join(format!("delone-ism-bad-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-ism-bad");
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.slc");
     std::fs::write(

@@ -327,7 +327,7 @@ fn noisy_torso(seed: u64) -> (ContourStack, Reconstruction) {
         .iter()
         .map(|l| (l.z, l.contours.iter().map(|c| c.points.clone()).collect()))
         .collect();
-    let dir = std::env::temp_dir().join(format!("delone-psm-noisy-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-psm-noisy");
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(format!("noisy_torso_{seed}.slc"));
     delone::mesh::write_slc0(&mut std::fs::File::create(&path).unwrap(), &slices).unwrap();

@@ -406,7 +406,7 @@ fn without_roi_the_only_roi_with_contours_is_read() {
 
 #[test]
 fn cli_takes_a_negative_roi_number_and_lists_orphans() {
-    let dir = std::env::temp_dir().join(format!("delone-rt-probe-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-rt-probe");
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("neg.dcm");
     let bytes = implicit_bytes(&dataset_without_set_items(
