@@ -489,3 +489,57 @@ fn run_sub(levels: &[delone::contour::Level]) -> Reconstruction {
         levels: levels.to_vec(),
     })
 }
+
+/// `text` with every level index shifted by `by`: "level N", "levels A and B".
+fn shift_levels(text: &str, by: usize) -> String {
+    let words: Vec<&str> = text.split(' ').collect();
+    let mut out: Vec<String> = Vec::with_capacity(words.len());
+    let mut shift_next = false;
+    for (k, w) in words.iter().enumerate() {
+        let digits = w.len() - w.trim_start_matches(|c: char| c.is_ascii_digit()).len();
+        let after_levels = k >= 3 && words[k - 1] == "and" && words[k - 3] == "levels";
+        if (shift_next || after_levels) && digits > 0 {
+            let n: usize = w[..digits].parse().unwrap();
+            out.push(format!("{}{}", n + by, &w[digits..]));
+        } else {
+            out.push(w.to_string());
+        }
+        shift_next = *w == "level" || *w == "levels";
+    }
+    out.join(" ")
+}
+
+/// A part after an empty level is reconstructed apart; when it fails, the error names the
+/// levels of the whole stack, not those of the part (it named the part's before). The part
+/// is a stack the PSM refuses (tests/data/slc/README.md); below it, two discs and an empty
+/// level: its levels 0, 1, 2 are the stack's 3, 4, 5.
+#[test]
+fn error_in_a_later_part_names_the_stack_levels() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/slc/tripod_3levels.slc"
+    );
+    let input =
+        delone::io::read::read_contours(std::path::Path::new(path), &Default::default()).unwrap();
+    let tripod = input.stack_or_err().unwrap().clone();
+    let alone = match reconstruct(&tripod, None) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("the tripod's three levels reconstruct now: pick another refused stack"),
+    };
+    assert!(alone.contains("level 1 (z"), "{alone}");
+    let disc = |z: f64| slicer::level(z, vec![slicer::circle(0.0, 0.0, 0.1, 12, 0.0)]);
+    let mut levels = vec![
+        disc(-1.0),
+        disc(-0.9),
+        delone::contour::Level {
+            z: -0.6,
+            contours: Vec::new(),
+        },
+    ];
+    levels.extend(tripod.levels.iter().cloned());
+    let e = reconstruct(&ContourStack { levels }, None)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(e, shift_levels(&alone, 3));
+    assert!(e.contains("level 4 (z"), "{e}");
+}

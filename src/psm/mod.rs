@@ -190,8 +190,19 @@ pub fn reconstruct_with(
     if stack.levels.iter().any(|l| l.contours.is_empty()) {
         return reconstruct_runs(stack, progress, options);
     }
+    reconstruct_part(stack, progress, options, 0)
+}
+
+/// [`reconstruct_with`] on a stack whose levels all have contours: `stack` is the part of a
+/// larger stack that starts at its level `offset`, and errors name the larger stack's levels.
+fn reconstruct_part(
+    stack: &ContourStack,
+    progress: Option<Progress>,
+    options: &PsmOptions,
+    offset: usize,
+) -> Result<Reconstruction, PsmError> {
     let mut internal = 0;
-    let e = match reconstruct_2dss(stack, progress, options, &mut internal) {
+    let e = match reconstruct_2dss(stack, progress, options, offset, &mut internal) {
         Ok(r) => return Ok(r),
         Err(e) => e,
     };
@@ -206,7 +217,7 @@ pub fn reconstruct_with(
         ..*options
     };
     after_fallback(
-        reconstruct_2dss(stack, progress, &without, &mut internal),
+        reconstruct_2dss(stack, progress, &without, offset, &mut internal),
         e,
         "the internal points",
         |s, why| s.internal_points_fallback = Some(why),
@@ -256,7 +267,7 @@ fn reconstruct_runs(
         let sub = ContourStack {
             levels: stack.levels[r.clone()].to_vec(),
         };
-        let mut one = reconstruct_with(&sub, progress, options)?;
+        let mut one = reconstruct_part(&sub, progress, options, r.start)?;
         let base = mesh.vertices.len() as u32;
         mesh.vertices.append(&mut one.mesh.vertices);
         mesh.triangles
@@ -303,18 +314,24 @@ fn after_fallback(
     }
 }
 
-/// [`reconstruct_with`] up to the fallback without internal points; `internal` receives the
+/// [`reconstruct_part`] up to the fallback without internal points; `internal` receives the
 /// number of internal points of the last attempt.
 fn reconstruct_2dss(
     stack: &ContourStack,
     progress: Option<Progress>,
     options: &PsmOptions,
+    offset: usize,
     internal: &mut usize,
 ) -> Result<Reconstruction, PsmError> {
     let mut unmapped = 0;
+    // Contours of `stack` (its own level indices) exempt from rule 0.
     let mut joined: Vec<[usize; 2]> = Vec::new();
+    let once =
+        |opts: &PsmOptions, joined: &[[usize; 2]], unmapped: &mut usize, internal: &mut usize| {
+            reconstruct_once(stack, progress, opts, joined, offset, unmapped, internal)
+        };
     let e = loop {
-        match reconstruct_once(stack, progress, options, &joined, &mut unmapped, internal) {
+        match once(options, &joined, &mut unmapped, internal) {
             Ok(mut r) => {
                 r.stats.mapping_groups.joined = joined;
                 return Ok(r);
@@ -323,9 +340,9 @@ fn reconstruct_2dss(
                 if options.overlap_threshold.is_some()
                     && unmapped > 0
                     && joined.len() < MAX_JOINED
-                    && !joined.contains(&[level, contour]) =>
+                    && !joined.contains(&[level - offset, contour]) =>
             {
-                joined.push([level, contour]);
+                joined.push([level - offset, contour]);
             }
             Err(e) => break e,
         }
@@ -340,7 +357,7 @@ fn reconstruct_2dss(
         ..*options
     };
     after_fallback(
-        reconstruct_once(stack, progress, &off, &[], &mut unmapped, internal),
+        once(&off, &[], &mut unmapped, internal),
         e,
         "the 2DSS mapping groups",
         |s, why| s.mapping_groups.fallback = Some(why),
@@ -354,12 +371,14 @@ pub const MAX_JOINED: usize = 4;
 /// One reconstruction; rule 0 is off in the slabs beside the contours `joined`
 /// (`[level, contour]`);
 /// `unmapped` receives the number of tetrahedra eliminated by rule 0, `internal` the number
-/// of internal points.
+/// of internal points. Errors give level `i` of `stack` as `i + level_offset` (see
+/// [`reconstruct_part`]).
 fn reconstruct_once(
     stack: &ContourStack,
     progress: Option<Progress>,
     options: &PsmOptions,
     joined: &[[usize; 2]],
+    level_offset: usize,
     unmapped: &mut usize,
     internal: &mut usize,
 ) -> Result<Reconstruction, PsmError> {
@@ -375,7 +394,7 @@ fn reconstruct_once(
     for (i, w) in stack.levels.windows(2).enumerate() {
         if !(w[1].z > w[0].z) {
             return Err(PsmError::UnsortedLevels {
-                index: i + 1,
+                index: i + 1 + level_offset,
                 z: w[1].z,
             });
         }
@@ -469,13 +488,16 @@ fn reconstruct_once(
     let slabs: Vec<_> = slab_ids
         .par_iter()
         .map(|&i| -> Result<_, PsmError> {
-            let sim = match options.overlap_threshold {
-                Some(t) => Some(
-                    similarity::of_slab(stack, &forests, i, t)
-                        .map_err(|source| PsmError::Similarity { slab: i, source })?,
-                ),
-                None => None,
-            };
+            let sim =
+                match options.overlap_threshold {
+                    Some(t) => Some(similarity::of_slab(stack, &forests, i, t).map_err(
+                        |source| PsmError::Similarity {
+                            slab: i + level_offset,
+                            source,
+                        },
+                    )?),
+                    None => None,
+                };
             // Rule 0 is off in the two slabs beside a contour that lost a vertex with it.
             let exempt = joined.iter().any(|&[l, _]| l == i || l == i + 1);
             let phi = sim
@@ -664,7 +686,7 @@ fn reconstruct_once(
     let report = crate::mesh::require_ok(&mesh).map_err(|e| {
         PsmError::Check(format!(
             "{e}{} (repairs: {})",
-            defect_places(&mesh, e.report(), &stack.levels),
+            defect_places(&mesh, e.report(), &stack.levels, level_offset),
             serde_json::to_string(&stats.repairs).unwrap_or_default()
         ))
     })?;
@@ -681,12 +703,13 @@ fn reconstruct_once(
                 .find(|(_, p)| on_mesh.binary_search(&bits3(p.x, p.y, l.z)).is_err())
             {
                 return Err(PsmError::LostVertex {
-                    level: li,
+                    level: li + level_offset,
                     contour: ci,
                     what: format!(
-                        "level {li} (z = {}), contour {ci} (input contour {}): vertex {vi} ({}, \
+                        "level {} (z = {}), contour {ci} (input contour {}): vertex {vi} ({}, \
                          {}) is not on the surface (its region kept no tetrahedron, or the \
                          repairs buried it; repairs: {})",
+                        li + level_offset,
                         l.z,
                         c.source.contour_index,
                         p.x,
@@ -893,7 +916,14 @@ fn cross_sections(
 /// non-manifold vertices (or ends of non-manifold or boundary edges, or corners of
 /// self-intersecting faces) with their coordinates and the input level they are on (or the two
 /// levels they lie between: Steiner and lifted points). Empty when the report names none.
-fn defect_places(mesh: &TriMesh, r: &crate::mesh::MeshReport, levels: &[Level]) -> String {
+/// Where the first defects of a failed check lie, by level (`levels` are those of a part
+/// starting at the stack's level `offset`).
+fn defect_places(
+    mesh: &TriMesh,
+    r: &crate::mesh::MeshReport,
+    levels: &[Level],
+    offset: usize,
+) -> String {
     let mut vs: Vec<u32> = r.non_manifold_vertices.iter().map(|v| v.0).collect();
     vs.extend(r.non_manifold_edges.iter().map(|e| e[0].0));
     vs.extend(r.boundary_edges.iter().map(|e| e[0].0));
@@ -911,11 +941,13 @@ fn defect_places(mesh: &TriMesh, r: &crate::mesh::MeshReport, levels: &[Level]) 
         .take(3)
         .map(|p| {
             let at = match levels.iter().position(|l| l.z == p.z) {
-                Some(li) => format!("on level {li}"),
+                Some(li) => format!("on level {}", li + offset),
                 None => {
                     let above = levels.iter().position(|l| l.z > p.z);
                     match above {
-                        Some(k) if k > 0 => format!("between levels {} and {k}", k - 1),
+                        Some(k) if k > 0 => {
+                            format!("between levels {} and {}", k - 1 + offset, k + offset)
+                        }
                         _ => "off the levels".to_string(),
                     }
                 }
@@ -972,7 +1004,13 @@ mod tests {
                 vec![[0, 2, 1], [0, 3, 2], [0, 1, 3], [1, 2, 3]],
             )
         };
-        for (z, want) in [(1.0, "on level 1"), (1.5, "between levels 1 and 2")] {
+        // A part starting at the stack's level 5 names the stack's levels.
+        for (z, want, offset) in [
+            (1.0, "on level 1", 0),
+            (1.5, "between levels 1 and 2", 0),
+            (1.0, "on level 6", 5),
+            (1.5, "between levels 6 and 7", 5),
+        ] {
             let p = Point3::new(0.25, 0.25, z);
             let (v1, f1) = tet(p, 0.0);
             let (mut v2, f2) = tet(p, 0.0);
@@ -1001,7 +1039,7 @@ mod tests {
                     contours: Vec::new(),
                 })
                 .collect();
-            let msg = defect_places(&mesh, &r, &levels);
+            let msg = defect_places(&mesh, &r, &levels, offset);
             assert!(msg.contains(&format!("(0.25, 0.25, {z}) {want}")), "{msg}");
         }
     }
