@@ -23,7 +23,15 @@ export CARGO_INCREMENTAL=0
 
 # Free disk space, in GiB, where the builds go. A cold run takes about 3.3 GiB: the test build
 # (1.0) and the instrumented fuzz build (2.1); the CI machine's disk has filled before.
-free_gib() { df -Pk "${CARGO_TARGET_DIR:-.}" | awk 'NR == 2 { printf "%d", $4 / 1048576 }'; }
+# (The target directory may not exist yet: then the working directory's disk is measured;
+# an unreadable figure counts as 0, i.e. short.)
+free_gib() {
+    local d="${CARGO_TARGET_DIR:-.}"
+    [ -d "$d" ] || d=.
+    local g
+    g=$(df -Pk "$d" 2>/dev/null | awk 'NR == 2 { printf "%d", $4 / 1048576 }') || true
+    echo "${g:-0}"
+}
 echo "disk: $(free_gib) GiB free before the build"
 
 cargo fmt --all --check

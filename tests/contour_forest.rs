@@ -257,26 +257,23 @@ fn brute_force_forest(contours: &[&[Point2]]) -> Vec<(u32, Option<usize>)> {
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
     /// The sweep of `NestingForest::build` against the definition, on a grid of cells each
-    /// holding a chain of nested squares (0 to 4), sometimes all inside one big square. The
-    /// squares of a column share their x-range, each square's vertex 0 is its box's corner,
-    /// and column 0 may sit at x = -0.0: the sweep's boundary cases, where a box that should
-    /// hold a query point enters or leaves one step too late or too early.
+    /// holding a chain of nested squares (0 to 4), sometimes all inside one big square: boxes
+    /// of a column share their x-range, so many enter and leave between queries and out of
+    /// order (the bookkeeping of the active set). Equal coordinates at a box's end cannot
+    /// decide anything on a valid level (a vertex there is on the contour or outside it);
+    /// the sweep's own unit tests check those ends, -0.0 and NaN.
     #[test]
     fn sweep_forest_agrees_with_the_definition(
         chains in proptest::collection::vec(0usize..5, 1..40),
         cols in 1usize..7,
         enclose in proptest::bool::ANY,
-        negative_zero in proptest::bool::ANY,
     ) {
         let mut contours: Vec<Vec<Point2>> = Vec::new();
         for (cell, &k) in chains.iter().enumerate() {
             let (col, row) = ((cell % cols) as f64, (cell / cols) as f64);
             for d in 0..k {
                 let o = d as f64;
-                let mut x0 = col * 10.0 + o;
-                if x0 == 0.0 && negative_zero {
-                    x0 = -0.0;
-                }
+                let x0 = col * 10.0 + o;
                 let y0 = row * 10.0 + o;
                 let s = 9.0 - 2.0 * o;
                 contours.push(vec![

@@ -10,7 +10,8 @@ use std::path::PathBuf;
 use std::process::Command;
 
 fn tmp(name: &str, bytes: &[u8]) -> PathBuf {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-hostile-cli");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-hostile-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join(name);
     std::fs::write(&p, bytes).unwrap();
@@ -373,7 +374,8 @@ fn cli_stdout_full_is_an_error_not_a_panic() {
         "tet.off",
         b"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
     );
-    let out_dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-hostile-cli");
+    let out_dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-hostile-cli-{}", std::process::id()));
     let runs: [Vec<&std::ffi::OsStr>; 3] = [
         vec!["check".as_ref(), mesh.as_os_str()],
         vec!["check".as_ref(), "--json".as_ref(), mesh.as_os_str()],

@@ -8,13 +8,23 @@ use ism_common::*;
 use std::process::Command;
 
 fn run(input: &str, extra: &[&str]) -> (std::path::PathBuf, serde_json::Value) {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-ism-cli");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-ism-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let name = std::path::Path::new(input)
         .file_name()
         .unwrap()
         .to_string_lossy();
-    let stem = name.replace('.', "_");
+    // The options are part of the name: two tests may run the same input with different
+    // options at the same time (ringc.contour, dense and scalable).
+    let stem = std::iter::once(name.replace('.', "_"))
+        .chain(
+            extra
+                .iter()
+                .map(|a| a.trim_start_matches('-').replace('.', "_")),
+        )
+        .collect::<Vec<_>>()
+        .join("_");
     let out = dir.join(format!("{stem}.off"));
     let stats = dir.join(format!("{stem}.json"));
     let st = Command::new(env!("CARGO_BIN_EXE_delone"))
@@ -119,7 +129,8 @@ fn tamarind_slc1_with_cell_option() {
 
 #[test]
 fn bad_input_is_one_line_exit_2() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-ism-bad");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-ism-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.slc");
     std::fs::write(

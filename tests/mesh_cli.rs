@@ -51,7 +51,8 @@ fn check_exits_1_on_an_open_shell_and_2_on_a_bad_file() {
     assert_eq!(code, 1, "{out}");
     assert!(out.contains("16 boundary edges"), "{out}");
 
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-mesh-cli");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-mesh-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.off");
     std::fs::write(&bad, "OFF\n3 1 0\n0 0 0\n1 0 0\n").unwrap();
@@ -66,7 +67,8 @@ fn check_exits_1_on_an_open_shell_and_2_on_a_bad_file() {
 
 #[test]
 fn slice_writes_one_contour_per_plane_of_the_sphere() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-mesh-cli");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-mesh-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("sphere.slc");
     let p = data("meshes/sphere966.off");

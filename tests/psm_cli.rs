@@ -22,7 +22,8 @@ fn run_ok(dir: &std::path::Path, args: &[&str]) -> String {
 
 #[test]
 fn reconstruct_without_argument_writes_a_checked_mesh() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-psm-cli");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-psm-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_delone"))
         .arg("reconstruct")
@@ -71,7 +72,8 @@ fn reconstruct_without_argument_writes_a_checked_mesh() {
 /// ISM has no 2DSS; the PSM no polygoniser cell or solver).
 #[test]
 fn overlap_threshold_zero_turns_the_2dss_off() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-psm-cli-2dss");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-psm-cli-2dss-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(
         dir.join("apart.slc"),
@@ -140,7 +142,8 @@ fn overlap_threshold_zero_turns_the_2dss_off() {
 /// permutation). Before, the mesh was written in the rotated frame.
 #[test]
 fn sagittal_planes_give_a_mesh_in_the_input_frame() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-psm-cli-sag");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-psm-cli-sag-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut slc = String::from("SLC 1\nS 3\n");
     let mut points = Vec::new();
@@ -173,7 +176,8 @@ fn sagittal_planes_give_a_mesh_in_the_input_frame() {
 /// CLI writes the mesh and a note naming the fallback and the first failure.
 #[test]
 fn fallback_without_internal_points_is_a_note() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-psm-cli-noint");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-psm-cli-noint-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let rings = slicer::rounded_sphere_rings(20.0, 9, 1500);
     let mut slc = format!("SLC 0\nS {}\n", rings.len());
@@ -203,7 +207,8 @@ fn fallback_without_internal_points_is_a_note() {
 /// knot's genus 1.
 #[test]
 fn no_internal_points_option_drops_them() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-psm-cli-noip");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-psm-cli-noip-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let run = |extra: &[&str]| -> serde_json::Value {
         let args = ["reconstruct", "-o", "knot.ply", "-q", "--stats", "s.json"];
@@ -237,7 +242,8 @@ fn no_internal_points_option_drops_them() {
 /// is refused with a hint.
 #[test]
 fn repeated_point_notes_name_file_and_line() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-psm-cli-rep");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-psm-cli-rep-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // Level 0's contour repeats its vertex 2 (1 0) on line 7; level 1's square has a spike out
     // to its vertex 3 (1.5 0.5, line 16) and back (vertex 4, line 17).

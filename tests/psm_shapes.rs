@@ -327,7 +327,8 @@ fn noisy_torso(seed: u64) -> (ContourStack, Reconstruction) {
         .iter()
         .map(|l| (l.z, l.contours.iter().map(|c| c.points.clone()).collect()))
         .collect();
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-psm-noisy");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-psm-noisy-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(format!("noisy_torso_{seed}.slc"));
     delone::mesh::write_slc0(&mut std::fs::File::create(&path).unwrap(), &slices).unwrap();
@@ -542,4 +543,40 @@ fn error_in_a_later_part_names_the_stack_levels() {
         .to_string();
     assert_eq!(e, shift_levels(&alone, 3));
     assert!(e.contains("level 4 (z"), "{e}");
+}
+
+/// The same for the contours' validation inside a part (a bow-tie on the stack's level 4),
+/// and the order of the levels across an empty one, which neither part alone sees (it was
+/// not checked: the two parts below overlapped in z and were put together).
+#[test]
+fn validation_errors_in_a_later_part_name_the_stack_levels() {
+    use delone::contour::Level;
+    use delone::predicates::Point2;
+    use delone::psm::PsmError;
+    let disc = |z: f64| slicer::level(z, vec![slicer::circle(0.0, 0.0, 1.0, 12, 0.0)]);
+    let empty = |z: f64| Level {
+        z,
+        contours: Vec::new(),
+    };
+    let bow_tie = [(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)].map(|(x, y)| Point2::new(x, y));
+    let levels = vec![
+        disc(-1.0),
+        disc(-0.9),
+        empty(-0.6),
+        disc(0.0),
+        slicer::level(0.5, vec![bow_tie.to_vec()]),
+        disc(1.0),
+    ];
+    match reconstruct(&ContourStack { levels }, None) {
+        Err(PsmError::Contours(e)) => {
+            assert_eq!(e.level, 4, "{e}");
+            assert!(e.to_string().contains("level 4"), "{e}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let levels = vec![disc(0.0), disc(1.0), empty(2.0), disc(0.5), disc(0.7)];
+    match reconstruct(&ContourStack { levels }, None) {
+        Err(PsmError::UnsortedLevels { index, z }) => assert_eq!((index, z), (3, 0.5)),
+        other => panic!("{other:?}"),
+    }
 }

@@ -406,7 +406,8 @@ fn without_roi_the_only_roi_with_contours_is_read() {
 
 #[test]
 fn cli_takes_a_negative_roi_number_and_lists_orphans() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("delone-rt-probe");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-rt-probe-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("neg.dcm");
     let bytes = implicit_bytes(&dataset_without_set_items(

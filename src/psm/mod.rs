@@ -254,6 +254,15 @@ fn reconstruct_runs(
     if runs.is_empty() {
         return Err(PsmError::TooFewLevels(0));
     }
+    // Each part checks its own order; the order across the empty levels is checked here.
+    for (i, w) in stack.levels.windows(2).enumerate() {
+        if !(w[1].z > w[0].z) {
+            return Err(PsmError::UnsortedLevels {
+                index: i + 1,
+                z: w[1].z,
+            });
+        }
+    }
     if let Some(r) = runs.iter().find(|r| r.len() == 1) {
         return Err(PsmError::IsolatedLevel {
             index: r.start,
@@ -384,7 +393,12 @@ fn reconstruct_once(
 ) -> Result<Reconstruction, PsmError> {
     let t0 = Instant::now();
     let mut prepared = stack.clone();
-    let (forests, _) = prepared.prepare(&crate::contour::ValidationOptions::default())?;
+    let (forests, _) = prepared
+        .prepare(&crate::contour::ValidationOptions::default())
+        .map_err(|mut e| {
+            e.level += level_offset;
+            e
+        })?;
     let stack = &prepared;
     let report = |s: Stage, d: usize, n: usize| {
         if let Some(p) = progress {
@@ -916,8 +930,7 @@ fn cross_sections(
 /// non-manifold vertices (or ends of non-manifold or boundary edges, or corners of
 /// self-intersecting faces) with their coordinates and the input level they are on (or the two
 /// levels they lie between: Steiner and lifted points). Empty when the report names none.
-/// Where the first defects of a failed check lie, by level (`levels` are those of a part
-/// starting at the stack's level `offset`).
+/// `levels` are those of a part starting at the stack's level `offset`.
 fn defect_places(
     mesh: &TriMesh,
     r: &crate::mesh::MeshReport,
