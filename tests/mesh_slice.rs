@@ -152,11 +152,11 @@ fn slc0_output_reads_back_exactly() {
 
 /// A closed mesh from OFF text (the sweep's reproducers, session 10).
 fn off(text: &str) -> TriMesh {
-    let p = std::env::temp_dir().join(format!(
-        "delone-mesh-slice-{}-{}.off",
-        std::process::id(),
-        text.len()
-    ));
+    // One file per call (tests run in parallel threads of one process).
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let p = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-mesh-slice-{}-{k}.off", std::process::id()));
     std::fs::write(&p, text).unwrap();
     let m = read_mesh(&p).unwrap();
     let _ = std::fs::remove_file(&p);
