@@ -277,10 +277,7 @@ fn reconstruct_runs(
             levels: stack.levels[r.clone()].to_vec(),
         };
         let mut one = reconstruct_part(&sub, progress, options, r.start)?;
-        let base = mesh.vertices.len() as u32;
-        mesh.vertices.append(&mut one.mesh.vertices);
-        mesh.triangles
-            .extend(one.mesh.triangles.iter().map(|t| t.map(|v| v + base)));
+        mesh.append(&one.mesh);
         for j in &mut one.stats.mapping_groups.joined {
             j[0] += r.start;
         }

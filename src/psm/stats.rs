@@ -28,17 +28,26 @@ pub struct SpecialCases {
     pub parallel_pairs: u64,
 }
 
+/// Adds the special-case counters of `$from` into `$to`: a [`SpecialCases`] or a slab's
+/// [`crate::psm::jvd::JvdStats`], which name them alike (one list for both sums).
+macro_rules! add_special_cases {
+    ($to:expr, $from:expr) => {{
+        let (to, from) = ($to, $from);
+        to.vertex_on_edge[0] += from.vertex_on_edge[0];
+        to.vertex_on_edge[1] += from.vertex_on_edge[1];
+        to.vertex_on_vertex_1a2b3c += from.vertex_on_vertex_1a2b3c;
+        to.vertex_on_vertex_1ab23c += from.vertex_on_vertex_1ab23c;
+        to.vertex_on_vertex_aligned += from.vertex_on_vertex_aligned;
+        to.vertex_on_vertex_more += from.vertex_on_vertex_more;
+        to.nearest_ties += from.nearest_ties;
+        to.crossing_ties += from.crossing_ties;
+        to.parallel_pairs += from.parallel_pairs;
+    }};
+}
+
 impl SpecialCases {
     pub fn add(&mut self, s: &crate::psm::jvd::JvdStats) {
-        self.vertex_on_edge[0] += s.vertex_on_edge[0];
-        self.vertex_on_edge[1] += s.vertex_on_edge[1];
-        self.vertex_on_vertex_1a2b3c += s.vertex_on_vertex_1a2b3c;
-        self.vertex_on_vertex_1ab23c += s.vertex_on_vertex_1ab23c;
-        self.vertex_on_vertex_aligned += s.vertex_on_vertex_aligned;
-        self.vertex_on_vertex_more += s.vertex_on_vertex_more;
-        self.nearest_ties += s.nearest_ties;
-        self.crossing_ties += s.crossing_ties;
-        self.parallel_pairs += s.parallel_pairs;
+        add_special_cases!(self, s);
     }
 }
 
@@ -144,16 +153,7 @@ impl Stats {
         self.tetrahedra.t1 += o.tetrahedra.t1;
         self.tetrahedra.t2 += o.tetrahedra.t2;
         self.tetrahedra.t12 += o.tetrahedra.t12;
-        let (a, b) = (&mut self.special_cases, &o.special_cases);
-        a.vertex_on_edge[0] += b.vertex_on_edge[0];
-        a.vertex_on_edge[1] += b.vertex_on_edge[1];
-        a.vertex_on_vertex_1a2b3c += b.vertex_on_vertex_1a2b3c;
-        a.vertex_on_vertex_1ab23c += b.vertex_on_vertex_1ab23c;
-        a.vertex_on_vertex_aligned += b.vertex_on_vertex_aligned;
-        a.vertex_on_vertex_more += b.vertex_on_vertex_more;
-        a.nearest_ties += b.nearest_ties;
-        a.crossing_ties += b.crossing_ties;
-        a.parallel_pairs += b.parallel_pairs;
+        add_special_cases!(&mut self.special_cases, &o.special_cases);
         self.elimination.add(&o.elimination);
         self.repairs.add(&o.repairs);
         let (c, d) = (&mut self.cross_sections, &o.cross_sections);
