@@ -147,7 +147,6 @@ pub(crate) fn reference_triangle(points: &[Point3]) -> Option<[Point3; 3]> {
         .map(|&c| [a, b, c])
 }
 
-/// Distance of `p` from the plane of `t` (f64, for reports only).
 /// Whether `p` lies exactly on the plane through `o` with normal `n`: the exact sign of
 /// `p·n − o·n`, each product summed exactly (the normal's components were checked to be in
 /// the exact range, so no product overflows).
@@ -172,13 +171,10 @@ fn distance_to_declared(o: Point3, n: Point3, p: Point3) -> f64 {
     (dot(n, sub(p, o)) / l).abs()
 }
 
+/// Distance of `p` from the plane of `t` (f64, for reports only).
 fn distance(t: &[Point3; 3], p: Point3) -> f64 {
-    let n = cross(sub(t[1], t[0]), sub(t[2], t[0]));
-    let l = norm(n);
-    if l == 0.0 {
-        return 0.0;
-    }
-    (dot(n, sub(p, t[0])) / l).abs()
+    let [x, y, z] = cross(sub(t[1], t[0]), sub(t[2], t[0]));
+    distance_to_declared(t[0], Point3::new(x, y, z), p)
 }
 
 impl Section {

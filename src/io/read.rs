@@ -446,30 +446,25 @@ impl<'a> Tokens<'a> {
     }
     pub(crate) fn number(&mut self, what: &str) -> Result<(f64, u32), ReadError> {
         let (t, l) = self.next(what)?;
-        parse_f64(t).map(|v| (v, l)).ok_or_else(|| {
-            // `parse_f64` refuses what Rust parses only when it rounds to 0 from non-zero.
-            let token = t.into();
-            let kind = if t.parse::<f64>().is_ok() {
-                ReadErrorKind::TooSmall { token }
-            } else {
-                ReadErrorKind::BadNumber { token }
-            };
-            ReadError::new(kind).at_line(l as usize)
-        })
+        parse_f64(t)
+            .map(|v| (v, l))
+            .map_err(|kind| ReadError::new(kind).at_line(l as usize))
     }
 }
 
 /// A decimal number (Rust's correctly rounded parse; `inf`/`nan` spellings parse and are then
-/// refused by validation as non-finite). A number written with a non-zero digit that rounds to
-/// zero (`1e-400`: below the smallest subnormal) is refused as not a number rather than read
-/// as 0 without a word.
-pub(crate) fn parse_f64(t: &str) -> Option<f64> {
-    let v = t.parse::<f64>().ok()?;
+/// refused by validation as non-finite): `BadNumber` if it is not one. A number written with a
+/// non-zero digit that rounds to zero (`1e-400`: below the smallest subnormal) is refused as
+/// `TooSmall` rather than read as 0 without a word.
+pub(crate) fn parse_f64(t: &str) -> Result<f64, ReadErrorKind> {
+    let v = t
+        .parse::<f64>()
+        .map_err(|_| ReadErrorKind::BadNumber { token: t.into() })?;
     let mantissa = t.split(['e', 'E']).next().unwrap_or("");
     if v == 0.0 && mantissa.bytes().any(|c| (b'1'..=b'9').contains(&c)) {
-        return None;
+        return Err(ReadErrorKind::TooSmall { token: t.into() });
     }
-    Some(v)
+    Ok(v)
 }
 
 /// Refuses a declared count before allocating: `count` items of at least `min_tokens` tokens

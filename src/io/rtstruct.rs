@@ -512,7 +512,7 @@ fn parse_ds<'s>(values: impl Iterator<Item = &'s str>) -> Result<Vec<f64>, ReadE
         .iter()
         .enumerate()
         .map(|(index, t)| {
-            super::read::parse_f64(unpad(t)).ok_or_else(|| {
+            super::read::parse_f64(unpad(t)).map_err(|_| {
                 ReadError::new(ReadErrorKind::BadValue {
                     element: "ContourData",
                     index,
