@@ -33,6 +33,19 @@ fn fails(args: &[&std::ffi::OsStr]) -> String {
     lines[0].to_string()
 }
 
+/// Runs `delone args…` and asserts success (stderr in the message otherwise).
+fn succeeds(args: &[&std::ffi::OsStr]) {
+    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 fn info(name: &str, bytes: &[u8]) -> String {
     let p = tmp(name, bytes);
     let line = fails(&["info".as_ref(), p.as_os_str()]);
@@ -203,30 +216,15 @@ fn cli_slice_refuses_what_the_reader_would() {
         "{line}"
     );
     assert!(!out.exists(), "a refused slicing was written");
-    let wrote = Command::new(env!("CARGO_BIN_EXE_delone"))
-        .args([
-            "slice".as_ref(),
-            mesh.as_os_str(),
-            "-o".as_ref(),
-            out.as_os_str(),
-        ])
-        .args(["--z", "0.25,2"])
-        .output()
-        .unwrap();
-    assert!(
-        wrote.status.success(),
-        "{}",
-        String::from_utf8_lossy(&wrote.stderr)
-    );
-    let info = Command::new(env!("CARGO_BIN_EXE_delone"))
-        .args(["info".as_ref(), out.as_os_str()])
-        .output()
-        .unwrap();
-    assert!(
-        info.status.success(),
-        "{}",
-        String::from_utf8_lossy(&info.stderr)
-    );
+    succeeds(&[
+        "slice".as_ref(),
+        mesh.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+        "--z".as_ref(),
+        "0.25,2".as_ref(),
+    ]);
+    succeeds(&["info".as_ref(), out.as_os_str()]);
     let line = fails(&[
         "slice".as_ref(),
         mesh.as_os_str(),
@@ -422,15 +420,7 @@ fn cli_underflowing_coordinate_is_refused() {
         "zeros.slc",
         b"S 2\nv 4 z 0\n{ 0e5 -0.0 4 0 4 4 0 4 }\nv 4 z 1\n{ 0 0 4 0 4 4 0 4 }\n",
     );
-    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
-        .args(["info".as_ref(), p.as_os_str()])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeds(&["info".as_ref(), p.as_os_str()]);
     // A count that is not an integer is not a number for its grammar, not "too small".
     let line = info("count.slc", b"SLC 0\nS 0.0\n");
     assert!(
@@ -456,23 +446,15 @@ fn cli_two_slc1_slices_on_one_plane_are_not_merged() {
         "{line}"
     );
     let out = p.with_file_name("same_plane_ism.ply");
-    let ism = Command::new(env!("CARGO_BIN_EXE_delone"))
-        .args([
-            "reconstruct".as_ref(),
-            p.as_os_str(),
-            "--method".as_ref(),
-            "ism".as_ref(),
-            "-q".as_ref(),
-            "-o".as_ref(),
-            out.as_os_str(),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        ism.status.success(),
-        "{}",
-        String::from_utf8_lossy(&ism.stderr)
-    );
+    succeeds(&[
+        "reconstruct".as_ref(),
+        p.as_os_str(),
+        "--method".as_ref(),
+        "ism".as_ref(),
+        "-q".as_ref(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
 }
 
 /// Files with lone CR line endings (old Mac) name the right line in errors (they all said

@@ -152,15 +152,7 @@ fn slc0_output_reads_back_exactly() {
 
 /// A closed mesh from OFF text (the sweep's reproducers, session 10).
 fn off(text: &str) -> TriMesh {
-    // One file per call (tests run in parallel threads of one process).
-    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let k = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let p = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("delone-mesh-slice-{}-{k}.off", std::process::id()));
-    std::fs::write(&p, text).unwrap();
-    let m = read_mesh(&p).unwrap();
-    let _ = std::fs::remove_file(&p);
-    m
+    delone::io::mesh_formats::parse_off(text).unwrap()
 }
 
 /// The automatic planes are never refused by the slicer and never repeat: an octahedron with

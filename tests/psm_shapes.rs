@@ -458,18 +458,11 @@ fn empty_level_separates_two_parts() {
     assert_genus(&r, &[0, 0]);
     assert_eq!((r.stats.levels, r.stats.slabs), (5, 2));
     assert!(r.report.is_ok());
-    for l in &stack.levels {
-        for p in l.contours.iter().flat_map(|c| &c.points) {
-            assert!(
-                r.mesh
-                    .vertices
-                    .iter()
-                    .any(|v| v.x == p.x && v.y == p.y && v.z == l.z),
-                "input vertex {p:?} at z = {} is not a mesh vertex",
-                l.z
-            );
-        }
-    }
+    let missing = cross_section_defects(&stack, &r).vertices_missing;
+    assert!(
+        missing.is_empty(),
+        "input vertices not on the mesh: {missing:?}"
+    );
     assert!(r.mesh.vertices.iter().all(|v| v.z != 1.0));
     // Each run on its own gives the same shells.
     for run in [&stack.levels[0..2], &stack.levels[3..5]] {
