@@ -63,6 +63,8 @@ fn reconstruct_without_argument_writes_a_checked_mesh() {
     let stats: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("stats.json")).unwrap()).unwrap();
     assert_eq!(stats["levels"], 60, "{stats}");
+    // Nothing redone on the sample: no time goes to thrown-away attempts.
+    assert_eq!(stats["seconds"]["earlier_attempts"], 0.0, "{stats}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -190,6 +190,15 @@ fn too_many_uncappable_regions_fall_back_without_the_2dss() {
     assert!(why.contains("is not on the surface"), "{m:?}");
     // The statistics are those of the run without the 2DSS.
     assert!(m.groups == 0 && m.joined.is_empty(), "{m:?}");
+    assert_redone_attempts_are_timed(&r.stats.seconds);
+}
+
+/// After redone attempts, `seconds` still accounts for the whole call: the thrown-away
+/// attempts have their own figure and `total` covers them and the kept attempt's stages.
+fn assert_redone_attempts_are_timed(s: &delone::psm::stats::Seconds) {
+    let stages = s.refine + s.jvd_and_elimination + s.assembly + s.check;
+    assert!(s.earlier_attempts > 0.0, "{s:?}");
+    assert!(stages + s.earlier_attempts <= s.total, "{s:?}");
 }
 
 /// The 2DSS threshold must lie in (0, 0.5); anything else is refused by name before any work.
@@ -431,6 +440,7 @@ fn dense_rounded_sphere_falls_back_to_no_internal_points() {
     assert_cross_section_stats(&stack, &r);
     let g: Vec<i64> = r.stats.shells.iter().map(|s| s.genus).collect();
     assert_eq!(g, [0], "{:?}", r.stats.repairs);
+    assert_redone_attempts_are_timed(&r.stats.seconds);
 }
 
 /// A level without contours between two cylinders (a plane the object does not meet): the

@@ -201,6 +201,30 @@ fn reconstruct_part(
     options: &PsmOptions,
     offset: usize,
 ) -> Result<Reconstruction, PsmError> {
+    let t0 = Instant::now();
+    let mut r = reconstruct_fallbacks(stack, progress, options, offset)?;
+    // `total` is the kept attempt's; when attempts were redone (each leaves its trace in the
+    // statistics), the rest of the time went to them.
+    let st = &r.stats;
+    if st.internal_points_fallback.is_some()
+        || st.mapping_groups.fallback.is_some()
+        || !st.mapping_groups.joined.is_empty()
+    {
+        let all = t0.elapsed().as_secs_f64();
+        let s = &mut r.stats.seconds;
+        s.earlier_attempts = (all - s.total).max(0.0);
+        s.total = all;
+    }
+    Ok(r)
+}
+
+/// [`reconstruct_part`] without its time keeping.
+fn reconstruct_fallbacks(
+    stack: &ContourStack,
+    progress: Option<Progress>,
+    options: &PsmOptions,
+    offset: usize,
+) -> Result<Reconstruction, PsmError> {
     let mut internal = 0;
     let e = match reconstruct_2dss(stack, progress, options, offset, &mut internal) {
         Ok(r) => return Ok(r),

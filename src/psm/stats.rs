@@ -51,13 +51,18 @@ impl SpecialCases {
     }
 }
 
-/// Seconds spent per stage.
+/// Seconds spent per stage. The stages are those of the reconstruction that was kept; when
+/// earlier attempts were redone (a contour joined, the fallbacks without the 2DSS or without
+/// internal points, see `psm::reconstruct_with`), their time is `earlier_attempts`, and
+/// `total` counts it too: `total` is the whole call.
 #[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct Seconds {
     pub refine: f64,
     pub jvd_and_elimination: f64,
     pub assembly: f64,
     pub check: f64,
+    /// Attempts whose result was thrown away (0 when the first attempt was kept).
+    pub earlier_attempts: f64,
     pub total: f64,
 }
 
@@ -169,6 +174,7 @@ impl Stats {
         s.jvd_and_elimination += t.jvd_and_elimination;
         s.assembly += t.assembly;
         s.check += t.check;
+        s.earlier_attempts += t.earlier_attempts;
         s.total += t.total;
     }
 }
