@@ -238,6 +238,9 @@ pub struct Complex {
     /// Set when tetrahedra were replaced (Steiner cones, island caps): debug builds then
     /// check the adjacency against a face map after the repairs.
     pub restructured: bool,
+    /// Vertices of the tetrahedra changed (kept or not, put in or taken out of the adjacency)
+    /// since the repair last looked: its rounds look for non-manifold places only there.
+    pub touched: Vec<u32>,
 }
 
 /// How many times the forced phase treats one place in one stage (see `repair`).
@@ -378,6 +381,95 @@ impl Complex {
             .reduce(|| (vec![false; n], vec![false; n]), or)
     }
 
+    /// Marks tetrahedron `t` kept or eliminated, noting its vertices in `touched` if that
+    /// changes it.
+    fn set_kept(&mut self, t: u32, kept: bool) {
+        let tt = &mut self.tets[t as usize];
+        if tt.kept != kept {
+            tt.kept = kept;
+            self.touched.extend(tt.v);
+        }
+    }
+
+    /// The boundary faces through vertex `v` (those of `boundary` that contain it, in its
+    /// order), from the star `vt[v]`.
+    fn boundary_at(&self, v: u32, vt: &[Vec<u32>]) -> Vec<[u32; 3]> {
+        let mut out: Vec<[u32; 3]> = vt[v as usize]
+            .iter()
+            .filter(|&&t| self.tets[t as usize].kept)
+            .flat_map(|&t| {
+                let nb = self.nb[t as usize];
+                tet_faces(self.tets[t as usize].v)
+                    .into_iter()
+                    .zip(FACE_OPPOSITE)
+                    .filter(move |&(f, j)| {
+                        let o = nb[j];
+                        f.contains(&v) && (o == NO_TET || !self.tets[o as usize].kept)
+                    })
+                    .map(|(f, _)| f)
+            })
+            .collect();
+        out.sort_unstable();
+        out
+    }
+
+    /// Brings the non-manifold edges and vertices (`non_manifold` of `boundary`, kept sorted)
+    /// up to date after changes to the complex at the vertices `dirty` (`touched`). Whether a
+    /// vertex or an edge is manifold depends only on the boundary faces through it, which
+    /// depend only on the tetrahedra of the vertex's star (a face's neighbour across it shares
+    /// the face, so it is in the star too): only the vertices of tetrahedra that changed are
+    /// looked at again, with the edges that end there. Debug builds (the tests) compare the
+    /// result with the whole boundary's.
+    fn renew_non_manifold(
+        &self,
+        mut dirty: Vec<u32>,
+        vt: &[Vec<u32>],
+        bad_edges: &mut Vec<(u32, u32)>,
+        bad_vertices: &mut Vec<u32>,
+    ) {
+        dirty.sort_unstable();
+        dirty.dedup();
+        let is_dirty = |x: &u32| dirty.binary_search(x).is_ok();
+        bad_vertices.retain(|v| !is_dirty(v));
+        bad_edges.retain(|(a, b)| !is_dirty(a) && !is_dirty(b));
+        for &v in &dirty {
+            if v as usize >= vt.len() {
+                continue;
+            }
+            let faces = self.boundary_at(v, vt);
+            if faces.len() >= 3 && fans_at(v, &faces).1 > 1 {
+                bad_vertices.push(v);
+            }
+            // An edge (v, w) lies in the faces through v that contain w: more than two is
+            // non-manifold (found from both ends when both are dirty).
+            let mut ends: Vec<u32> = faces
+                .iter()
+                .flatten()
+                .copied()
+                .filter(|&x| x != v)
+                .collect();
+            ends.sort_unstable();
+            for run in ends.chunk_by(|x, y| x == y) {
+                if run.len() > 2 {
+                    bad_edges.push((v.min(run[0]), v.max(run[0])));
+                }
+            }
+        }
+        bad_edges.sort_unstable();
+        bad_edges.dedup();
+        bad_vertices.sort_unstable();
+        #[cfg(debug_assertions)]
+        {
+            let whole = non_manifold(&self.boundary(), self.positions.len());
+            assert_eq!(
+                (&bad_edges[..], &bad_vertices[..]),
+                (&whole.0[..], &whole.1[..]),
+                "the non-manifold places found where the complex changed differ from the whole \
+                 boundary's"
+            );
+        }
+    }
+
     pub fn repair(&mut self, counts: &mut RepairCounts) {
         // Fast path (no global maps): a manifold boundary and no orphan contour vertex.
         {
@@ -410,12 +502,19 @@ impl Complex {
             *n <= FORCED_VISITS
         };
         self.keep_orphan_bases(&vt, counts);
-        // Each round recomputes the boundary (O(n)): bounded for large inputs; what remains
-        // is reported as unresolved and the mesh check refuses it.
-        for _round in 0..320 {
+        // The first round finds the non-manifold places on the whole boundary; each later one
+        // only where the previous round changed the complex (`renew_non_manifold`), so a round
+        // costs what it repairs, not the stack's size. Bounded: what remains is reported as
+        // unresolved and the mesh check refuses it.
+        let (mut bad_edges, mut bad_vertices) =
+            non_manifold(&self.boundary(), self.positions.len());
+        self.touched.clear();
+        for round in 0..320 {
             counts.rounds += 1;
-            let bnd = self.boundary();
-            let (bad_edges, bad_vertices) = non_manifold(&bnd, self.positions.len());
+            if round > 0 {
+                let dirty = std::mem::take(&mut self.touched);
+                self.renew_non_manifold(dirty, &vt, &mut bad_edges, &mut bad_vertices);
+            }
             if bad_edges.is_empty() && bad_vertices.is_empty() {
                 return;
             }
@@ -710,7 +809,7 @@ impl Complex {
         }
         counts.forced_places += 1;
         for &t in fill {
-            self.tets[t as usize].kept = true;
+            self.set_kept(t, true);
             counts.forced_fills += 1;
         }
         true
@@ -762,7 +861,7 @@ impl Complex {
                 .into_iter()
                 .partition(|&t| self.tets[t as usize].slab == slab_a);
             for t in if a.len() >= b.len() { a } else { b } {
-                self.tets[t as usize].kept = true;
+                self.set_kept(t, true);
                 self.tets[t as usize].repaired = true;
                 counts.tetrahedra_filled += 1;
             }
@@ -807,7 +906,7 @@ impl Complex {
         }
         counts.forced_places += 1;
         for &t in &drop {
-            self.tets[t as usize].kept = false;
+            self.set_kept(t, false);
             counts.forced_removals += 1;
         }
         true
@@ -1086,6 +1185,7 @@ impl Complex {
     fn unlink(&mut self, ids: &[u32], vt: &mut [Vec<u32>]) {
         for &id in ids {
             let t = self.tets[id as usize];
+            self.touched.extend(t.v);
             for &x in &t.v {
                 if let Some(l) = vt.get_mut(x as usize) {
                     l.retain(|&y| y != id);
@@ -1113,6 +1213,7 @@ impl Complex {
             for &x in &self.tets[id as usize].v {
                 vt[x as usize].push(id);
             }
+            self.touched.extend(self.tets[id as usize].v);
         }
         for &id in ids {
             let v = self.tets[id as usize].v;
@@ -1272,7 +1373,7 @@ impl Complex {
                 if !self.fillable(t as usize) {
                     counts.t12_bridges += 1;
                 }
-                self.tets[t as usize].kept = true;
+                self.set_kept(t, true);
                 self.tets[t as usize].repaired = true;
                 counts.tetrahedra_filled += 1;
             }
@@ -1284,7 +1385,7 @@ impl Complex {
             let drop: Vec<u32> = s[1..].iter().flat_map(|r| r.iter().copied()).collect();
             if self.removable_all(&drop, vt) {
                 for t in drop {
-                    self.tets[t as usize].kept = false;
+                    self.set_kept(t, false);
                     self.tets[t as usize].repaired = true;
                     counts.tetrahedra_removed += 1;
                 }
@@ -1308,7 +1409,7 @@ impl Complex {
             let drop: Vec<u32> = c[1..].iter().flat_map(|r| r.iter().copied()).collect();
             if self.removable_all(&drop, vt) {
                 for t in drop {
-                    self.tets[t as usize].kept = false;
+                    self.set_kept(t, false);
                     self.tets[t as usize].repaired = true;
                     counts.tetrahedra_removed += 1;
                 }
@@ -1322,7 +1423,7 @@ impl Complex {
             .collect();
         if !fill.is_empty() {
             for t in fill {
-                self.tets[t as usize].kept = true;
+                self.set_kept(t, true);
                 self.tets[t as usize].repaired = true;
                 counts.tetrahedra_filled += 1;
             }

@@ -687,6 +687,7 @@ fn reconstruct_once(
         tets: ctets,
         nb,
         restructured: false,
+        touched: Vec::new(),
     };
     let mut rc = RepairCounts::default();
     let internal: Vec<Vec<[u32; 3]>> = levels
