@@ -1187,8 +1187,14 @@ impl Complex {
             let t = self.tets[id as usize];
             self.touched.extend(t.v);
             for &x in &t.v {
-                if let Some(l) = vt.get_mut(x as usize) {
-                    l.retain(|&y| y != id);
+                // A tetrahedron is once in the star of each of its vertices; the order of what
+                // stays is kept (finding and moving the tail is cheaper than `retain`'s pass
+                // over a star that may hold most of a level's tetrahedra: island caps).
+                if let Some(l) = vt.get_mut(x as usize)
+                    && let Some(p) = l.iter().position(|&y| y == id)
+                {
+                    l.remove(p);
+                    debug_assert!(!l[p..].contains(&id));
                 }
             }
             for j in 0..4 {
