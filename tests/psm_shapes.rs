@@ -583,3 +583,37 @@ fn validation_errors_in_a_later_part_name_the_stack_levels() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A five-lobed flower under a wider circle (two levels, 60 points each): the flower's
+/// external skeleton puts internal points on the circle's level, which is the top cap, so they
+/// stay there as vertices of the cap (every face at them in the plane). The surface contains
+/// the plane there by design: they are not counted as touching it, by the library or by the
+/// independent count, while the cap holds such vertices. Before, all of them (44) were.
+#[test]
+fn internal_points_inside_a_cap_are_not_departures() {
+    let flower: Vec<delone::predicates::Point2> = (0..60)
+        .map(|k| {
+            let a = 2.0 * std::f64::consts::PI * k as f64 / 60.0;
+            let r = 0.3 * (1.0 + 0.3 * (5.0 * a).cos());
+            delone::predicates::Point2::new(r * a.cos(), r * a.sin())
+        })
+        .collect();
+    let stack = ContourStack {
+        levels: vec![
+            slicer::level(0.0, vec![flower]),
+            slicer::level(0.5, vec![slicer::circle(0.0, 0.0, 1.0, 60, 0.0)]),
+        ],
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
+    assert!(r.stats.internal_points > 0, "{:?}", r.stats);
+    assert_cross_section_stats(&stack, &r);
+    assert_eq!(r.stats.cross_sections.internal_points_on_levels, 0);
+    // The cap does hold internal points: top-level vertices off the circle.
+    let m = &r.mesh;
+    let inside_cap = m
+        .vertices
+        .iter()
+        .filter(|p| p.z == 0.5 && (p.x * p.x + p.y * p.y) < 0.99)
+        .count();
+    assert!(inside_cap > 0, "no vertex inside the top cap");
+}

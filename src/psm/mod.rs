@@ -912,12 +912,23 @@ fn cross_sections(
             }
         }
     }
-    // Internal points on the surface and still at their level's height, per level.
+    // Vertices of a face that does not lie on one level.
+    let mut off_level = HashSet::default();
+    for f in faces {
+        let l = level_of(f[0]);
+        if l.is_none() || f[1..].iter().any(|&x| level_of(x) != l) {
+            off_level.extend(f.iter().copied());
+        }
+    }
+    // Internal points on the surface and still at their level's height, per level; on the
+    // first and last levels not those whose faces all lie on the level: they are vertices
+    // inside the cap, whose plane the surface contains there by design.
     let mut touching = vec![0usize; nl];
     let mut seen = HashSet::default();
     for &x in faces.iter().flatten() {
         if let Some(li) = level_of(x)
             && levels[li].kinds[(x - offset[li]) as usize] == VertexKind::Internal
+            && ((li != 0 && li + 1 != nl) || off_level.contains(&x))
             && seen.insert(x)
         {
             touching[li] += 1;

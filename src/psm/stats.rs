@@ -79,7 +79,8 @@ pub struct CrossSections {
     pub level_edges_outside: usize,
     /// Internal points (§5.3) that are surface vertices still on their level: the surface
     /// touches the plane inside the contours there (the lifting of §6.2 moves them off it
-    /// where it can).
+    /// where it can). Not counted: those of the first and last levels whose surface faces all
+    /// lie on the level (vertices inside a cap, which lies in the plane anyway).
     pub internal_points_on_levels: usize,
     /// Levels with at least one of the above.
     pub levels_affected: usize,

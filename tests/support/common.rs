@@ -36,7 +36,8 @@ pub struct Defects {
     /// Other mesh edges on an input plane whose midpoint is not inside the material.
     pub edges_outside: Vec<String>,
     /// Mesh vertices on an input plane that are not vertices of its refined contours (the
-    /// internal points left on their level).
+    /// internal points left on their level), but for those inside a cap (on the first or last
+    /// level of a run of levels with contours, every face at them on the plane).
     pub points_on_levels: Vec<String>,
     /// Levels with any of the above (but lost input vertices).
     pub levels_affected: usize,
@@ -71,16 +72,41 @@ pub fn cross_section_defects(stack: &ContourStack, r: &Reconstruction) -> Defect
             edges.insert((a.min(b), a.max(b)));
         }
     }
+    // Vertices of a face not parallel to the levels (all three at one height).
+    let mut off_plane = vec![false; mesh.vertices.len()];
+    for f in &mesh.triangles {
+        let z = mesh.vertices[f[0] as usize].z;
+        if f.iter().any(|&x| mesh.vertices[x as usize].z != z) {
+            for &x in f {
+                off_plane[x as usize] = true;
+            }
+        }
+    }
+    // First and last levels of the runs of levels with contours (closed by caps).
+    let n = stack.levels.len();
+    let empty = |j: usize| stack.levels[j].contours.is_empty();
+    let capped = |z: f64| {
+        stack
+            .levels
+            .iter()
+            .position(|l| l.z == z)
+            .is_some_and(|j| j == 0 || j + 1 == n || empty(j - 1) || empty(j + 1))
+    };
     for lv in &r.levels {
         let mut cedges = HashSet::new();
         let mut bad = false;
+        let cap = capped(lv.z);
         let on_contours: HashSet<(u64, u64, u64)> = lv
             .contours
             .iter()
             .flatten()
             .map(|&v| key(lv.points[v as usize].lift(lv.z)))
             .collect();
-        for &p in &mesh.vertices {
+        for (i, &p) in mesh.vertices.iter().enumerate() {
+            // Inside a cap, all of whose faces lie in the plane: not a departure.
+            if cap && !off_plane[i] {
+                continue;
+            }
             if p.z == lv.z && !on_contours.contains(&key(p)) {
                 bad = true;
                 d.points_on_levels.push(format!(
