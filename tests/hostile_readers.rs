@@ -848,3 +848,36 @@ fn ply_property_declared_twice_is_refused() {
     let ok = text.replacen("property float x\n", "property float w\n", 1);
     assert_eq!(parse_ply(ok.as_bytes()).unwrap().triangles.len(), 1);
 }
+
+/// A decimal with a non-zero digit that rounds to 0 in f64 (`1e-400`) is refused at its line
+/// by every text mesh reader, as by the contour readers, not read as 0; an exact `0e5` or
+/// `-0.0` is a zero like any other.
+#[test]
+fn mesh_readers_refuse_a_decimal_that_underflows() {
+    let too_small = |e: &ReadError, line: usize| {
+        assert!(
+            matches!(&e.kind, ReadErrorKind::TooSmall { token } if token == "1e-400"),
+            "{e}"
+        );
+        assert_eq!(e.line, Some(line), "{e}");
+    };
+    too_small(
+        &parse_obj("v 0 0 0\nv 1 0 0\nv 0 1e-400 0\nf 1 2 3\n").unwrap_err(),
+        3,
+    );
+    too_small(
+        &parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1e-400 0\n3 0 1 2\n").unwrap_err(),
+        5,
+    );
+    let ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+               property float z\nelement face 1\nproperty list uchar int vertex_indices\n\
+               end_header\n0 0 0\n1 0 0\n0 1e-400 0\n3 0 1 2\n";
+    too_small(&parse_ply(ply.as_bytes()).unwrap_err(), 12);
+    assert!(BREP.lines().nth(5).unwrap().contains(".2404294e1"));
+    too_small(&brep_err(&BREP.replacen(".2404294e1", "1e-400", 1)), 6);
+    // Exact zeros still read.
+    let m = parse_obj("v 0e5 -0.0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    assert_eq!(m.vertices[0].x, 0.0);
+    let m = parse_ply(ply.replace("1e-400", "0e5").as_bytes()).unwrap();
+    assert_eq!(m.vertices[2].y, 0.0);
+}

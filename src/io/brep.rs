@@ -446,7 +446,17 @@ fn parse_float(t: &str, l: usize) -> Result<f64, ReadError> {
     let ok = t.bytes().any(|b| b.is_ascii_digit())
         && t.bytes()
             .all(|b| b.is_ascii_digit() || matches!(b, b'+' | b'-' | b'.' | b'e' | b'E'));
-    let v = if ok { t.parse::<f64>().ok() } else { None };
+    let v = if ok {
+        // A non-zero decimal that would be read as 0 is refused as such.
+        match super::read::parse_f64(t) {
+            Err(k @ ReadErrorKind::TooSmall { .. }) => {
+                return Err(ReadError::new(k).at_line(l));
+            }
+            v => v.ok(),
+        }
+    } else {
+        None
+    };
     let v = v.ok_or_else(|| {
         ReadError::new(ReadErrorKind::BadNumber {
             token: t.to_string(),

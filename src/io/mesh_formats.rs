@@ -14,7 +14,8 @@
 //! # Reading
 //! [`read_mesh`] reads OBJ, OFF, PLY (ASCII, binary little- and big-endian), STL (binary) and
 //! B-Rep into a [`TriMesh`]. Declared counts are checked against the file's size before
-//! anything is allocated; coordinates must lie in [`EXACT_RANGE`]; indices must be in range;
+//! anything is allocated; coordinates must lie in [`EXACT_RANGE`] (a decimal that would round
+//! to 0, such as `1e-400`, is refused as too small); indices must be in range;
 //! faces must be triangles (polygons are refused, not triangulated). STL is a face soup: its
 //! vertices are welded by exact coordinate equality, in order of first appearance. Attributes
 //! that a `TriMesh` does not hold (normals, texture coordinates, colours, OBJ groups and
@@ -344,14 +345,8 @@ fn err(kind: ReadErrorKind, line: usize) -> ReadError {
 
 /// Parses a coordinate and checks it against [`EXACT_RANGE`].
 pub(crate) fn coordinate(tok: &str, line: usize) -> Result<f64, ReadError> {
-    let v: f64 = tok.parse().map_err(|_| {
-        err(
-            ReadErrorKind::BadNumber {
-                token: tok.to_string(),
-            },
-            line,
-        )
-    })?;
+    // Not a number, or a non-zero decimal that would be read as 0: refused by name.
+    let v = super::read::parse_f64(tok).map_err(|k| err(k, line))?;
     check_coordinate(v).map_err(|k| err(k, line))?;
     Ok(v)
 }
@@ -758,7 +753,11 @@ impl PlyBody<'_> {
                     PlyType::F32 | PlyType::F64 => None,
                 };
                 let v = match range {
-                    None => tok.parse::<f64>().ok(),
+                    // A non-zero decimal that would be read as 0 is refused, in any property.
+                    None => match super::read::parse_f64(&tok) {
+                        Err(k @ ReadErrorKind::TooSmall { .. }) => return Err(err(k, self.line)),
+                        v => v.ok(),
+                    },
                     Some((lo, hi)) => match tok.parse::<i64>() {
                         Ok(i) if !(lo..=hi).contains(&i) => {
                             return Err(err(
