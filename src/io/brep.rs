@@ -446,23 +446,14 @@ fn parse_float(t: &str, l: usize) -> Result<f64, ReadError> {
     let ok = t.bytes().any(|b| b.is_ascii_digit())
         && t.bytes()
             .all(|b| b.is_ascii_digit() || matches!(b, b'+' | b'-' | b'.' | b'e' | b'E'));
-    let v = if ok {
-        // A non-zero decimal that would be read as 0 is refused as such.
-        match super::read::parse_f64(t) {
-            Err(k @ ReadErrorKind::TooSmall { .. }) => {
-                return Err(ReadError::new(k).at_line(l));
-            }
-            v => v.ok(),
-        }
-    } else {
-        None
-    };
-    let v = v.ok_or_else(|| {
-        ReadError::new(ReadErrorKind::BadNumber {
+    if !ok {
+        return Err(ReadError::new(ReadErrorKind::BadNumber {
             token: t.to_string(),
         })
-        .at_line(l)
-    })?;
+        .at_line(l));
+    }
+    // Not a number, or a non-zero decimal that would be read as 0: refused by name.
+    let v = super::read::parse_f64(t).map_err(|k| ReadError::new(k).at_line(l))?;
     if !v.is_finite() {
         return Err(ReadError::new(ReadErrorKind::NonFinite { value: v }).at_line(l));
     }

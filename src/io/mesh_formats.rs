@@ -753,11 +753,9 @@ impl PlyBody<'_> {
                     PlyType::F32 | PlyType::F64 => None,
                 };
                 let v = match range {
-                    // A non-zero decimal that would be read as 0 is refused, in any property.
-                    None => match super::read::parse_f64(&tok) {
-                        Err(k @ ReadErrorKind::TooSmall { .. }) => return Err(err(k, self.line)),
-                        v => v.ok(),
-                    },
+                    // Not a number, or a non-zero decimal that would be read as 0 (in any
+                    // property): refused by name.
+                    None => return super::read::parse_f64(&tok).map_err(|k| err(k, self.line)),
                     Some((lo, hi)) => match tok.parse::<i64>() {
                         Ok(i) if !(lo..=hi).contains(&i) => {
                             return Err(err(
