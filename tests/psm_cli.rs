@@ -20,6 +20,19 @@ fn run_ok(dir: &std::path::Path, args: &[&str]) -> String {
     err
 }
 
+/// An SLC file of one contour per level.
+fn slc_text(levels: &[(f64, Vec<delone::predicates::Point2>)]) -> String {
+    let mut slc = format!("SLC 0\nS {}\n", levels.len());
+    for (z, ring) in levels {
+        slc += &format!("v {} z {z:?}\n{{\n", ring.len());
+        for p in ring {
+            slc += &format!("{:?} {:?}\n", p.x, p.y);
+        }
+        slc += "}\n";
+    }
+    slc
+}
+
 #[test]
 fn reconstruct_without_argument_writes_a_checked_mesh() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
@@ -65,6 +78,49 @@ fn reconstruct_without_argument_writes_a_checked_mesh() {
     assert_eq!(stats["levels"], 60, "{stats}");
     // Nothing redone on the sample: no time goes to thrown-away attempts.
     assert_eq!(stats["seconds"]["earlier_attempts"], 0.0, "{stats}");
+    // The knot's handle runs along the tube through all the levels: no slab closes one.
+    assert_eq!(stats["slab_handles"], serde_json::json!([]), "{stats}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A handle closing within one slab is a note naming the slab, and is in `--stats`: a C under
+/// a C turned half a turn, whose projections overlap at both ends (a ring between two
+/// levels; `psm_shapes::interlocking_cs_close_a_handle_within_one_slab`).
+#[test]
+fn handle_within_one_slab_is_a_note() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-psm-cli-cs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let d = std::f64::consts::PI / 180.0;
+    let slc = slc_text(&[
+        (0.0, slicer::c_shape(30.0 * d, 330.0 * d)),
+        (3.0, slicer::c_shape(210.0 * d, 510.0 * d)),
+    ]);
+    std::fs::write(dir.join("cs.slc"), slc).unwrap();
+    let err = run_ok(
+        &dir,
+        &[
+            "reconstruct",
+            "cs.slc",
+            "-o",
+            "cs.ply",
+            "-q",
+            "--stats",
+            "s.json",
+        ],
+    );
+    assert!(
+        err.contains("1 handle(s) of the surface close within one slab (1 between levels 0 and 1)"),
+        "{err}"
+    );
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("s.json")).unwrap()).unwrap();
+    assert_eq!(
+        stats["slab_handles"],
+        serde_json::json!([{"levels": [0, 1], "handles": 1}]),
+        "{stats}"
+    );
+    assert!(check(&read_mesh(dir.join("cs.ply")).unwrap()).is_ok());
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -182,14 +238,7 @@ fn fallback_without_internal_points_is_a_note() {
         .join(format!("delone-psm-cli-noint-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let rings = slicer::rounded_sphere_rings(20.0, 9, 1500);
-    let mut slc = format!("SLC 0\nS {}\n", rings.len());
-    for (z, ring) in &rings {
-        slc += &format!("v {} z {z:?}\n{{\n", ring.len());
-        for p in ring {
-            slc += &format!("{:?} {:?}\n", p.x, p.y);
-        }
-        slc += "}\n";
-    }
+    let slc = slc_text(&rings);
     std::fs::write(dir.join("sphere.slc"), slc).unwrap();
     let err = run_ok(
         &dir,

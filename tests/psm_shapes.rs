@@ -33,6 +33,8 @@ fn sphere() {
 fn torus_lying_flat() {
     let r = run(&slicer::torus_flat(2.0, 1.0, 8, 32));
     assert_genus(&r, &[1]);
+    // The handle spans levels (annuli on every level): no slab closes one.
+    assert_eq!(r.stats.slab_handles, vec![]);
 }
 
 #[test]
@@ -40,6 +42,8 @@ fn torus_standing_branches_one_two_one() {
     let zl: Vec<f64> = (0..12).map(|k| -2.75 + 0.5 * k as f64).collect();
     let r = run(&slicer::torus_standing(2.0, 1.0, &zl, 20));
     assert_genus(&r, &[1]);
+    // The handle spans levels (a 1 → 2 → 1 branching): no slab closes one.
+    assert_eq!(r.stats.slab_handles, vec![]);
 }
 
 #[test]
@@ -616,4 +620,28 @@ fn internal_points_inside_a_cap_are_not_departures() {
         .filter(|p| p.z == 0.5 && (p.x * p.x + p.y * p.y) < 0.99)
         .count();
     assert!(inside_cap > 0, "no vertex inside the top cap");
+}
+
+/// A C under a C turned half a turn (two levels, annulus sectors of 300° opening east, then
+/// west): their projections overlap at both ends, so the solid between them is a ring — a
+/// handle that closes within the one slab, which `stats.slab_handles` names (and the CLI
+/// notes), while the genus alone would not say where it is. For a two-level stack the count
+/// is the genus itself: every face bounds the one slab's solid.
+#[test]
+fn interlocking_cs_close_a_handle_within_one_slab() {
+    let d = std::f64::consts::PI / 180.0;
+    let stack = ContourStack {
+        levels: vec![
+            slicer::level(0.0, vec![slicer::c_shape(30.0 * d, 330.0 * d)]),
+            slicer::level(3.0, vec![slicer::c_shape(210.0 * d, 510.0 * d)]),
+        ],
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
+    assert_cross_section_stats(&stack, &r);
+    assert_genus(&r, &[1]);
+    let want = vec![delone::psm::topology::SlabHandles {
+        levels: [0, 1],
+        handles: 1,
+    }];
+    assert_eq!(r.stats.slab_handles, want);
 }

@@ -180,6 +180,27 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             cs.internal_points_on_levels
         );
     }
+    let sh = &r.stats.slab_handles;
+    if !sh.is_empty() {
+        // Not silent: the genus may exceed the shape's (`psm::topology`).
+        let list: Vec<String> = sh
+            .iter()
+            .map(|s| {
+                format!(
+                    "{} between levels {} and {}",
+                    s.handles, s.levels[0], s.levels[1]
+                )
+            })
+            .collect();
+        crate::errln!(
+            "delone: note: {} handle(s) of the surface close within one slab ({}): from \
+             contours that interlock across the slab or a handle thinner than the spacing, \
+             or made by the forced repairs; if the shape has no such handle, the genus is too \
+             high (see --stats, \"slab_handles\" and \"shells\")",
+            sh.iter().map(|s| s.handles).sum::<usize>(),
+            list.join(", ")
+        );
+    }
     if !args.quiet {
         outln!(
             "reconstructed {place}: {} vertices, {} faces, {} shell(s) -> {}",

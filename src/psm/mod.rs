@@ -18,6 +18,7 @@
 //! * `level` — the common refinement of a level shared by its two slabs (§11.2.3).
 //! * `pipeline` (this file's [`reconstruct`]) and `stats` — the run and its statistics.
 //! * `slab` — one slab's JVD tetrahedra in the numbering of `elimination` and `assembly`.
+//! * `topology` — handles of the output that close within one slab (a diagnostic, `--stats`).
 //!
 //! The pipeline: every level is refined once, for both of its slabs (`level`); every slab's
 //! JVD is built and eliminated independently, in parallel (`rayon`); the kept tetrahedra of all
@@ -34,6 +35,7 @@ pub mod similarity;
 pub mod skeleton;
 pub mod slab;
 pub mod stats;
+pub mod topology;
 
 use crate::contour::{ContourStack, Level};
 use crate::mesh::TriMesh;
@@ -757,6 +759,9 @@ fn reconstruct_once(
         }
     }
     stats.shells = assembly::shells(&report);
+    let level_z: Vec<f64> = stack.levels.iter().map(|l| l.z).collect();
+    let genus = stats.shells.iter().map(|s| s.genus).sum();
+    stats.slab_handles = topology::slab_handles_of_genus(&mesh, &level_z, level_offset, genus);
     let t4 = Instant::now();
     stats.seconds.check = (t4 - t3).as_secs_f64();
     stats.seconds.total = (t4 - t0).as_secs_f64();

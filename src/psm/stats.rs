@@ -3,6 +3,7 @@
 
 use super::assembly::{RepairCounts, ShellInfo};
 use super::elimination::EliminationCounts;
+use super::topology::SlabHandles;
 use serde::Serialize;
 
 /// Tetrahedra of the Joint Voronoi Diagrams (JVD), by type (§5.4).
@@ -129,6 +130,10 @@ pub struct Stats {
     pub output_vertices: usize,
     pub output_faces: usize,
     pub shells: Vec<ShellInfo>,
+    /// Slabs in which the surface has handles of its own (`psm::topology`): handles closing
+    /// between two adjacent levels, from contours that interlock across the slab, a handle
+    /// thinner than the spacing, or a forced repair. Empty for most stacks.
+    pub slab_handles: Vec<SlabHandles>,
     pub seconds: Seconds,
 }
 
@@ -170,6 +175,7 @@ impl Stats {
         self.output_vertices += o.output_vertices;
         self.output_faces += o.output_faces;
         self.shells.extend(o.shells.iter().cloned());
+        self.slab_handles.extend(&o.slab_handles);
         let (s, t) = (&mut self.seconds, &o.seconds);
         s.refine += t.refine;
         s.jvd_and_elimination += t.jvd_and_elimination;

@@ -24,6 +24,20 @@ pub fn assert_genus(r: &Reconstruction, want: &[i64]) {
     let mut w = want.to_vec();
     w.sort_unstable();
     assert_eq!(got, w, "shell genera; stats: {:?}", r.stats.shells);
+    assert_slab_handles_within_genus(r);
+}
+
+/// The handles counted inside single slabs (`stats.slab_handles`) are some of the surface's
+/// handles: their sum is at most the shells' total genus (gluing the slabs' pieces along the
+/// contours can only add handles, see `psm::topology`).
+pub fn assert_slab_handles_within_genus(r: &Reconstruction) {
+    let handles: usize = r.stats.slab_handles.iter().map(|s| s.handles).sum();
+    let genus: i64 = r.stats.shells.iter().map(|s| s.genus).sum();
+    assert!(
+        handles as i64 <= genus,
+        "{handles} slab handles > genus {genus}: {:?}",
+        r.stats.slab_handles
+    );
 }
 
 /// What `cross_section_defects` finds against the input cross-sections.

@@ -281,3 +281,20 @@ pub fn rounded_sphere_rings(big_r: f64, levels: usize, n: usize) -> Vec<(f64, Ve
         })
         .collect()
 }
+
+/// A C: the sector of the annulus 6 < r < 10 from angle `a0` to `a1` (radians, counter-clockwise),
+/// points about one unit apart along both arcs.
+pub fn c_shape(a0: f64, a1: f64) -> Vec<Point2> {
+    let arc = |r: f64, from: f64, to: f64| -> Vec<Point2> {
+        let n = ((to - from).abs() * r) as usize;
+        (0..=n)
+            .map(|i| {
+                let t = from + (to - from) * i as f64 / n as f64;
+                Point2::new(r * t.cos(), r * t.sin())
+            })
+            .collect()
+    };
+    let mut pts = arc(10.0, a0, a1);
+    pts.extend(arc(6.0, a1, a0));
+    pts
+}
