@@ -640,3 +640,32 @@ proptest! {
         prop_assert!(removed.iter().filter(|r| r.1).count() >= tips);
     }
 }
+
+/// `close_levels`: a spacing under 1/1000 of the median is named (level below, both z, the
+/// gap, the median); uneven but ordinary spacings are not, and neither is a stack of fewer
+/// than three levels (no spacing to compare with).
+#[test]
+fn close_levels_names_a_spacing_far_below_the_median() {
+    use delone::contour::{Repair, close_levels};
+    let got = close_levels(&[0.0, 2.0, 2.0 + 1e-9, 4.0, 6.0]);
+    match got.as_slice() {
+        [
+            Repair::CloseLevels {
+                level: 1,
+                z,
+                next_z,
+                gap,
+                median_spacing,
+            },
+        ] => {
+            assert_eq!((*z, *next_z), (2.0, 2.0 + 1e-9));
+            assert_eq!(*gap, (2.0 + 1e-9) - 2.0);
+            assert_eq!(*median_spacing, 2.0);
+        }
+        other => panic!("{other:?}"),
+    }
+    // Uneven spacings 1, 0.5, 2.5, 0.01, 0.99: the median is 0.99 and 0.01 is above 1/1000 of it.
+    assert_eq!(close_levels(&[0.0, 1.0, 1.5, 4.0, 4.01, 5.0]), vec![]);
+    assert_eq!(close_levels(&[0.0, 1e-12]), vec![]);
+    assert_eq!(close_levels(&[]), vec![]);
+}

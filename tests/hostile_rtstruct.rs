@@ -439,3 +439,45 @@ fn sequences_nested_thousands_deep_are_refused_not_a_stack_overflow() {
     let e = read_roi(&nested(3), "x").unwrap_err();
     assert!(!e.to_string().contains("nested more than"), "{e}");
 }
+
+/// Two contours of one slice whose z strings differ by float noise ("2.0" and
+/// "2.000000001", as a planning system's printing may leave them) are two levels 1e-9 apart:
+/// read as written, with a note naming both levels and the median spacing, not merged and not
+/// silent. Evenly spaced slices get no such note.
+#[test]
+fn rt_slice_with_noisy_z_is_two_close_levels_and_a_note() {
+    let at = |x: f64, z: f64| Item::closed(&square(z).map(|p| [p[0] + x, p[1], p[2]]));
+    let items = vec![
+        at(0.0, 0.0),
+        at(0.0, 2.0),
+        at(10.0, 2.000000001),
+        at(0.0, 4.0),
+        at(0.0, 6.0),
+    ];
+    let i = read_roi(&rtstruct(&[roi(1, "Lobes", items)]), "Lobes").unwrap();
+    let zs: Vec<f64> = i
+        .stack
+        .as_ref()
+        .unwrap()
+        .levels
+        .iter()
+        .map(|l| l.z)
+        .collect();
+    assert_eq!(zs, [0.0, 2.0, 2.000000001, 4.0, 6.0]);
+    let close: Vec<String> = i
+        .repairs
+        .iter()
+        .filter(|r| matches!(r, delone::contour::Repair::CloseLevels { .. }))
+        .map(|r| r.to_string())
+        .collect();
+    assert_eq!(close.len(), 1, "{:?}", i.repairs);
+    assert!(
+        close[0].contains("levels 1 and 2 (z = 2 and 2.000000001)")
+            && close[0].contains("median spacing 2"),
+        "{}",
+        close[0]
+    );
+    let even = vec![at(0.0, 0.0), at(0.0, 2.0), at(0.0, 4.0)];
+    let i = read_roi(&rtstruct(&[roi(1, "Even", even)]), "Even").unwrap();
+    assert!(i.repairs.is_empty(), "{:?}", i.repairs);
+}

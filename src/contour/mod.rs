@@ -47,7 +47,10 @@ pub use forest::{
     Location, NestingForest, NestingNode, Region, contour_orientation, point_in_contour,
 };
 pub use sections::{Planarity, SectionFrame, StackConversion};
-pub use validate::{ContourDefect, ContourError, Repair, ValidationOptions, ValidationReport};
+pub use validate::{
+    CLOSE_LEVELS_RATIO, ContourDefect, ContourError, Repair, ValidationOptions, ValidationReport,
+    close_levels,
+};
 
 /// Index of a contour within its level (or section): a `u32` newtype, as every id of the crate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]

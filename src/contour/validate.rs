@@ -300,6 +300,46 @@ pub enum Repair {
     /// the rotated coordinates are constructions rounded once; `max_offset` is the largest
     /// distance of a rotated vertex from its level's z (the level takes the mean).
     Rotated { levels: usize, max_offset: f64 },
+    /// Two adjacent levels lie much closer together than the stack's other levels
+    /// ([`close_levels`]): `gap` is less than [`CLOSE_LEVELS_RATIO`] times the median spacing.
+    /// Typically the contours of one slice written with slightly different z values (an RT
+    /// Structure Set whose z strings carry float noise). Nothing is changed: each level is
+    /// reconstructed as written, so the slice's contours lie on two levels and a thin slab
+    /// joins them; the note says where.
+    CloseLevels {
+        level: usize,
+        z: f64,
+        next_z: f64,
+        gap: f64,
+        median_spacing: f64,
+    },
+}
+
+/// Adjacent levels closer than this fraction of the median spacing are reported
+/// ([`Repair::CloseLevels`]). A report only, computed in f64: no decision depends on it.
+pub const CLOSE_LEVELS_RATIO: f64 = 1e-3;
+
+/// Adjacent levels (z strictly increasing) whose spacing is below [`CLOSE_LEVELS_RATIO`]
+/// times the median spacing of the stack, as notes; none for fewer than three levels.
+pub fn close_levels(zs: &[f64]) -> Vec<Repair> {
+    let gaps: Vec<f64> = zs.windows(2).map(|w| w[1] - w[0]).collect();
+    if gaps.len() < 2 {
+        return Vec::new();
+    }
+    let mut sorted = gaps.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2];
+    gaps.iter()
+        .enumerate()
+        .filter(|(_, g)| **g < CLOSE_LEVELS_RATIO * median)
+        .map(|(level, &gap)| Repair::CloseLevels {
+            level,
+            z: zs[level],
+            next_z: zs[level + 1],
+            gap,
+            median_spacing: median,
+        })
+        .collect()
 }
 
 /// `file:line: ` of a [`SourceRef`], when it names a file (as the readers' errors write it).
@@ -378,6 +418,19 @@ impl fmt::Display for Repair {
                 "level {level} (z = {z}) has no contours: the object does not meet that plane \
                  (the PSM reconstructs the levels on either side of it apart; the ISM does not \
                  use it)"
+            ),
+            Repair::CloseLevels {
+                level,
+                z,
+                next_z,
+                gap,
+                median_spacing,
+            } => write!(
+                f,
+                "levels {level} and {} (z = {z} and {next_z}) are {gap:e} apart, under 1/1000 of \
+                 the median spacing {median_spacing}: contours of one slice written with \
+                 different z? Each level is reconstructed as written (a thin slab joins them)",
+                level + 1
             ),
             Repair::Rotated { levels, max_offset } => write!(
                 f,

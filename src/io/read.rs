@@ -234,6 +234,10 @@ pub(crate) fn finish(
             sections = cs;
         }
     }
+    if let Some(st) = &stack {
+        let zs: Vec<f64> = st.levels.iter().map(|l| l.z).collect();
+        repairs.extend(crate::contour::close_levels(&zs));
+    }
     // The notes name the place as the errors do: the file, and the removed vertex's own line.
     for r in &mut repairs {
         let (source, vertex) = match r {
@@ -241,7 +245,9 @@ pub(crate) fn finish(
             | Repair::RemovedSpike { source, vertex, .. } => (source, Some(*vertex)),
             Repair::NotExactlyPlanar { source, .. }
             | Repair::PlaneWithoutMaterial { source, .. } => (source, None),
-            Repair::Rotated { .. } | Repair::LevelWithoutContours { .. } => continue,
+            Repair::Rotated { .. }
+            | Repair::LevelWithoutContours { .. }
+            | Repair::CloseLevels { .. } => continue,
         };
         if source.file.is_none() {
             source.file = file.map(Path::to_path_buf);
