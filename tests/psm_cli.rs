@@ -53,6 +53,8 @@ fn reconstruct_without_argument_writes_a_checked_mesh() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(stdout.contains("knot1_60.ply"), "{stdout}");
+    // The summary gives the shells by genus: the knot is one torus.
+    assert!(stdout.contains("1 shell(s): 1 of genus 1 ->"), "{stdout}");
     let mesh = read_mesh(dir.join("knot1_60.ply")).unwrap();
     let report = check(&mesh);
     assert!(report.is_ok(), "{report}");

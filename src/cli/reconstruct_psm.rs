@@ -202,11 +202,21 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         );
     }
     if !args.quiet {
+        // The shells by genus, e.g. "3 shell(s): 2 of genus 0, 1 of genus 1".
+        let mut by_genus = std::collections::BTreeMap::<i64, usize>::new();
+        for s in &r.stats.shells {
+            *by_genus.entry(s.genus).or_default() += 1;
+        }
+        let genera: Vec<String> = by_genus
+            .iter()
+            .map(|(g, n)| format!("{n} of genus {g}"))
+            .collect();
         outln!(
-            "reconstructed {place}: {} vertices, {} faces, {} shell(s) -> {}",
+            "reconstructed {place}: {} vertices, {} faces, {} shell(s): {} -> {}",
             r.stats.output_vertices,
             r.stats.output_faces,
             r.stats.shells.len(),
+            genera.join(", "),
             out.display()
         )?;
     }
