@@ -669,3 +669,127 @@ fn close_levels_names_a_spacing_far_below_the_median() {
     assert_eq!(close_levels(&[0.0, 1e-12]), vec![]);
     assert_eq!(close_levels(&[]), vec![]);
 }
+
+/// A 10 × 10 square with a 4 × 4 square hole drawn as one keyhole polygon (DICOM RT allows
+/// it): the outer wall counter-clockwise from (10, 5), in along the cut to (7, 5), the hole
+/// clockwise, and back out along the same cut. `via` puts extra points on the cut.
+fn keyhole(via: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut k = vec![
+        (10.0, 5.0),
+        (10.0, 10.0),
+        (0.0, 10.0),
+        (0.0, 0.0),
+        (10.0, 0.0),
+        (10.0, 5.0),
+    ];
+    k.extend(via);
+    k.extend([
+        (7.0, 5.0),
+        (7.0, 3.0),
+        (3.0, 3.0),
+        (3.0, 7.0),
+        (7.0, 7.0),
+        (7.0, 5.0),
+    ]);
+    k.extend(via.iter().rev());
+    k
+}
+
+const KEYHOLE_OUTER: [(f64, f64); 5] = [
+    (10.0, 5.0),
+    (10.0, 10.0),
+    (0.0, 10.0),
+    (0.0, 0.0),
+    (10.0, 0.0),
+];
+const KEYHOLE_HOLE: [(f64, f64); 5] = [(7.0, 5.0), (7.0, 3.0), (3.0, 3.0), (3.0, 7.0), (7.0, 7.0)];
+
+/// Keyhole contours: refused as such (the cut's two edges named, as read) without consent;
+/// with the fix-repeated option split into the outer wall and the hole, reported, the hole
+/// nested in the wall — also when the cut has a vertex of its own, and on a section plane.
+#[test]
+fn keyhole_contours_are_refused_or_split_with_consent() {
+    let (_, _, d) = defect_of(vec![contour(0, &keyhole(&[]))]);
+    assert_eq!(
+        d,
+        ContourDefect::KeyholeCut {
+            edge: 5,
+            other_edge: 11
+        }
+    );
+    assert!(d.to_string().contains("fix-repeated option splits"), "{d}");
+    let (_, _, d) = defect_of(vec![contour(0, &keyhole(&[(8.5, 5.0)]))]);
+    assert_eq!(
+        d,
+        ContourDefect::KeyholeCut {
+            edge: 5,
+            other_edge: 13
+        }
+    );
+
+    let fix = ValidationOptions {
+        fix_repeated: true,
+        ..Default::default()
+    };
+    for via in [&[][..], &[(8.5, 5.0)][..], &[(9.0, 5.0), (8.0, 5.0)][..]] {
+        let mut s = stack(vec![(
+            0.0,
+            vec![square(3, 20.0, 0.0, 1.0), contour(4, &keyhole(via))],
+        )]);
+        let (forests, repairs) = s.prepare(&fix).unwrap_or_else(|e| panic!("{e}"));
+        match repairs.as_slice() {
+            [
+                Repair::SplitKeyhole {
+                    level: 0,
+                    contour: 1,
+                    loops: 2,
+                    cuts,
+                    source,
+                },
+            ] => {
+                assert_eq!(*cuts, via.len() + 1);
+                assert_eq!(source.contour_index, 4);
+            }
+            r => panic!("{r:?}"),
+        }
+        let got: Vec<Vec<Point2>> = s.levels[0]
+            .contours
+            .iter()
+            .map(|c| c.points.clone())
+            .collect();
+        let pts = |v: &[(f64, f64)]| v.iter().map(|&(x, y)| p(x, y)).collect::<Vec<_>>();
+        assert_eq!(got.len(), 3, "{got:?}");
+        assert_eq!(got[1], pts(&KEYHOLE_OUTER), "via {via:?}");
+        assert_eq!(got[2], pts(&KEYHOLE_HOLE), "via {via:?}");
+        // The hole lies in the wall: nesting depth 1.
+        assert_eq!(forests[0].depth(delone::contour::ContourId(2)), 1);
+    }
+
+    // The same polygon on the plane z = 1 of a cross-section.
+    let plane = Plane {
+        origin: Point3::new(0.0, 0.0, 1.0),
+        normal: Point3::new(0.0, 0.0, 1.0),
+    };
+    let k3: Vec<(f64, f64, f64)> = keyhole(&[]).iter().map(|&(x, y)| (x, y, 1.0)).collect();
+    let mut cs = sections(plane, vec![planar(0, plane, &k3)]);
+    let e = cs
+        .validate(&ValidationOptions::default())
+        .expect_err("a keyhole");
+    assert_eq!(
+        e.defect,
+        ContourDefect::KeyholeCut {
+            edge: 5,
+            other_edge: 11
+        }
+    );
+    let repairs = cs.validate(&fix).unwrap_or_else(|e| panic!("{e}"));
+    assert!(matches!(
+        repairs.as_slice(),
+        [Repair::SplitKeyhole {
+            cuts: 1,
+            loops: 2,
+            ..
+        }]
+    ));
+    assert_eq!(cs.sections[0].contours.len(), 2);
+}

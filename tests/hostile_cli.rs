@@ -467,3 +467,52 @@ fn cli_cr_only_line_endings_name_the_line() {
     );
     assert!(line.contains("cr.slc:6:"), "{line}");
 }
+
+/// A keyhole contour (a square with a square hole as one polygon, on three levels): the run
+/// refuses it in one line naming file, line, contour and the cut, and points to the option;
+/// with `--fix-repeated` it is split, noted, and reconstructed as the torus it is.
+#[test]
+fn keyhole_contours_are_named_then_split_on_request() {
+    let ring = "10 5 10 10 0 10 0 0 10 0 10 5 7 5 7 3 3 3 3 7 7 7 7 5";
+    let slc = format!(
+        "SLC 0\nS 3\nv 12 z 0\n{{ {ring} }}\nv 12 z 1\n{{ {ring} }}\nv 12 z 2\n{{ {ring} }}\n"
+    );
+    let p = tmp("keyhole.slc", slc.as_bytes());
+    let out = p.with_extension("ply");
+    let line = fails(&[
+        "reconstruct".as_ref(),
+        p.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(
+        line.contains("keyhole.slc:4: contour 0: level 0:")
+            && line.contains("edges 5 and 11 run along the same segment")
+            && line.contains("fix-repeated"),
+        "{line}"
+    );
+    let run = Command::new(env!("CARGO_BIN_EXE_delone"))
+        .args([
+            "reconstruct".as_ref(),
+            p.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ])
+        .arg("--fix-repeated")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stderr}");
+    assert_eq!(
+        stderr
+            .matches("keyhole contour split at 1 zero-width cut(s)")
+            .count(),
+        3,
+        "{stderr}"
+    );
+    let mesh = delone::io::mesh_formats::read_mesh(&out).unwrap();
+    let report = delone::mesh::check(&mesh);
+    assert!(report.is_ok(), "{report}");
+    let genus: Vec<Option<u32>> = report.components.iter().map(|c| c.genus).collect();
+    assert_eq!(genus, [Some(1)], "a square ring extruded is a torus");
+}

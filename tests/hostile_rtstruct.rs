@@ -481,3 +481,70 @@ fn rt_slice_with_noisy_z_is_two_close_levels_and_a_note() {
     let i = read_roi(&rtstruct(&[roi(1, "Even", even)]), "Even").unwrap();
     assert!(i.repairs.is_empty(), "{:?}", i.repairs);
 }
+
+/// A contour with a hole written as one keyhole polygon (DICOM allows either that or a separate
+/// inner contour): refused by name without consent (the cut's edges, the item), split into the
+/// outer wall and the hole with the fix-repeated option, and reported.
+#[test]
+fn rt_keyhole_contour_is_named_or_split_with_consent() {
+    let keyhole = |z: f64| -> Vec<[f64; 3]> {
+        [
+            (10.0, 5.0),
+            (10.0, 10.0),
+            (0.0, 10.0),
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (10.0, 5.0),
+            (7.0, 5.0),
+            (7.0, 3.0),
+            (3.0, 3.0),
+            (3.0, 7.0),
+            (7.0, 7.0),
+            (7.0, 5.0),
+        ]
+        .map(|(x, y)| [x, y, z])
+        .to_vec()
+    };
+    let items = vec![Item::closed(&keyhole(0.0)), Item::closed(&keyhole(3.0))];
+    let bytes = rtstruct(&[roi(1, "Ring", items)]);
+    let e = err(&bytes, "Ring");
+    match &e.kind {
+        ReadErrorKind::Contour {
+            level: 0,
+            defect:
+                ContourDefect::KeyholeCut {
+                    edge: 5,
+                    other_edge: 11,
+                },
+        } => assert_eq!(e.contour, Some(0)),
+        k => panic!("{k:?}"),
+    }
+    assert!(e.to_string().contains("keyhole"), "{e}");
+    let i = read_contours_from_bytes(
+        &bytes,
+        Format::RtStruct,
+        &ReadOptions {
+            roi: Some("Ring".into()),
+            fix_repeated: true,
+            ..Default::default()
+        },
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let splits = i
+        .repairs
+        .iter()
+        .filter(|r| {
+            matches!(
+                r,
+                delone::contour::Repair::SplitKeyhole {
+                    cuts: 1,
+                    loops: 2,
+                    ..
+                }
+            )
+        })
+        .count();
+    assert_eq!(splits, 2, "{:?}", i.repairs);
+    let st = i.stack.unwrap();
+    assert!(st.levels.iter().all(|l| l.contours.len() == 2));
+}

@@ -126,7 +126,9 @@ pub struct ReconstructArgs {
     #[arg(long)]
     pub preview: Option<PathBuf>,
     /// Remove repeated consecutive points and the tips of zero-width spikes, where a contour
-    /// folds back on itself (each removal is reported; the regions are unchanged).
+    /// folds back on itself, and split keyhole contours (a hole joined to its outer wall by a
+    /// zero-width cut) into the wall and the hole (each change is reported; the regions are
+    /// unchanged).
     #[arg(long)]
     pub fix_repeated: bool,
     /// No progress bar and no summary line (notes and errors are still printed).

@@ -26,7 +26,7 @@
 
 use super::validate::{
     ContourDefect, ContourError, Repair, ValidationOptions, ValidationReport, check_level_edges,
-    check_value, distinct_up_to_3, report_removals,
+    check_value, distinct_up_to_3, report_removals, split_keyholes_in,
 };
 use super::{
     Contour, ContourStack, CrossSections, Level, NestingForest, PlanarContour, Plane, Section,
@@ -557,9 +557,39 @@ fn validate_section(
         }
         kept_maps.push(kept);
     }
+    if options.fix_repeated {
+        let split = split_keyholes_in(
+            si,
+            &mut s.contours,
+            &mut kept_maps,
+            repairs,
+            |c| (c.points.as_slice(), &c.source),
+            key3,
+            |c, points| PlanarContour {
+                plane: c.plane,
+                points,
+                source: c.source.clone(),
+            },
+            |pts| {
+                let distinct = distinct_up_to_3(pts);
+                if distinct < 3 {
+                    return Err(ContourDefect::TooFewVertices { distinct });
+                }
+                let proj: Vec<Point2> = pts.iter().map(|&p| frame.project(p)).collect();
+                if super::validate::all_collinear(&proj) {
+                    return Err(ContourDefect::ZeroArea);
+                }
+                Ok(())
+            },
+        );
+        if let Err((ci, source, d)) = split {
+            return Err(err(Some(ci), source, d));
+        }
+    }
     let proj = s.projected().unwrap_or_default();
     let views: Vec<&[Point2]> = proj.iter().map(|c| c.as_slice()).collect();
     check_level_edges(&views).map_err(|(ci, d)| {
+        let d = super::validate::keyhole_or(d, &s.contours[ci].points, key3);
         let d = match d {
             ContourDefect::ContoursMeet {
                 edge,
@@ -583,6 +613,15 @@ fn validate_section(
             d.remap(kept_maps[ci].as_deref()),
         )
     })
+}
+
+/// The bits of a point for the keyhole search (−0 read as +0, the same point).
+fn key3(p: &Point3) -> [u64; 3] {
+    [
+        (p.x + 0.0).to_bits(),
+        (p.y + 0.0).to_bits(),
+        (p.z + 0.0).to_bits(),
+    ]
 }
 
 /// The fold test of [`super::validate::remove_spikes`] in space: `a, b, c` collinear (exact:

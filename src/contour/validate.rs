@@ -14,7 +14,7 @@
 //! `benches/contour_validation.rs` for 10⁶ vertices. Dense zigzags whose edges are far longer
 //! than their spacing crowd the cells and degrade towards quadratic.
 
-use super::{ContourStack, Level, SourceRef};
+use super::{Contour, ContourStack, Level, SourceRef};
 use crate::predicates::{
     EXACT_RANGE, Point2, SegmentIntersection, Sign, lex_cmp2, on_segment, orient2d,
     segment_intersection,
@@ -44,6 +44,11 @@ pub enum ContourDefect {
         other_edge: usize,
         proper: bool,
     },
+    /// Edges `edge` and `other_edge` of the contour run along the same segment in opposite
+    /// directions: a keyhole cut, the zero-width channel by which some systems join a hole to
+    /// its outer wall in one polygon (DICOM RT allows it). With the fix-repeated option the
+    /// contour is split at its cuts instead ([`Repair::SplitKeyhole`]).
+    KeyholeCut { edge: usize, other_edge: usize },
     /// An edge of this contour meets an edge of another contour of the same level
     /// (`other_contour` is the other's index in the file, [`SourceRef::contour_index`]).
     ContoursMeet {
@@ -76,7 +81,9 @@ impl ContourDefect {
             | RepeatedPoint { vertex }
             | NonPlanar { vertex }
             | OffPlane { vertex } => Some(vertex),
-            SelfIntersection { edge, .. } | ContoursMeet { edge, .. } => Some(edge),
+            SelfIntersection { edge, .. } | ContoursMeet { edge, .. } | KeyholeCut { edge, .. } => {
+                Some(edge)
+            }
             _ => None,
         }
     }
@@ -91,6 +98,7 @@ impl ContourDefect {
             RepeatedPoint { .. } => "repeated-point",
             ZeroArea => "zero-area",
             SelfIntersection { .. } => "self-intersection",
+            KeyholeCut { .. } => "keyhole-cut",
             ContoursMeet { .. } => "contours-meet",
             NonPlanar { .. } => "non-planar",
             OffPlane { .. } => "off-plane",
@@ -137,6 +145,10 @@ impl ContourDefect {
                 other_edge,
                 proper,
             },
+            KeyholeCut { edge, other_edge } => KeyholeCut {
+                edge: m(edge),
+                other_edge: m(other_edge),
+            },
             d => d,
         }
     }
@@ -181,6 +193,12 @@ impl fmt::Display for ContourDefect {
                 }
                 Ok(())
             }
+            KeyholeCut { edge, other_edge } => write!(
+                f,
+                "self-intersection: edges {edge} and {other_edge} run along the same segment in \
+                 opposite directions (a keyhole cut joining a hole to the outer wall; the \
+                 fix-repeated option splits the contour there into its outer wall and hole)"
+            ),
             ContoursMeet {
                 edge,
                 other_contour,
@@ -245,7 +263,9 @@ impl std::error::Error for ContourError {}
 pub struct ValidationOptions {
     /// Remove repeated consecutive points instead of refusing them (each removal is reported as
     /// [`Repair::RemovedRepeated`]), and the tips of zero-width spikes, where a contour folds
-    /// back on itself ([`remove_spikes`]; each reported as [`Repair::RemovedSpike`]).
+    /// back on itself ([`remove_spikes`]; each reported as [`Repair::RemovedSpike`]), and split
+    /// keyhole contours at their cuts ([`split_keyhole`]; each reported as
+    /// [`Repair::SplitKeyhole`]).
     pub fix_repeated: bool,
     /// What to do with contours on oblique planes that are not exactly coplanar (see
     /// [`super::Planarity`]); irrelevant for a [`ContourStack`].
@@ -300,6 +320,17 @@ pub enum Repair {
     /// the rotated coordinates are constructions rounded once; `max_offset` is the largest
     /// distance of a rotated vertex from its level's z (the level takes the mean).
     Rotated { levels: usize, max_offset: f64 },
+    /// A keyhole contour (one polygon running out to a hole and back along the same segment,
+    /// [`ContourDefect::KeyholeCut`]) was split at its `cuts` zero-width cuts into `loops`
+    /// contours (the outer wall and its holes), with the fix-repeated option: the region is
+    /// unchanged, the cut edges are gone. `contour` is its index on the level as read.
+    SplitKeyhole {
+        level: usize,
+        contour: usize,
+        source: SourceRef,
+        cuts: usize,
+        loops: usize,
+    },
     /// Two adjacent levels lie much closer together than the stack's other levels
     /// ([`close_levels`]): `gap` is less than [`CLOSE_LEVELS_RATIO`] times the median spacing.
     /// Typically the contours of one slice written with slightly different z values (an RT
@@ -419,6 +450,21 @@ impl fmt::Display for Repair {
                  (the PSM reconstructs the levels on either side of it apart; the ISM does not \
                  use it)"
             ),
+            Repair::SplitKeyhole {
+                level,
+                source,
+                cuts,
+                loops,
+                ..
+            } => {
+                write_place(f, source)?;
+                write!(
+                    f,
+                    "contour {}: level {level}: keyhole contour split at {cuts} zero-width cut(s) \
+                     into {loops} contours (outer wall and holes; the region is unchanged)",
+                    source.contour_index
+                )
+            }
             Repair::CloseLevels {
                 level,
                 z,
@@ -607,6 +653,80 @@ pub(crate) fn all_collinear(points: &[Point2]) -> bool {
         return true;
     };
     points.iter().all(|&p| orient2d(a, b, p) == Sign::Zero)
+}
+
+/// The first keyhole cut of a closed contour: edges `i < j` with edge `j` the reverse of edge
+/// `i` (exact coordinate equality, `key` giving each point's bits), or None. Consecutive such
+/// edges (cyclically) are a spike, not a cut, and count only with `spikes`.
+pub(crate) fn keyhole_cut<T: Copy>(
+    points: &[T],
+    key: impl Fn(&T) -> [u64; 3],
+    spikes: bool,
+) -> Option<(usize, usize)> {
+    let n = points.len();
+    let mut first: std::collections::HashMap<([u64; 3], [u64; 3]), usize> =
+        std::collections::HashMap::with_capacity(n);
+    let mut best: Option<(usize, usize)> = None;
+    for e in 0..n {
+        let (a, b) = (key(&points[e]), key(&points[(e + 1) % n]));
+        if a == b {
+            continue;
+        }
+        if let Some(&i) = first.get(&(b, a)) {
+            let adjacent = e == i + 1 || (i == 0 && e + 1 == n);
+            if (spikes || !adjacent) && best.is_none_or(|(bi, _)| i < bi) {
+                best = Some((i, e));
+            }
+        }
+        first.entry((a, b)).or_insert(e);
+    }
+    best
+}
+
+/// Splits a closed contour at its keyhole cuts (pairs of edges running along the same segment
+/// in opposite directions, not consecutive), repeatedly, into loops given as indices into
+/// `points`; a loop of fewer than 3 points (what is left of a cut with several vertices) is
+/// dropped. Returns the loops and the number of cuts (spikes a split leaves included), or
+/// None when the contour has no cut.
+pub(crate) fn split_keyhole<T: Copy>(
+    points: &[T],
+    key: impl Fn(&T) -> [u64; 3] + Copy,
+) -> Option<(Vec<Vec<usize>>, usize)> {
+    keyhole_cut(points, key, false)?;
+    let mut todo: Vec<Vec<usize>> = vec![(0..points.len()).collect()];
+    let mut done = Vec::new();
+    let mut cuts = 0;
+    while let Some(ids) = todo.pop() {
+        let pts: Vec<T> = ids.iter().map(|&i| points[i]).collect();
+        // A spike left by a split (the first edge of a cut with several vertices, say) is cut
+        // away like the rest.
+        let Some((i, j)) = keyhole_cut(&pts, key, true) else {
+            if ids.len() >= 3 {
+                done.push(ids);
+            }
+            continue;
+        };
+        cuts += 1;
+        // Rotated so that the cut's first edge is edge 0: q0 q1 … q_j' with edge j' = (q1, q0).
+        let n = ids.len();
+        let q: Vec<usize> = (0..n).map(|k| ids[(i + k) % n]).collect();
+        let jj = (j + n - i) % n;
+        // The part between the cut's two traversals (q1 … q_{j'-1}) and the rest (q_{j'+1}
+        // = q0 … q_{n-1}).
+        todo.push(q[1..jj].to_vec());
+        todo.push(if jj + 1 < n {
+            q[jj + 1..].to_vec()
+        } else {
+            vec![q[0]]
+        });
+    }
+    done.sort_by_key(|l| l.iter().copied().min());
+    Some((done, cuts))
+}
+
+/// The bits of a 2D point for [`split_keyhole`] (−0 read as +0, the same point).
+pub(crate) fn key2(p: &Point2) -> [u64; 3] {
+    [(p.x + 0.0).to_bits(), (p.y + 0.0).to_bits(), 0]
 }
 
 /// The single-contour checks of a 2D contour, in this order: coordinates, repeated
@@ -853,8 +973,37 @@ pub fn validate_level(
             Err(d) => return Err(err(Some(ci), c.source.clone(), d)),
         }
     }
+    if options.fix_repeated {
+        let split = split_keyholes_in(
+            level_index,
+            &mut level.contours,
+            &mut kept_maps,
+            repairs,
+            |c| (c.points.as_slice(), &c.source),
+            key2,
+            |c, points| Contour {
+                points,
+                source: c.source.clone(),
+            },
+            |pts| {
+                if distinct_up_to_3(pts) < 3 {
+                    return Err(ContourDefect::TooFewVertices {
+                        distinct: distinct_up_to_3(pts),
+                    });
+                }
+                if all_collinear(pts) {
+                    return Err(ContourDefect::ZeroArea);
+                }
+                Ok(())
+            },
+        );
+        if let Err((ci, source, d)) = split {
+            return Err(err(Some(ci), source, d));
+        }
+    }
     let views: Vec<&[Point2]> = level.contours.iter().map(|c| c.points.as_slice()).collect();
     check_level_edges(&views).map_err(|(ci, d)| {
+        let d = keyhole_or(d, &level.contours[ci].points, key2);
         let d = match d {
             ContourDefect::ContoursMeet {
                 edge,
@@ -881,6 +1030,74 @@ pub fn validate_level(
             d.remap(kept_maps[ci].as_deref()),
         )
     })
+}
+
+/// A self-intersection of a contour that has a keyhole cut is reported as the cut (its edges
+/// in the contour's current numbering, remapped by the caller like the others).
+pub(crate) fn keyhole_or<T: Copy>(
+    d: ContourDefect,
+    points: &[T],
+    key: impl Fn(&T) -> [u64; 3],
+) -> ContourDefect {
+    match d {
+        ContourDefect::SelfIntersection { proper: false, .. } => {
+            match keyhole_cut(points, key, false) {
+                Some((edge, other_edge)) => ContourDefect::KeyholeCut { edge, other_edge },
+                None => d,
+            }
+        }
+        d => d,
+    }
+}
+
+/// Splits the keyhole contours of a level or section (fix-repeated option): each becomes its
+/// loops, in its place, with the same source, and is reported. `kept_maps` (per contour, the
+/// as-read index of each vertex, None for the identity) follows. `parts` gives a contour's
+/// points and source, `make` a contour of the same kind with other points, `check` the
+/// single-contour checks each loop must pass (an error gives the loop's index on the level,
+/// the contour's source and the defect with as-read indices; the level is then left partly
+/// split, which does not matter: the validation has failed).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn split_keyholes_in<C, T: Copy>(
+    level_index: usize,
+    contours: &mut Vec<C>,
+    kept_maps: &mut Vec<Option<Vec<usize>>>,
+    repairs: &mut Vec<Repair>,
+    parts: impl Fn(&C) -> (&[T], &SourceRef),
+    key: impl Fn(&T) -> [u64; 3] + Copy,
+    make: impl Fn(&C, Vec<T>) -> C,
+    check: impl Fn(&[T]) -> Result<(), ContourDefect>,
+) -> Result<(), (usize, SourceRef, ContourDefect)> {
+    let mut out = Vec::with_capacity(contours.len());
+    let mut maps = Vec::with_capacity(kept_maps.len());
+    for (ci, (c, map)) in contours.drain(..).zip(kept_maps.drain(..)).enumerate() {
+        let (points, source) = parts(&c);
+        let Some((loops, cuts)) = split_keyhole(points, key) else {
+            out.push(c);
+            maps.push(map);
+            continue;
+        };
+        repairs.push(Repair::SplitKeyhole {
+            level: level_index,
+            contour: ci,
+            source: source.clone(),
+            cuts,
+            loops: loops.len(),
+        });
+        let back = |i: usize| map.as_deref().and_then(|m| m.get(i).copied()).unwrap_or(i);
+        for l in loops {
+            let pts: Vec<T> = l.iter().map(|&i| points[i]).collect();
+            let as_read: Vec<usize> = l.iter().map(|&i| back(i)).collect();
+            if let Err(d) = check(&pts) {
+                return Err((out.len(), source.clone(), d.remap(Some(&as_read))));
+            }
+            maps.push(Some(as_read));
+            out.push(make(&c, pts));
+        }
+    }
+    *contours = out;
+    *kept_maps = maps;
+    Ok(())
 }
 
 /// Records one [`Repair::RemovedSpike`] per spike tip and one [`Repair::RemovedRepeated`] per

@@ -244,7 +244,8 @@ pub(crate) fn finish(
             Repair::RemovedRepeated { source, vertex, .. }
             | Repair::RemovedSpike { source, vertex, .. } => (source, Some(*vertex)),
             Repair::NotExactlyPlanar { source, .. }
-            | Repair::PlaneWithoutMaterial { source, .. } => (source, None),
+            | Repair::PlaneWithoutMaterial { source, .. }
+            | Repair::SplitKeyhole { source, .. } => (source, None),
             Repair::Rotated { .. }
             | Repair::LevelWithoutContours { .. }
             | Repair::CloseLevels { .. } => continue,
