@@ -350,3 +350,56 @@ fn repeated_point_notes_name_file_and_line() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The bunny (genus 0) sliced at 20 planes: its first reconstruction has a handle inside slab
+/// 5–6 (README, known limits until session 13); the redo without Steiner cones there is kept,
+/// said in a note naming the slab and both genera, recorded in `--stats` (`cone_redo`, its time
+/// in `earlier_attempts`), and the mesh written is the bunny's genus.
+#[test]
+fn redo_without_cones_is_a_note() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-psm-cli-redo-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bunny =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/meshes/bunny.obj");
+    run_ok(
+        &dir,
+        &[
+            "slice",
+            bunny.to_str().unwrap(),
+            "--planes",
+            "20",
+            "-o",
+            "b20.slc",
+        ],
+    );
+    let err = run_ok(
+        &dir,
+        &[
+            "reconstruct",
+            "b20.slc",
+            "-o",
+            "b20.ply",
+            "-q",
+            "--stats",
+            "s.json",
+        ],
+    );
+    assert!(
+        err.contains("1 handle(s) closed within slabs (levels 5-6; genus 1): redone without Steiner cones there, genus 0"),
+        "{err}"
+    );
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("s.json")).unwrap()).unwrap();
+    assert_eq!(stats["cone_redo"][0]["genus_after"], 0, "{stats}");
+    assert_eq!(stats["slab_handles"], serde_json::json!([]), "{stats}");
+    assert!(
+        stats["seconds"]["earlier_attempts"].as_f64().unwrap() > 0.0,
+        "{stats}"
+    );
+    let report = check(&read_mesh(dir.join("b20.ply")).unwrap());
+    assert!(report.is_ok(), "{report}");
+    let genus: Vec<Option<u32>> = report.components.iter().map(|c| c.genus).collect();
+    assert_eq!(genus, [Some(0)]);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -162,6 +162,16 @@ fn bunny_sliced_60() {
     compare("meshes/bunny.obj", 60, &[0]);
 }
 
+/// The bunny at 20 planes had genus 1 (sessions 7–12): a Steiner cone beside an ear section
+/// joined two kept runs that the solid already joined, a handle inside slab 5–6. The handle is
+/// now found (`stats.slab_handles`) and the stack redone without cones there
+/// (`psm::redo_without_cones`): the bunny's genus 0, within one spacing and 5 % of its volume.
+/// Two forced places stay there (their departures from the cross-sections counted exactly).
+#[test]
+fn bunny_sliced_20_has_the_bunny_s_genus() {
+    compare_with("meshes/bunny.obj", 20, &[0], false);
+}
+
 /// "BODY" (141 contours, 51,846 points): refused until session 4 — contours that map to nothing
 /// on either side lost their vertices, and the repairs left non-manifold places. Now a checked
 /// mesh that keeps every input vertex, with the isolated contours closed by island caps and a
@@ -226,9 +236,22 @@ fn sliced(mesh: &TriMesh, planes: usize) -> (ContourStack, f64) {
 /// taken from the same planes (trapezoid rule is not used; the reconstruction is compared with
 /// the original's full volume minus the two end caps, bounded by spacing × cap area).
 fn compare(rel: &str, planes: usize, genus: &[i64]) {
+    compare_with(rel, planes, genus, true);
+}
+
+/// [`compare`]; with `exact_sections` false the cross-sections may depart where forced repairs
+/// acted, but the library's count of the departures must agree with the independent one.
+fn compare_with(rel: &str, planes: usize, genus: &[i64], exact_sections: bool) {
     let orig = read_mesh(data(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
     let (stack, spacing) = sliced(&orig, planes);
-    let r = run(&stack);
+    let r = if exact_sections {
+        run(&stack)
+    } else {
+        let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("reconstruction failed: {e}"));
+        assert_cross_section_stats(&stack, &r);
+        cgal_agrees(&r.mesh);
+        r
+    };
     assert_lifted(&r);
     let h = hausdorff(&orig, &r.mesh, 20_000);
     let (v0, v1) = (signed_volume(&orig), signed_volume(&r.mesh));

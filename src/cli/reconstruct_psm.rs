@@ -180,6 +180,23 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             cs.internal_points_on_levels
         );
     }
+    for redo in &r.stats.cone_redo {
+        // Not silent: the redo changes the repairs (`psm::redo_without_cones`).
+        let list: Vec<String> = redo
+            .slabs
+            .iter()
+            .map(|s| format!("{}-{}", s[0], s[1]))
+            .collect();
+        crate::errln!(
+            "delone: note: {} handle(s) closed within slabs (levels {}; genus {}): redone \
+             without Steiner cones {}, genus {} (see --stats, \"cone_redo\")",
+            redo.handles_before,
+            list.join(", "),
+            redo.genus_before,
+            if redo.everywhere { "anywhere" } else { "there" },
+            redo.genus_after
+        );
+    }
     let sh = &r.stats.slab_handles;
     if !sh.is_empty() {
         // Not silent: the genus may exceed the shape's (`psm::topology`).

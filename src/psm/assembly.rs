@@ -42,7 +42,9 @@
 //!    state, so the cross-sections are unchanged; what touched σ from inside the slab (the notch
 //!    of a branching saddle reaching a capped first level, typically) now ends at q. Accepted if
 //!    q is manifold and σ is nearer to manifold than before (a vertex touched from both slabs
-//!    takes a cone on each side); otherwise undone.
+//!    takes a cone on each side); otherwise undone. No cone goes into the slabs of
+//!    `Complex::no_cone_slabs` (the redo of `psm::redo_without_cones`: a cone joining two kept
+//!    runs that the solid already joins elsewhere makes a handle).
 //! 3. *T12 bridges* — an eliminated T12 may fill a gap around a non-manifold edge: no level's
 //!    cross-section area changes, but the T12's other Delone edge becomes a zero-width contact
 //!    with its level (`t12_bridges`).
@@ -241,6 +243,9 @@ pub struct Complex {
     /// Vertices of the tetrahedra changed (kept or not, put in or taken out of the adjacency)
     /// since the repair last looked: its rounds look for non-manifold places only there.
     pub touched: Vec<u32>,
+    /// Slabs (their lower level, in this complex's numbering) where the repairs put no Steiner
+    /// cone: the redo of a result with handles inside those slabs (`psm::reconstruct_part`).
+    pub no_cone_slabs: Vec<u32>,
 }
 
 /// How many times the forced phase treats one place in one stage (see `repair`).
@@ -965,7 +970,7 @@ impl Complex {
         };
         let z = self.level_z[lv as usize];
         for (slab, other) in [(lv, lv + 1), (lv.wrapping_sub(1), lv.wrapping_sub(1))] {
-            if other >= nlev {
+            if other >= nlev || self.no_cone_slabs.contains(&slab) {
                 continue;
             }
             let zo = self.level_z[other as usize];

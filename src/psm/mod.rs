@@ -204,11 +204,16 @@ fn reconstruct_part(
     offset: usize,
 ) -> Result<Reconstruction, PsmError> {
     let t0 = Instant::now();
-    let mut r = reconstruct_fallbacks(stack, progress, options, offset)?;
+    let mut r = reconstruct_fallbacks(stack, progress, options, offset, &[])?;
+    let redone = !r.stats.slab_handles.is_empty();
+    if redone {
+        r = redo_without_cones(stack, progress, options, offset, r);
+    }
     // `total` is the kept attempt's; when attempts were redone (each leaves its trace in the
     // statistics), the rest of the time went to them.
     let st = &r.stats;
-    if st.internal_points_fallback.is_some()
+    if redone
+        || st.internal_points_fallback.is_some()
         || st.mapping_groups.fallback.is_some()
         || !st.mapping_groups.joined.is_empty()
     {
@@ -220,15 +225,77 @@ fn reconstruct_part(
     Ok(r)
 }
 
-/// [`reconstruct_part`] without its time keeping.
+/// A result with handles inside slabs (`stats.slab_handles`), redone without Steiner cones:
+/// most such handles come from a cone that joins two kept runs the solid already joins
+/// elsewhere. Two redos: no cone in those slabs, and no cone at all (their places go to the
+/// T12 bridges and forced repairs instead). A redo is acceptable when it has fewer handles
+/// inside slabs, as many shells, and a genus lower by at least as much (the handles removed
+/// were those); of the acceptable ones the one of lowest genus, then fewest forced places,
+/// then fewest departures from the cross-sections is kept, recorded in `stats.cone_redo`.
+/// Otherwise the first result stands.
+fn redo_without_cones(
+    stack: &ContourStack,
+    progress: Option<Progress>,
+    options: &PsmOptions,
+    offset: usize,
+    first: Reconstruction,
+) -> Reconstruction {
+    let handles =
+        |r: &Reconstruction| -> i64 { r.stats.slab_handles.iter().map(|s| s.handles as i64).sum() };
+    let genus = |r: &Reconstruction| -> i64 { r.stats.shells.iter().map(|s| s.genus).sum() };
+    let departures = |r: &Reconstruction| {
+        let c = &r.stats.cross_sections;
+        c.contour_edges_missing + c.level_edges_outside + c.internal_points_on_levels
+    };
+    let flagged: Vec<u32> = first
+        .stats
+        .slab_handles
+        .iter()
+        .map(|s| (s.levels[0] - offset) as u32)
+        .collect();
+    let all: Vec<u32> = (0..stack.levels.len().saturating_sub(1) as u32).collect();
+    let (h1, g1) = (handles(&first), genus(&first));
+    let mut best: Option<(Reconstruction, bool)> = None;
+    for (slabs, everywhere) in [(flagged, false), (all, true)] {
+        let Ok(r) = reconstruct_fallbacks(stack, progress, options, offset, &slabs) else {
+            continue;
+        };
+        let (h, g) = (handles(&r), genus(&r));
+        if !(h < h1 && r.stats.shells.len() == first.stats.shells.len() && g + (h1 - h) <= g1) {
+            continue;
+        }
+        let key = |r: &Reconstruction| (genus(r), r.stats.repairs.forced_places, departures(r));
+        if best.as_ref().is_none_or(|(b, _)| key(&r) < key(b)) {
+            best = Some((r, everywhere));
+        }
+    }
+    match best {
+        Some((mut r, everywhere)) => {
+            let genus_after = genus(&r);
+            r.stats.cone_redo.push(stats::ConeRedo {
+                slabs: first.stats.slab_handles.iter().map(|s| s.levels).collect(),
+                everywhere,
+                handles_before: h1 as usize,
+                genus_before: g1,
+                genus_after,
+            });
+            r
+        }
+        None => first,
+    }
+}
+
+/// [`reconstruct_part`] without its time keeping and its redo; no Steiner cone in the slabs
+/// `no_cones` (lower levels, numbered in `stack`).
 fn reconstruct_fallbacks(
     stack: &ContourStack,
     progress: Option<Progress>,
     options: &PsmOptions,
     offset: usize,
+    no_cones: &[u32],
 ) -> Result<Reconstruction, PsmError> {
     let mut internal = 0;
-    let e = match reconstruct_2dss(stack, progress, options, offset, &mut internal) {
+    let e = match reconstruct_2dss(stack, progress, options, offset, no_cones, &mut internal) {
         Ok(r) => return Ok(r),
         Err(e) => e,
     };
@@ -243,7 +310,7 @@ fn reconstruct_fallbacks(
         ..*options
     };
     after_fallback(
-        reconstruct_2dss(stack, progress, &without, offset, &mut internal),
+        reconstruct_2dss(stack, progress, &without, offset, no_cones, &mut internal),
         e,
         "the internal points",
         |s, why| s.internal_points_fallback = Some(why),
@@ -353,6 +420,7 @@ fn reconstruct_2dss(
     progress: Option<Progress>,
     options: &PsmOptions,
     offset: usize,
+    no_cones: &[u32],
     internal: &mut usize,
 ) -> Result<Reconstruction, PsmError> {
     let mut unmapped = 0;
@@ -360,7 +428,9 @@ fn reconstruct_2dss(
     let mut joined: Vec<[usize; 2]> = Vec::new();
     let once =
         |opts: &PsmOptions, joined: &[[usize; 2]], unmapped: &mut usize, internal: &mut usize| {
-            reconstruct_once(stack, progress, opts, joined, offset, unmapped, internal)
+            reconstruct_once(
+                stack, progress, opts, joined, offset, no_cones, unmapped, internal,
+            )
         };
     let e = loop {
         match once(options, &joined, &mut unmapped, internal) {
@@ -405,12 +475,14 @@ pub const MAX_JOINED: usize = 4;
 /// `unmapped` receives the number of tetrahedra eliminated by rule 0, `internal` the number
 /// of internal points. Errors give level `i` of `stack` as `i + level_offset` (see
 /// [`reconstruct_part`]).
+#[allow(clippy::too_many_arguments)]
 fn reconstruct_once(
     stack: &ContourStack,
     progress: Option<Progress>,
     options: &PsmOptions,
     joined: &[[usize; 2]],
     level_offset: usize,
+    no_cones: &[u32],
     unmapped: &mut usize,
     internal: &mut usize,
 ) -> Result<Reconstruction, PsmError> {
@@ -690,6 +762,7 @@ fn reconstruct_once(
         nb,
         restructured: false,
         touched: Vec::new(),
+        no_cone_slabs: no_cones.to_vec(),
     };
     let mut rc = RepairCounts::default();
     let internal: Vec<Vec<[u32; 3]>> = levels

@@ -103,6 +103,20 @@ pub struct MappingGroupCounts {
     pub fallback: Option<String>,
 }
 
+/// A result with handles inside slabs replaced by its redo without Steiner cones
+/// (`psm::redo_without_cones`).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct ConeRedo {
+    /// The slabs of the first result that held handles (`[level below, level above]`).
+    pub slabs: Vec<[usize; 2]>,
+    /// Whether the kept redo had no cone anywhere (else none in `slabs` only).
+    pub everywhere: bool,
+    /// The first result's handles inside slabs and total genus, and the redo's genus.
+    pub handles_before: usize,
+    pub genus_before: i64,
+    pub genus_after: i64,
+}
+
 /// Everything `--stats` reports.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Stats {
@@ -134,6 +148,10 @@ pub struct Stats {
     /// between two adjacent levels, from contours that interlock across the slab, a handle
     /// thinner than the spacing, or a forced repair. Empty for most stacks.
     pub slab_handles: Vec<SlabHandles>,
+    /// The redos without Steiner cones that were kept (`psm::redo_without_cones`), one per
+    /// part of the stack at most. Their time, and that of redos not kept, is in
+    /// `seconds.earlier_attempts`.
+    pub cone_redo: Vec<ConeRedo>,
     pub seconds: Seconds,
 }
 
@@ -176,6 +194,7 @@ impl Stats {
         self.output_faces += o.output_faces;
         self.shells.extend(o.shells.iter().cloned());
         self.slab_handles.extend(&o.slab_handles);
+        self.cone_redo.extend(o.cone_redo.iter().cloned());
         let (s, t) = (&mut self.seconds, &o.seconds);
         s.refine += t.refine;
         s.jvd_and_elimination += t.jvd_and_elimination;
