@@ -617,11 +617,7 @@ fn validate_section(
 
 /// The bits of a point for the keyhole search (−0 read as +0, the same point).
 fn key3(p: &Point3) -> [u64; 3] {
-    [
-        (p.x + 0.0).to_bits(),
-        (p.y + 0.0).to_bits(),
-        (p.z + 0.0).to_bits(),
-    ]
+    crate::predicates::bits3(p.x, p.y, p.z)
 }
 
 /// The fold test of [`super::validate::remove_spikes`] in space: `a, b, c` collinear (exact:

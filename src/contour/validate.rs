@@ -726,7 +726,7 @@ pub(crate) fn split_keyhole<T: Copy>(
 
 /// The bits of a 2D point for [`split_keyhole`] (−0 read as +0, the same point).
 pub(crate) fn key2(p: &Point2) -> [u64; 3] {
-    [(p.x + 0.0).to_bits(), (p.y + 0.0).to_bits(), 0]
+    crate::predicates::bits3(p.x, p.y, 0.0)
 }
 
 /// The single-contour checks of a 2D contour, in this order: coordinates, repeated
@@ -985,17 +985,8 @@ pub fn validate_level(
                 points,
                 source: c.source.clone(),
             },
-            |pts| {
-                if distinct_up_to_3(pts) < 3 {
-                    return Err(ContourDefect::TooFewVertices {
-                        distinct: distinct_up_to_3(pts),
-                    });
-                }
-                if all_collinear(pts) {
-                    return Err(ContourDefect::ZeroArea);
-                }
-                Ok(())
-            },
+            // The loops keep the contour's order, so they have no repeated consecutive point.
+            |pts| check_contour_2d(&mut pts.to_vec(), false).map(|_| ()),
         );
         if let Err((ci, source, d)) = split {
             return Err(err(Some(ci), source, d));

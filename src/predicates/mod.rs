@@ -80,6 +80,17 @@ impl Point2 {
     }
 }
 
+/// The bit patterns of a point with −0 read as +0 (the same point): exact equality of
+/// coordinates as a hashable, sortable key (a reader may keep the sign of a zero that a
+/// computation does not).
+pub fn bits3(x: f64, y: f64, z: f64) -> [u64; 3] {
+    [
+        (x + 0.0).to_bits(),
+        (y + 0.0).to_bits(),
+        (z + 0.0).to_bits(),
+    ]
+}
+
 impl Point3 {
     pub const fn new(x: f64, y: f64, z: f64) -> Self {
         Point3 { x, y, z }

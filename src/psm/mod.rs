@@ -39,7 +39,7 @@ pub mod topology;
 
 use crate::contour::{ContourStack, Level};
 use crate::mesh::TriMesh;
-use crate::predicates::Point3;
+use crate::predicates::{Point3, bits3};
 use assembly::{CTet, Complex, RepairCounts};
 use elimination::Fate;
 use jvd::JvdError;
@@ -256,7 +256,13 @@ fn redo_without_cones(
     let all: Vec<u32> = (0..stack.levels.len().saturating_sub(1) as u32).collect();
     let (h1, g1) = (handles(&first), genus(&first));
     let mut best: Option<(Reconstruction, bool)> = None;
-    for (slabs, everywhere) in [(flagged, false), (all, true)] {
+    // When every slab is flagged (a two-level stack), the second redo would be the first.
+    let redos = if flagged == all {
+        vec![(flagged, false)]
+    } else {
+        vec![(flagged, false), (all, true)]
+    };
+    for (slabs, everywhere) in redos {
         let Ok(r) = reconstruct_fallbacks(stack, progress, options, offset, &slabs) else {
             continue;
         };
@@ -1084,16 +1090,6 @@ fn defect_places(
     } else {
         format!("; first at {}", places.join(", "))
     }
-}
-
-/// The bit patterns of a point with −0 read as +0 (the same point; a reader may keep the
-/// sign of a zero that the refinement does not).
-fn bits3(x: f64, y: f64, z: f64) -> [u64; 3] {
-    [
-        (x + 0.0).to_bits(),
-        (y + 0.0).to_bits(),
-        (z + 0.0).to_bits(),
-    ]
 }
 
 /// Signed volume (f64, for output only).
