@@ -133,14 +133,17 @@ fn repeated_points_refused_then_removed_with_consent() {
             ..Default::default()
         })
         .unwrap();
-    let removed: Vec<usize> = repairs
+    // The last point, the first written again, is an explicit closure (removed with or
+    // without consent, and reported as such); vertex 2 is a repeated point.
+    let removed: Vec<(usize, bool)> = repairs
         .iter()
         .map(|r| match r {
-            Repair::RemovedRepeated { vertex, .. } => *vertex,
+            Repair::RemovedRepeated { vertex, .. } => (*vertex, false),
+            Repair::RemovedClosingPoint { vertex, .. } => (*vertex, true),
             other => panic!("unexpected {other:?}"),
         })
         .collect();
-    assert_eq!(removed, vec![2, 5]);
+    assert_eq!(removed, vec![(5, true), (2, false)]);
     assert_eq!(s.levels[0].contours[0].points.len(), 4);
 }
 
@@ -792,4 +795,42 @@ fn keyhole_contours_are_refused_or_split_with_consent() {
         }]
     ));
     assert_eq!(cs.sections[0].contours.len(), 2);
+}
+
+/// A section contour written explicitly closed (its first point again at the end) loses that
+/// point without consent, reported on its last vertex; written closed twice, the second copy
+/// is still a repeated point.
+#[test]
+fn sections_explicit_closing_point_is_removed_and_reported() {
+    let plane = Plane {
+        origin: Point3::new(2.0, 0.0, 0.0),
+        normal: Point3::new(1.0, 0.0, 0.0),
+    };
+    let ring = [
+        (2.0, 0.0, 0.0),
+        (2.0, 2.0, 0.0),
+        (2.0, 2.0, 2.0),
+        (2.0, 0.0, 0.0),
+    ];
+    let mut cs = sections(plane, vec![planar(7, plane, &ring)]);
+    let r = cs.validate(&ValidationOptions::default()).unwrap();
+    assert!(
+        matches!(
+            r.as_slice(),
+            [Repair::RemovedClosingPoint { level: 0, contour: 0, vertex: 3, source }]
+                if source.contour_index == 7
+        ),
+        "{r:?}"
+    );
+    assert_eq!(cs.sections[0].contours[0].points.len(), 3);
+    let twice = [
+        (2.0, 0.0, 0.0),
+        (2.0, 2.0, 0.0),
+        (2.0, 2.0, 2.0),
+        (2.0, 0.0, 0.0),
+        (2.0, 0.0, 0.0),
+    ];
+    let mut cs = sections(plane, vec![planar(7, plane, &twice)]);
+    let e = cs.validate(&ValidationOptions::default()).unwrap_err();
+    assert_eq!(e.defect, ContourDefect::RepeatedPoint { vertex: 3 });
 }

@@ -293,12 +293,36 @@ fn slc_repeated_point() {
 }
 
 #[test]
-fn slc_closing_vertex_repeated() {
-    // The first point written again at the end: reported on the last vertex.
-    let e = slc_err(&second("1", &["0 0", "4 0", "0 4", "0 0"]));
+fn slc_closing_vertex_written_again_is_removed_and_reported() {
+    // The first point written again at the end (an explicitly closed ring, as many exporters
+    // write one): removed without consent, reported on the last vertex with its line.
+    let text = second("1", &["0 0", "4 0", "0 4", "0 0"]);
+    let input = read(text.as_bytes(), Format::Slc).expect("explicit closure is accepted");
+    assert_eq!(
+        input.stack.as_ref().unwrap().levels[1].contours[0]
+            .points
+            .len(),
+        3
+    );
+    match input.repairs.as_slice() {
+        [
+            Repair::RemovedClosingPoint {
+                level: 1,
+                contour: 0,
+                source,
+                vertex: 3,
+            },
+        ] => assert_eq!((source.line, source.contour_index), (Some(14), 1)),
+        r => panic!("repairs {r:?}"),
+    }
+    // Written twice: one closing point goes, the other is still a repeated point.
+    let e = slc_err(&second("1", &["0 0", "4 0", "0 4", "0 0", "0 0"]));
     let (_, d) = defect(&e);
     assert_eq!(d, &ContourDefect::RepeatedPoint { vertex: 3 });
-    assert_eq!((e.line, e.contour), (Some(14), Some(1)));
+    // A triangle "a b a" is not a closed ring: refused as before.
+    let e = slc_err(&second("1", &["0 0", "4 0", "0 0"]));
+    let (_, d) = defect(&e);
+    assert_eq!(d, &ContourDefect::RepeatedPoint { vertex: 2 });
 }
 
 #[test]

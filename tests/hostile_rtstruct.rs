@@ -548,3 +548,67 @@ fn rt_keyhole_contour_is_named_or_split_with_consent() {
     let st = i.stack.unwrap();
     assert!(st.levels.iter().all(|l| l.contours.len() == 2));
 }
+
+/// CLOSEDPLANAR_XOR contours (the standard's later type: a plane's contours combined by
+/// exclusive or) are read as CLOSED_PLANAR ones, mixed or not: a square with a square inside it
+/// is a square with a hole either way. A type neither closed one is still refused.
+#[test]
+fn rt_closedplanar_xor_is_read_as_closed_planar() {
+    let inner = |z: f64| -> Vec<[f64; 3]> {
+        [(1.0, 1.0), (3.0, 1.0), (3.0, 3.0), (1.0, 3.0)]
+            .map(|(x, y)| [x, y, z])
+            .to_vec()
+    };
+    let items = vec![
+        Item::closed(&square(0.0)).with_type("CLOSEDPLANAR_XOR"),
+        Item::closed(&inner(0.0)).with_type("CLOSEDPLANAR_XOR"),
+        Item::closed(&square(1.0)),
+        Item::closed(&inner(1.0)).with_type("CLOSEDPLANAR_XOR"),
+    ];
+    let i = read_roi(&rtstruct(&[roi(1, "Ring", items)]), "Ring").unwrap();
+    let forests = &i.stack_forests;
+    assert_eq!(forests.len(), 2);
+    for f in forests {
+        let depths: Vec<u32> = f.nodes.iter().map(|n| n.depth).collect();
+        assert_eq!(depths, [0, 1], "outer wall and hole on each level");
+    }
+    let e = err(
+        &rtstruct(&[roi(
+            1,
+            "Xor",
+            vec![Item::closed(&square(0.0)).with_type("CLOSEDPLANAR_OR")],
+        )]),
+        "Xor",
+    );
+    assert!(
+        matches!(&e.kind, ReadErrorKind::NotClosedPlanar { geometric_type, .. }
+            if geometric_type == "CLOSEDPLANAR_OR"),
+        "{e}"
+    );
+}
+
+/// A contour written explicitly closed (its first point again at the end, as several planning
+/// systems export them) is read without any option: the point is removed and reported with
+/// the contour's item index.
+#[test]
+fn rt_explicitly_closed_contour_is_read_and_reported() {
+    let closed = |z: f64| {
+        let mut s = square(z).to_vec();
+        s.push(s[0]);
+        s
+    };
+    let items = vec![Item::closed(&closed(0.0)), Item::closed(&square(1.0))];
+    let i = read_roi(&rtstruct(&[roi(1, "Box", items)]), "Box").unwrap();
+    assert_eq!(i.stack.as_ref().unwrap().point_count(), 8);
+    match i.repairs.as_slice() {
+        [
+            r @ delone::contour::Repair::RemovedClosingPoint {
+                vertex: 4, source, ..
+            },
+        ] => {
+            assert_eq!(source.contour_index, 0);
+            assert!(r.to_string().contains("closure is implicit"), "{r}");
+        }
+        r => panic!("repairs {r:?}"),
+    }
+}

@@ -249,29 +249,12 @@ fn pydicom_bare_dataset() {
     let names: Vec<&str> = rois.iter().map(|r| r.name.as_str()).collect();
     assert_eq!(names, vec!["patient", "Isocenter 1", "Isocenter 2"]);
     assert_eq!((rois[0].contours, rois[0].points), (3, 17));
-    // Each contour repeats its first point at the end: refused without consent…
-    let e = read(
-        "rtstruct/pydicom_rtstruct.dcm",
-        &ReadOptions {
-            roi: Some("patient".into()),
-            ..Default::default()
-        },
-    )
-    .unwrap_err();
-    assert!(matches!(
-        e.kind,
-        ReadErrorKind::Contour {
-            defect: delone::contour::ContourDefect::RepeatedPoint { .. },
-            ..
-        }
-    ));
-    assert_eq!(e.contour, Some(0));
-    // …and with consent each removal is reported.
+    // Each contour repeats its first point at the end (an explicit closure): read without
+    // consent, each removal reported as such, on its contour's last vertex.
     let input = read(
         "rtstruct/pydicom_rtstruct.dcm",
         &ReadOptions {
             roi: Some("patient".into()),
-            fix_repeated: true,
             ..Default::default()
         },
     )
@@ -280,6 +263,21 @@ fn pydicom_bare_dataset() {
     assert_eq!(st.contour_count(), 3);
     assert_eq!(st.point_count() + input.repairs.len(), 17);
     assert_eq!(input.repairs.len(), 3);
+    for r in &input.repairs {
+        match r {
+            delone::contour::Repair::RemovedClosingPoint {
+                level,
+                contour,
+                vertex,
+                ..
+            } => {
+                // The last point as read: the kept contour has exactly the points before it.
+                assert_eq!(st.levels[*level].contours[*contour].points.len(), *vertex);
+                assert!(r.to_string().contains("pydicom_rtstruct.dcm"), "{r}");
+            }
+            r => panic!("unexpected repair {r:?}"),
+        }
+    }
 }
 
 #[test]
@@ -380,7 +378,7 @@ fn error_display_is_one_line_with_file_and_line() {
     let e = read(
         "rtstruct/pydicom_rtstruct.dcm",
         &ReadOptions {
-            roi: Some("patient".into()),
+            roi: Some("Isocenter 1".into()),
             ..Default::default()
         },
     )

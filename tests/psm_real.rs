@@ -104,13 +104,13 @@ fn forced_roi(roi: &str) -> Reconstruction {
 /// pydicom's test RT Structure Set, ROI "patient": a 400 × 300 box over z = −200 … −180 whose
 /// two upper rectangles carry a fifth, collinear vertex (200, −0) — a zero with its sign, which
 /// the input check once failed to match against the mesh's +0 and refused as lost. Read with
-/// `fix_repeated` (each contour repeats its first vertex at the end, reported by the reader).
+/// the default options: each contour repeats its first vertex at the end, which the reader
+/// removes and reports (`Repair::RemovedClosingPoint`).
 /// The volume of a box is known: 400 × 300 × 20.
 #[test]
 fn rt_pydicom_box_with_a_collinear_vertex() {
     let opts = ReadOptions {
         roi: Some("patient".into()),
-        fix_repeated: true,
         ..ReadOptions::default()
     };
     let p = data("rtstruct/pydicom_rtstruct.dcm");

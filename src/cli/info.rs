@@ -124,6 +124,7 @@ fn summarise(path: &std::path::Path, input: &ContourInput) -> Summary {
                     matches!(
                         r,
                         crate::contour::Repair::RemovedRepeated { .. }
+                            | crate::contour::Repair::RemovedClosingPoint { .. }
                             | crate::contour::Repair::RemovedSpike { .. }
                     )
                 })

@@ -49,7 +49,7 @@ pub use forest::{
 pub use sections::{Planarity, SectionFrame, StackConversion};
 pub use validate::{
     CLOSE_LEVELS_RATIO, ContourDefect, ContourError, Repair, ValidationOptions, ValidationReport,
-    close_levels,
+    close_levels, drop_closing_point,
 };
 
 /// Index of a contour within its level (or section): a `u32` newtype, as every id of the crate.

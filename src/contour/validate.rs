@@ -275,6 +275,17 @@ pub struct ValidationOptions {
 /// A change made (with consent) or a deviation accepted during validation; always reported.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Repair {
+    /// The contour was written explicitly closed — its last point equal to its first, as many
+    /// RT Structure Set and GIS exports write a ring — and that last point was removed, since
+    /// closure is implicit ([`drop_closing_point`]). Done without `fix_repeated`: the point is a
+    /// convention of the writer, not a defect, and the region is unchanged. `vertex` is its
+    /// index as read (the last).
+    RemovedClosingPoint {
+        level: usize,
+        contour: usize,
+        source: SourceRef,
+        vertex: usize,
+    },
     /// A repeated consecutive point was removed: `vertex` is its index as read.
     RemovedRepeated {
         level: usize,
@@ -390,6 +401,20 @@ impl fmt::Display for Repair {
     /// reader sets the line of the removed vertex itself where it knows each vertex's line).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            Repair::RemovedClosingPoint {
+                level,
+                source,
+                vertex,
+                ..
+            } => {
+                write_place(f, source)?;
+                write!(
+                    f,
+                    "contour {}: level {level}: removed vertex {vertex}, the first point written \
+                     again to close the contour (closure is implicit)",
+                    source.contour_index
+                )
+            }
             Repair::RemovedRepeated {
                 level,
                 source,
@@ -612,6 +637,18 @@ pub(crate) fn remove_spikes<T: Copy + PartialEq>(
 /// refuses them).
 pub(crate) fn folds_2d(a: Point2, b: Point2, c: Point2) -> bool {
     orient2d(a, b, c) == Sign::Zero && (on_segment(a, b, c) || on_segment(b, c, a))
+}
+
+/// Removes the last point of a contour written explicitly closed (at least four points, the
+/// last exactly equal to the first) and returns its index as read, or None. Only one such
+/// point goes: a contour that repeats its first point several times at the end still has a
+/// repeated point, refused or removed as any other.
+pub fn drop_closing_point<T: Copy + PartialEq>(points: &mut Vec<T>) -> Option<usize> {
+    let n = points.len();
+    (n >= 4 && points[0] == points[n - 1]).then(|| {
+        points.pop();
+        n - 1
+    })
 }
 
 /// [`repeated`], then with `fix` [`remove_spikes`] under `folds`: the consented removals of a
@@ -962,6 +999,14 @@ pub fn validate_level(
     }
     let mut kept_maps: Vec<Option<Vec<usize>>> = Vec::with_capacity(level.contours.len());
     for (ci, c) in level.contours.iter_mut().enumerate() {
+        if let Some(vertex) = drop_closing_point(&mut c.points) {
+            repairs.push(Repair::RemovedClosingPoint {
+                level: level_index,
+                contour: ci,
+                source: c.source.clone(),
+                vertex,
+            });
+        }
         let n0 = c.points.len();
         match check_contour_2d(&mut c.points, options.fix_repeated) {
             Ok(removed) => {

@@ -242,6 +242,7 @@ pub(crate) fn finish(
     for r in &mut repairs {
         let (source, vertex) = match r {
             Repair::RemovedRepeated { source, vertex, .. }
+            | Repair::RemovedClosingPoint { source, vertex, .. }
             | Repair::RemovedSpike { source, vertex, .. } => (source, Some(*vertex)),
             Repair::NotExactlyPlanar { source, .. }
             | Repair::PlaneWithoutMaterial { source, .. }

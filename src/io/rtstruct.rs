@@ -33,7 +33,11 @@
 //!   number another ROI of StructureSetROISequence shares is refused with
 //!   [`ReadErrorKind::DuplicateRoiNumber`] (its contours cannot be attributed). Without a
 //!   request, the only ROI with contours is read; with several the refusal lists them.
-//! * A surface needs CLOSED_PLANAR contours: an ROI with any other geometric type (OPEN_PLANAR,
+//! * A surface needs closed contours: CLOSED_PLANAR, or CLOSEDPLANAR_XOR (a later type of the
+//!   standard: the contours of one plane combined by exclusive or). Both are read the same way,
+//!   since the nesting forest already takes a plane's region as the exclusive or of its
+//!   contours' interiors (a contour inside another bounds a hole; SPEC.md §1), and both may be
+//!   mixed in one ROI. An ROI with any other geometric type (OPEN_PLANAR,
 //!   POINT, …) is refused with [`ReadErrorKind::NotClosedPlanar`] at its first such contour
 //!   (with how many there are), a contour without ContourGeometricType with a
 //!   [`ReadErrorKind::Dicom`] error naming it, an ROI without contours with
@@ -584,7 +588,7 @@ fn read_roi_in(obj: &InMemDicomObject, roi: Option<&str>) -> Result<(Raw, String
         .collect();
     if let Some(first) = types
         .iter()
-        .position(|t| t.as_deref() != Some("CLOSED_PLANAR"))
+        .position(|t| !matches!(t.as_deref(), Some("CLOSED_PLANAR" | "CLOSEDPLANAR_XOR")))
     {
         let Some(t) = &types[first] else {
             return Err(dicom_err(format!(
