@@ -53,8 +53,12 @@ fn reconstruct_without_argument_writes_a_checked_mesh() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(stdout.contains("knot1_60.ply"), "{stdout}");
-    // The summary gives the shells by genus: the knot is one torus.
-    assert!(stdout.contains("1 shell(s): 1 of genus 1 ->"), "{stdout}");
+    // The summary gives the shells by genus (the knot is one torus) and the volume, the same
+    // as `--stats` writes.
+    assert!(
+        stdout.contains("1 shell(s): 1 of genus 1; volume "),
+        "{stdout}"
+    );
     let mesh = read_mesh(dir.join("knot1_60.ply")).unwrap();
     let report = check(&mesh);
     assert!(report.is_ok(), "{report}");
@@ -82,6 +86,16 @@ fn reconstruct_without_argument_writes_a_checked_mesh() {
     assert_eq!(stats["seconds"]["earlier_attempts"], 0.0, "{stats}");
     // The knot's handle runs along the tube through all the levels: no slab closes one.
     assert_eq!(stats["slab_handles"], serde_json::json!([]), "{stats}");
+    // The volume printed (six digits) is the written mesh's.
+    let printed: f64 = stdout
+        .split("; volume ")
+        .nth(1)
+        .and_then(|t| t.split_whitespace().next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("no volume in {stdout}"));
+    let v = mesh.signed_volume();
+    assert!((printed - v).abs() <= 1e-5 * v, "{printed} vs {v}");
+    assert!((stats["measures"]["volume"].as_f64().unwrap() - v).abs() <= 1e-9 * v);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -401,5 +415,38 @@ fn redo_without_cones_is_a_note() {
     assert!(report.is_ok(), "{report}");
     let genus: Vec<Option<u32>> = report.components.iter().map(|c| c.genus).collect();
     assert_eq!(genus, [Some(0)]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// An RT Structure Set's coordinates are millimetres: the summary gives the volume in mm³ and
+/// cm³. pydicom's ROI "patient" is a 400 × 300 box over 20 mm (2,400 cm³), its contours
+/// written explicitly closed, which is read without an option and noted.
+#[test]
+fn rt_volume_is_in_cubic_millimetres_and_centimetres() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-psm-cli-rtvol-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rt = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/rtstruct/pydicom_rtstruct.dcm");
+    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+        .args(["reconstruct", rt.to_str().unwrap(), "--roi", "patient"])
+        .args(["-o", "box.ply"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stdout.contains("volume 2400000 mm³ = 2400.00 cm³"),
+        "{stdout}"
+    );
+    assert_eq!(
+        stderr.matches("the first point written again").count(),
+        3,
+        "{stderr}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -645,3 +645,71 @@ fn interlocking_cs_close_a_handle_within_one_slab() {
     }];
     assert_eq!(r.stats.slab_handles, want);
 }
+
+/// The measures in `--stats` (f64, reported) on solids whose volume and area are known: a
+/// regular 40-gon of radius 10 moved by (3, 1) on each of four levels 2 apart is a sheared
+/// prism — volume A · 6 (Cavalieri), area 2A plus three rings of parallelograms, each spanned
+/// by a polygon edge and the shift (3, 1, 2) — by the mesh and, for the volume, by the
+/// trapezoid rule on the contour areas; the hollow sphere holding a ball has two outward
+/// shells and a cavity of negative volume, which add up to the solid's volume.
+#[test]
+fn measures_give_a_sheared_prism_s_volume_and_area() {
+    use delone::predicates::Point2;
+    let n = 40;
+    let poly: Vec<Point2> = (0..n)
+        .map(|i| {
+            let t = std::f64::consts::TAU * i as f64 / n as f64;
+            Point2::new(10.0 * t.cos(), 10.0 * t.sin())
+        })
+        .collect();
+    let edges = || (0..n).map(|i| (poly[i], poly[(i + 1) % n]));
+    let area: f64 = edges().map(|(p, q)| 0.5 * (p.x * q.y - q.x * p.y)).sum();
+    // |e × s| for e = q − p in the plane and s = (3, 1, 2).
+    let side: f64 = edges()
+        .map(|(p, q)| {
+            let (ex, ey) = (q.x - p.x, q.y - p.y);
+            let c = [ey * 2.0, -ex * 2.0, ex * 1.0 - ey * 3.0];
+            (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt()
+        })
+        .sum();
+    let stack = ContourStack {
+        levels: (0..4)
+            .map(|k| {
+                let (dx, dy) = (3.0 * k as f64, 1.0 * k as f64);
+                let moved = poly.iter().map(|p| Point2::new(p.x + dx, p.y + dy));
+                slicer::level(2.0 * k as f64, vec![moved.collect()])
+            })
+            .collect(),
+    };
+    let r = run(&stack);
+    assert_genus(&r, &[0]);
+    let m = r.stats.measures;
+    let (volume, total_area) = (area * 6.0, 2.0 * area + 3.0 * side);
+    assert!(
+        (m.volume - volume).abs() < 1e-9 * volume,
+        "{m:?}, want {volume}"
+    );
+    assert!((m.volume_trapezoid - volume).abs() < 1e-9 * volume, "{m:?}");
+    assert!(
+        (m.area - total_area).abs() < 1e-9 * total_area,
+        "{m:?}, want {total_area}"
+    );
+    assert!((r.stats.shells[0].volume - m.volume).abs() < 1e-9 * volume);
+
+    let r = run(&slicer::hollow_with_ball(1.0, 0.7, 0.4, 12, 24));
+    let v: Vec<f64> = r.stats.shells.iter().map(|s| s.volume).collect();
+    assert_eq!(v.iter().filter(|x| **x < 0.0).count(), 1, "{v:?}");
+    assert_eq!(v.iter().filter(|x| **x > 0.0).count(), 2, "{v:?}");
+    let m = r.stats.measures;
+    let sum: f64 = v.iter().sum();
+    assert!(
+        (sum - m.volume).abs() <= 1e-9 * m.volume.abs(),
+        "{v:?} {m:?}"
+    );
+    // Holes subtracted in the trapezoid rule: within a few per cent of the mesh's volume on
+    // the sphere's nearly ruled bands (the caps make the difference).
+    assert!(
+        (m.volume - m.volume_trapezoid).abs() < 0.05 * m.volume,
+        "{m:?}"
+    );
+}

@@ -205,3 +205,22 @@ pub fn run(cli: Cli) -> CliResult {
         Command::Render(a) => render::run(a),
     }
 }
+
+/// A volume for the summary lines, with six significant digits; in mm³ and cm³ for an RT
+/// Structure Set (whose coordinates are millimetres), in the input's units cubed otherwise.
+pub(crate) fn volume_text(volume: f64, format: crate::io::read::Format) -> String {
+    let six = |v: f64| {
+        let digits = if v == 0.0 || !v.is_finite() {
+            0
+        } else {
+            (5 - v.abs().log10().floor() as i32).clamp(0, 12) as usize
+        };
+        format!("{v:.digits$}")
+    };
+    match format {
+        crate::io::read::Format::RtStruct => {
+            format!("{} mm³ = {} cm³", six(volume), six(volume / 1000.0))
+        }
+        _ => six(volume),
+    }
+}

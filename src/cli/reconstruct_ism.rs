@@ -69,6 +69,7 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         },
     )?;
     let sections = read.sections;
+    let format = read.format;
     // Notes even with --quiet (which hides the progress bar and the summary line only).
     for r in &read.repairs {
         bar.suspend(|| crate::errln!("delone: note: {r}"));
@@ -161,19 +162,26 @@ pub fn run(args: ReconstructArgs) -> CliResult {
                 "components": report.components.len(),
                 "bytes": bytes,
             },
+            // f64, reported only: the mesh's signed volume and its area (input units).
+            "measures": {
+                "volume": report.signed_volume,
+                "area": result.mesh.area(),
+            },
         });
         std::fs::write(stats, serde_json::to_string_pretty(&json)? + "\n")
             .map_err(|e| format!("{}: {e}", stats.display()))?;
     }
     if !args.quiet {
         crate::errln!(
-            "{}: {} constraints, {} solver, residual {:.2e}, {} triangles in {} shell(s) → {}",
+            "{}: {} constraints, {} solver, residual {:.2e}, {} triangles in {} shell(s), \
+             volume {} → {}",
             input.display(),
             cs.constraints.len(),
             result.fit.implicit.solver().name(),
             result.fit.residual,
             result.mesh.triangles.len(),
             report.components.len(),
+            super::volume_text(report.signed_volume, format),
             output.display()
         );
     }

@@ -228,12 +228,16 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             .iter()
             .map(|(g, n)| format!("{n} of genus {g}"))
             .collect();
+        let m = &r.stats.measures;
         outln!(
-            "reconstructed {place}: {} vertices, {} faces, {} shell(s): {} -> {}",
+            "reconstructed {place}: {} vertices, {} faces, {} shell(s): {}; volume {} (trapezoid \
+             rule on the contour areas: {}) -> {}",
             r.stats.output_vertices,
             r.stats.output_faces,
             r.stats.shells.len(),
             genera.join(", "),
+            super::volume_text(m.volume, input.format),
+            super::volume_text(m.volume_trapezoid, input.format),
             out.display()
         )?;
     }

@@ -1988,6 +1988,9 @@ pub struct ShellInfo {
     pub vertices: usize,
     pub edges: usize,
     pub genus: i64,
+    /// Signed volume (f64, reported only): positive for an outer shell, negative for the
+    /// inward-facing shell of a cavity.
+    pub volume: f64,
 }
 
 /// The shells of a checked mesh (its components, as the mesh check counted them: for a
@@ -2002,6 +2005,7 @@ pub fn shells(report: &crate::mesh::MeshReport) -> Vec<ShellInfo> {
             vertices: c.vertices,
             edges: c.edges,
             genus: (2 - c.euler_characteristic) / 2,
+            volume: c.signed_volume,
         })
         .collect();
     out.sort_by_key(|o| std::cmp::Reverse(o.faces));

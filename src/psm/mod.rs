@@ -189,10 +189,13 @@ pub fn reconstruct_with(
     {
         return Err(PsmError::Threshold(t));
     }
-    if stack.levels.iter().any(|l| l.contours.is_empty()) {
-        return reconstruct_runs(stack, progress, options);
-    }
-    reconstruct_part(stack, progress, options, 0)
+    let mut r = if stack.levels.iter().any(|l| l.contours.is_empty()) {
+        reconstruct_runs(stack, progress, options)?
+    } else {
+        reconstruct_part(stack, progress, options, 0)?
+    };
+    r.stats.measures = stats::Measures::of(&r.mesh, stack);
+    Ok(r)
 }
 
 /// [`reconstruct_with`] on a stack whose levels all have contours: `stack` is the part of a

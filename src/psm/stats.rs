@@ -117,6 +117,63 @@ pub struct ConeRedo {
     pub genus_after: i64,
 }
 
+/// What the solid measures, in the input's units (millimetres for an RT Structure Set),
+/// computed in f64 for the report only: no decision depends on it.
+#[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
+pub struct Measures {
+    /// The mesh's signed volume (outward shells count positive, cavities negative): the
+    /// volume of the solid the shells bound.
+    pub volume: f64,
+    /// The surface area of all shells.
+    pub area: f64,
+    /// The trapezoid rule on the levels' contour areas (holes subtracted): half the sum of
+    /// the areas of two adjacent levels times their spacing, over the pairs of adjacent levels
+    /// that both have contours. What a planimetric estimate from the contours alone gives; it
+    /// differs from `volume` where the surface is not a ruled band between two contours
+    /// (branching, caps, lifted internal points), and a large difference is worth a look.
+    pub volume_trapezoid: f64,
+}
+
+impl Measures {
+    /// The measures of `mesh`, reconstructed from `stack`.
+    pub fn of(mesh: &crate::mesh::TriMesh, stack: &crate::contour::ContourStack) -> Measures {
+        let areas: Vec<Option<f64>> = stack.levels.iter().map(level_area).collect();
+        let volume_trapezoid = stack
+            .levels
+            .windows(2)
+            .zip(areas.windows(2))
+            .filter_map(|(l, a)| Some(0.5 * (a[0]? + a[1]?) * (l[1].z - l[0].z)))
+            .sum();
+        Measures {
+            volume: mesh.signed_volume(),
+            area: mesh.area(),
+            volume_trapezoid,
+        }
+    }
+}
+
+/// The area of a level's region (the contours' areas, those at odd nesting depth, the holes,
+/// subtracted), None for a level without contours.
+fn level_area(level: &crate::contour::Level) -> Option<f64> {
+    if level.contours.is_empty() {
+        return None;
+    }
+    let views: Vec<&[crate::predicates::Point2]> =
+        level.contours.iter().map(|c| c.points.as_slice()).collect();
+    let forest = crate::contour::NestingForest::build(&views);
+    Some(
+        level
+            .contours
+            .iter()
+            .zip(&forest.nodes)
+            .map(|(c, n)| {
+                let a = 0.5 * c.signed_area().abs();
+                if n.depth % 2 == 0 { a } else { -a }
+            })
+            .sum(),
+    )
+}
+
 /// Everything `--stats` reports.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Stats {
@@ -144,6 +201,8 @@ pub struct Stats {
     pub output_vertices: usize,
     pub output_faces: usize,
     pub shells: Vec<ShellInfo>,
+    /// The solid's volume and area, and the volume the contours alone suggest.
+    pub measures: Measures,
     /// Slabs in which the surface has handles of its own (`psm::topology`): handles closing
     /// between two adjacent levels, from contours that interlock across the slab, a handle
     /// thinner than the spacing, or a forced repair. Empty for most stacks.
