@@ -1,6 +1,7 @@
 //! `delone reconstruct` with no argument: the README's first command. It must write a mesh that
 //! passes the checker, with the bundled knot's genus, and say where it went.
 
+mod hostile_common;
 #[path = "support/slicer.rs"]
 mod slicer;
 
@@ -448,5 +449,81 @@ fn rt_volume_is_in_cubic_millimetres_and_centimetres() {
         3,
         "{stderr}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `--all-rois`: every ROI with closed contours, one checked mesh each, named after the ROI
+/// (a name taken twice gets the number); a POINT marker and an ROI without contours are
+/// skipped with a note; an ROI whose contours cross is named in an error while the others
+/// are still written, and the run ends with exit status 2 listing it.
+#[test]
+fn all_rois_writes_one_mesh_per_roi_and_names_the_one_that_fails() {
+    use hostile_common::{Item, roi, rtstruct, square};
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-psm-cli-allrois-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("out")).unwrap();
+    let box_at = |dx: f64| {
+        vec![
+            Item::closed(&square(0.0).map(|p| [p[0] + dx, p[1], p[2]])),
+            Item::closed(&square(1.0).map(|p| [p[0] + dx, p[1], p[2]])),
+        ]
+    };
+    let crossed = vec![
+        Item::closed(&square(0.0)),
+        Item::closed(&square(0.0).map(|p| [p[0] + 2.0, p[1] + 2.0, p[2]])),
+        Item::closed(&square(1.0)),
+    ];
+    let bytes = rtstruct(&[
+        roi(1, "Lobe A", box_at(0.0)),
+        roi(2, "Lobe_A", box_at(10.0)),
+        roi(3, "Crossed", crossed),
+        roi(
+            4,
+            "Marker",
+            vec![Item::closed(&[[1.0, 2.0, 3.0]]).with_type("POINT")],
+        ),
+        roi(5, "Empty", vec![]),
+    ]);
+    std::fs::write(dir.join("rt.dcm"), bytes).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+        .args(["reconstruct", "rt.dcm", "--all-rois", "-o", "out/m.off"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert_eq!(out.status.code(), Some(2), "{stdout}{stderr}");
+    for name in ["m_Lobe_A.off", "m_Lobe_A_2.off"] {
+        let mesh = read_mesh(dir.join("out").join(name)).unwrap();
+        assert!(check(&mesh).is_ok(), "{name}");
+        assert!((mesh.signed_volume() - 16.0).abs() < 1e-12, "{name}");
+    }
+    assert!(!dir.join("out/m_Crossed.off").exists());
+    assert!(
+        stderr.contains("ROI 4 \"Marker\": 1 contour(s) of type POINT")
+            && stderr.contains("ROI 5 \"Empty\": no contours, skipped"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("delone: error: ROI 3 \"Crossed\":")
+            && stderr.contains("2 ROI(s) reconstructed, 1 failed: ROI 3 \"Crossed\""),
+        "{stderr}"
+    );
+    // Without the directory nothing is reconstructed; without an RT input the option is refused.
+    for args in [
+        &["reconstruct", "rt.dcm", "--all-rois", "-o", "nowhere/m.ply"][..],
+        &["reconstruct", "x.slc", "--all-rois"][..],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_delone"))
+            .args(args)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

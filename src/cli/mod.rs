@@ -89,7 +89,7 @@ pub enum SolverArg {
     Fmm,
 }
 
-#[derive(Args, Debug)]
+#[derive(Args, Debug, Clone)]
 pub struct ReconstructArgs {
     /// Input contours: .slc, .cnt, .contour or .dcm (RT Structure Set). Omit for the bundled
     /// sample.
@@ -102,6 +102,13 @@ pub struct ReconstructArgs {
     /// ROI name or number (RT Structure Sets).
     #[arg(long, allow_hyphen_values = true)]
     pub roi: Option<String>,
+    /// RT Structure Sets: every ROI with closed contours, one mesh each, named
+    /// `<OUT stem>_<ROI>.<OUT extension>` (default `<INPUT stem>_<ROI>.ply`; --stats and
+    /// --preview likewise). ROIs without contours or with other contour types (POINT markers)
+    /// are skipped with a note; one that fails is named and the others still run (exit status
+    /// 2 if any failed).
+    #[arg(long, conflicts_with = "roi")]
+    pub all_rois: bool,
     /// Write run statistics as JSON.
     #[arg(long)]
     pub stats: Option<PathBuf>,

@@ -24,8 +24,145 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         )
         .into());
     }
+    if args.all_rois {
+        return all_rois(args);
+    }
     match args.method {
         Method::Psm => super::reconstruct_psm::run(args),
         Method::Ism => super::reconstruct_ism::run(args),
+    }
+}
+
+/// `--all-rois`: each ROI of an RT Structure Set with closed contours, one after the other.
+fn all_rois(args: ReconstructArgs) -> CliResult {
+    use crate::io::read::Format;
+    let Some(input) = args.input.clone() else {
+        return Err("--all-rois needs an RT Structure Set (.dcm) INPUT".into());
+    };
+    if Format::of_path(&input) != Some(Format::RtStruct) {
+        return Err(format!(
+            "{}: --all-rois needs an RT Structure Set (.dcm) INPUT",
+            input.display()
+        )
+        .into());
+    }
+    let bytes =
+        std::fs::read(&input).map_err(|e| format!("{}: cannot read: {e}", input.display()))?;
+    let rois =
+        crate::io::rtstruct::list_rois(&bytes).map_err(|e| format!("{}: {e}", input.display()))?;
+    let stem = |p: &std::path::Path| {
+        p.file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("out")
+            .to_string()
+    };
+    let (out_dir, out_stem, out_ext) = match &args.output {
+        Some(o) => (
+            o.parent().map(|d| d.to_path_buf()).unwrap_or_default(),
+            stem(o),
+            o.extension()
+                .and_then(|e| e.to_str())
+                .unwrap_or("ply")
+                .to_string(),
+        ),
+        None => (std::path::PathBuf::new(), stem(&input), "ply".to_string()),
+    };
+    // Every ROI would fail to write: said once, before any reconstruction.
+    if !out_dir.as_os_str().is_empty() && !out_dir.is_dir() {
+        return Err(format!("{}: no such directory for the meshes", out_dir.display()).into());
+    }
+    let per_roi = |p: &Option<std::path::PathBuf>, tag: &str| {
+        p.as_ref().map(|p| {
+            let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
+            p.with_file_name(format!("{}_{tag}.{ext}", stem(p)))
+        })
+    };
+    let (mut done, mut failed, mut used) = (0usize, Vec::new(), Vec::<String>::new());
+    for (i, roi) in rois.iter().enumerate() {
+        let label = if roi.in_structure_set {
+            format!("ROI {} {:?}", roi.number, roi.name)
+        } else {
+            format!("ROI {} (no name)", roi.number)
+        };
+        if roi.contours == 0 {
+            crate::errln!("delone: note: {label}: no contours, skipped");
+            continue;
+        }
+        let closed = |t: &str| matches!(t, "CLOSED_PLANAR" | "CLOSEDPLANAR_XOR");
+        if let Some((t, n)) = roi.geometric_types.iter().find(|(t, _)| !closed(t)) {
+            crate::errln!(
+                "delone: note: {label}: {n} contour(s) of type {t}, which bound no surface, \
+                 skipped"
+            );
+            continue;
+        }
+        // Selected by its name when no other ROI could match it, else by its number.
+        let unique_name = roi.in_structure_set
+            && !roi.name.is_empty()
+            && rois
+                .iter()
+                .enumerate()
+                .all(|(j, o)| j == i || (o.name != roi.name && o.number.to_string() != roi.name));
+        let key = if unique_name {
+            roi.name.clone()
+        } else {
+            roi.number.to_string()
+        };
+        // The file name's tag: the name's letters, digits, '-' and '_' (others become '_'),
+        // the number appended when that tag is taken or empty.
+        let mut tag: String = roi
+            .name
+            .chars()
+            .map(|c| {
+                if c.is_alphanumeric() || c == '-' || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        if tag.is_empty() || used.contains(&tag) {
+            tag = format!(
+                "{tag}{}{}",
+                if tag.is_empty() { "roi" } else { "_" },
+                roi.number
+            );
+        }
+        used.push(tag.clone());
+        let one = ReconstructArgs {
+            roi: Some(key),
+            all_rois: false,
+            output: Some(out_dir.join(format!("{out_stem}_{tag}.{out_ext}"))),
+            stats: per_roi(&args.stats, &tag),
+            preview: per_roi(&args.preview, &tag),
+            ..args.clone()
+        };
+        let r = match args.method {
+            Method::Psm => super::reconstruct_psm::run(one),
+            Method::Ism => super::reconstruct_ism::run(one),
+        };
+        match r {
+            Ok(_) => done += 1,
+            Err(e) => {
+                crate::errln!("delone: error: {label}: {e}");
+                failed.push(label);
+            }
+        }
+    }
+    if failed.is_empty() {
+        if done == 0 {
+            return Err(format!("{}: no ROI has closed contours", input.display()).into());
+        }
+        if !args.quiet {
+            outln!("{done} ROI(s) reconstructed")?;
+        }
+        Ok(std::process::ExitCode::SUCCESS)
+    } else {
+        Err(format!(
+            "{done} ROI(s) reconstructed, {} failed: {}",
+            failed.len(),
+            failed.join(", ")
+        )
+        .into())
     }
 }

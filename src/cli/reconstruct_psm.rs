@@ -54,9 +54,10 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         crate::errln!("delone: note: {r}");
     }
     // Errors after reading name the input as the readers' errors do.
-    let place = match &args.input {
-        Some(p) => p.display().to_string(),
-        None => format!("the bundled sample {SAMPLE_NAME}.slc"),
+    let place = match (&args.input, &args.roi) {
+        (Some(p), Some(roi)) => format!("{} (ROI {roi:?})", p.display()),
+        (Some(p), None) => p.display().to_string(),
+        (None, _) => format!("the bundled sample {SAMPLE_NAME}.slc"),
     };
     let stack = input.stack_or_err().map_err(|e| match e.file {
         Some(_) => e.to_string(),
