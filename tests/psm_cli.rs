@@ -83,8 +83,21 @@ fn reconstruct_without_argument_writes_a_checked_mesh() {
     let stats: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("stats.json")).unwrap()).unwrap();
     assert_eq!(stats["levels"], 60, "{stats}");
-    // Nothing redone on the sample: no time goes to thrown-away attempts.
-    assert_eq!(stats["seconds"]["earlier_attempts"], 0.0, "{stats}");
+    // The sample has genus 1, so it is redone without rule 2c (`psm::reconstruct_with`); the
+    // redo has the same genus and is not kept, and its time is counted apart.
+    assert_eq!(
+        stats["concavity_rule_redo"],
+        serde_json::Value::Null,
+        "{stats}"
+    );
+    assert!(
+        stats["elimination"]["t12_outside"].as_u64().unwrap() > 0,
+        "{stats}"
+    );
+    assert!(
+        stats["seconds"]["earlier_attempts"].as_f64().unwrap() > 0.0,
+        "{stats}"
+    );
     // The knot's handle runs along the tube through all the levels: no slab closes one.
     assert_eq!(stats["slab_handles"], serde_json::json!([]), "{stats}");
     // The volume printed (six digits) is the written mesh's.

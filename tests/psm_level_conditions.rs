@@ -9,7 +9,7 @@
 mod psm_level_common;
 
 use delone::delone_tree::{DeloneTree, VertexId};
-use delone::predicates::{Point2, Sign, dot_diff_sign, dot_sign};
+use delone::predicates::{Point2, Sign, bisector_crossing_side, dot_diff_sign, dot_sign};
 use delone::psm::conditions::{
     AddedBy, ConditionError, DEFAULT_MAX_ROUNDS, check_conditions, midpoint, projection,
     satisfy_condition01, satisfy_conditions,
@@ -449,4 +449,86 @@ fn dot_diff_sign_matches_rationals() {
         );
     }
     assert!(zeros > 100, "degenerate cases exercised: {zeros}");
+}
+
+/// `bisector_crossing_side(a, b, c, d)`: the side of `a → b` on which the perpendicular
+/// bisectors of `ab` and `cd` cross, against exact rationals computed independently of the
+/// predicate's formula — the crossing `v` solved from `2 v·(b − a) = |b|² − |a|²` and
+/// `2 v·(d − c) = |d|² − |c|²` by Cramer's rule, then `orient2d(a, b, v)`. Random points;
+/// crossings exactly on the line (`cd` symmetric about the midpoint of `ab`) and one ulp off;
+/// parallel bisectors (`None`).
+#[test]
+fn bisector_crossing_side_matches_rationals() {
+    use rug::Rational as Q;
+    let mut rng = rand::rngs::StdRng::seed_from_u64(13);
+    let (mut zeros, mut parallel) = (0, 0);
+    for i in 0..20000 {
+        let (a, b, c, d) = match i % 3 {
+            0 => {
+                let mut q = || p(rng.random_range(-1e3..1e3), rng.random_range(-1e3..1e3));
+                (q(), q(), q(), q())
+            }
+            1 => {
+                // Midpoint m exact; c, d = m + u and m + u turned a quarter: |m − c| = |m − d|,
+                // so the bisector of cd passes through m, on the line of ab.
+                let s = 2f64.powi(rng.random_range(-8..8));
+                let mut int = || rng.random_range(-40i32..40) as f64 * s;
+                let (ax, ay, bx, by) = (2.0 * int(), 2.0 * int(), 2.0 * int(), 2.0 * int());
+                let m = p(0.5 * (ax + bx), 0.5 * (ay + by));
+                let (ux, uy) = (int(), int());
+                // One ulp off (0 is not nudged: its neighbours are subnormal, outside the
+                // predicates' exact range).
+                let nudge = |v: f64, k: i64| {
+                    if v == 0.0 {
+                        v
+                    } else {
+                        f64::from_bits((v.to_bits() as i64 + k) as u64)
+                    }
+                };
+                let k = rng.random_range(-1i64..=1);
+                (
+                    p(ax, ay),
+                    p(bx, by),
+                    p(nudge(m.x + ux, k), m.y + uy),
+                    p(m.x - uy, m.y + ux),
+                )
+            }
+            _ => {
+                // cd parallel to ab: d − c an integer multiple of b − a.
+                let mut int = || rng.random_range(-40i32..40) as f64;
+                let (a, b) = (p(int(), int()), p(int(), int()));
+                let c = p(int(), int());
+                let k = int();
+                (a, b, c, p(c.x + k * (b.x - a.x), c.y + k * (b.y - a.y)))
+            }
+        };
+        let r = |q: Point2| (Q::from_f64(q.x).unwrap(), Q::from_f64(q.y).unwrap());
+        let (ra, rb, rc, rd) = (r(a), r(b), r(c), r(d));
+        let sq = |q: &(Q, Q)| Q::from(&q.0 * &q.0) + Q::from(&q.1 * &q.1);
+        // Rows: 2 (b − a), 2 (d − c); right-hand sides |b|² − |a|², |d|² − |c|².
+        let (m11, m12) = (Q::from(&rb.0 - &ra.0) * 2u32, Q::from(&rb.1 - &ra.1) * 2u32);
+        let (m21, m22) = (Q::from(&rd.0 - &rc.0) * 2u32, Q::from(&rd.1 - &rc.1) * 2u32);
+        let (r1, r2) = (sq(&rb) - sq(&ra), sq(&rd) - sq(&rc));
+        let det = Q::from(&m11 * &m22) - Q::from(&m12 * &m21);
+        let got = bisector_crossing_side(a, b, c, d);
+        if det.cmp0().is_eq() {
+            parallel += 1;
+            assert_eq!(got, None, "case {i}: {a:?} {b:?} {c:?} {d:?}");
+            continue;
+        }
+        let vx = (Q::from(&r1 * &m22) - Q::from(&m12 * &r2)) / &det;
+        let vy = (Q::from(&m11 * &r2) - Q::from(&r1 * &m21)) / &det;
+        let orient = Q::from(&rb.0 - &ra.0) * (vy - &ra.1) - Q::from(&rb.1 - &ra.1) * (vx - &ra.0);
+        let want = match orient.cmp0() {
+            std::cmp::Ordering::Less => Sign::Negative,
+            std::cmp::Ordering::Equal => Sign::Zero,
+            std::cmp::Ordering::Greater => Sign::Positive,
+        };
+        zeros += usize::from(want == Sign::Zero);
+        assert_eq!(got, Some(want), "case {i}: {a:?} {b:?} {c:?} {d:?}");
+    }
+    assert!(
+        zeros > 500 && parallel > 1000,
+        "zeros {zeros}, parallel {parallel}"
+    );
 }

@@ -713,3 +713,92 @@ fn measures_give_a_sheared_prism_s_volume_and_area() {
         "{m:?}"
     );
 }
+
+/// Rule 2c of `psm::elimination` (session 14): a T12 on two contour edges whose JVD vertex
+/// lies outside both, inside the convex hull of one of their contours, fills part of a
+/// concavity and is eliminated. Solids of known volume (Cavalieri: a sheared prism has its
+/// section's area times its height): a 4 × 4 square washer with a 2 × 2 hole on two levels 2
+/// apart, as written and moved by (0.125, 0.0625) on the second level — volume 24 (it was
+/// 24 + 4/3: a T12 joined two sides of the hole); a disc of radius 10 with a hole of radius 4
+/// (60 and 30 points) moved by (0.5, 0.2) per level over three levels (was 6 % too large); a
+/// five-lobed star moved by (0.3, 0.1) per level (was 0.3 % too large).
+#[test]
+fn concavities_are_not_filled_by_t12_across_them() {
+    use delone::predicates::Point2;
+    let ring = |n: usize, r0: f64, amp: f64| -> Vec<Point2> {
+        (0..n)
+            .map(|i| {
+                let t = std::f64::consts::TAU * i as f64 / n as f64;
+                let r = r0 + amp * (5.0 * t).cos();
+                Point2::new(r * t.cos(), r * t.sin())
+            })
+            .collect()
+    };
+    let sq = |c: f64, h: f64| {
+        vec![
+            Point2::new(c - h, c - h),
+            Point2::new(c + h, c - h),
+            Point2::new(c + h, c + h),
+            Point2::new(c - h, c + h),
+        ]
+    };
+    let area = |q: &[Point2]| -> f64 {
+        (0..q.len())
+            .map(|i| {
+                let (p, r) = (q[i], q[(i + 1) % q.len()]);
+                0.5 * (p.x * r.y - r.x * p.y)
+            })
+            .sum()
+    };
+    // `levels` copies of `contours`, the k-th moved by k (dx, dy) at z = dz k.
+    let sheared =
+        |contours: &[Vec<Point2>], levels: usize, (dx, dy, dz): (f64, f64, f64)| ContourStack {
+            levels: (0..levels)
+                .map(|k| {
+                    let (mx, my) = (dx * k as f64, dy * k as f64);
+                    let moved = contours
+                        .iter()
+                        .map(|c| c.iter().map(|p| Point2::new(p.x + mx, p.y + my)).collect())
+                        .collect();
+                    slicer::level(dz * k as f64, moved)
+                })
+                .collect(),
+        };
+    let washer = [sq(2.0, 2.0), sq(2.0, 1.0)];
+    let disc = [ring(60, 10.0, 0.0), ring(30, 4.0, 0.0)];
+    let star = [ring(100, 10.0, 3.0)];
+    for (what, stack, genus, want) in [
+        ("washer", sheared(&washer, 2, (0.0, 0.0, 2.0)), 1, 24.0),
+        (
+            "washer moved",
+            sheared(&washer, 2, (0.125, 0.0625, 2.0)),
+            1,
+            24.0,
+        ),
+        (
+            "disc with a hole",
+            sheared(&disc, 3, (0.5, 0.2, 2.0)),
+            1,
+            (area(&disc[0]) - area(&disc[1])) * 4.0,
+        ),
+        (
+            "star",
+            sheared(&star, 4, (0.3, 0.1, 2.0)),
+            0,
+            area(&star[0]) * 6.0,
+        ),
+    ] {
+        let r = run(&stack);
+        assert_genus(&r, &[genus]);
+        let m = r.stats.measures;
+        assert!(
+            (m.volume - want).abs() < 1e-9 * want,
+            "{what}: {m:?}, want {want}"
+        );
+        assert!(
+            r.stats.elimination.t12_outside > 0,
+            "{what}: {:?}",
+            r.stats.elimination
+        );
+    }
+}

@@ -3,8 +3,9 @@
 //! ROIs can be listed, each listed ROI read for a surface (`read_contours_from_bytes` with the
 //! ROI's name, then with its number) is `Ok` or a typed error; on `Ok` both views re-validate
 //! (`common::check_input`), the stack holds exactly the listed number of contours and at least
-//! the listed number of points (the listing counts ContourData's points; nothing may be
-//! dropped), and only `CLOSED_PLANAR` was listed for it. Reading without an ROI is refused
+//! the listed number of points less the explicit closing points it reports (the listing
+//! counts ContourData's points; nothing else may be dropped), and only `CLOSED_PLANAR` or
+//! `CLOSEDPLANAR_XOR` was listed for it. Reading without an ROI is refused
 //! unless exactly one listed ROI has contours.
 #![no_main]
 
@@ -72,12 +73,20 @@ fuzz_target!(|data: &[u8]| {
                             continue;
                         };
                         assert_eq!(stack.contour_count(), read.contours, "contours dropped");
-                        // `points` counts the points of ContourData.
-                        assert!(stack.point_count() >= read.points, "points dropped");
+                        // `points` counts the points of ContourData; an explicit closing
+                        // point (the first written again at the end) is removed and reported.
+                        let closing = input
+                            .repairs
+                            .iter()
+                            .filter(|r| {
+                                matches!(r, delone::contour::Repair::RemovedClosingPoint { .. })
+                            })
+                            .count();
+                        assert!(stack.point_count() + closing >= read.points, "points dropped");
                         assert!(
                             read.geometric_types
                                 .iter()
-                                .all(|(t, _)| t == "CLOSED_PLANAR"),
+                                .all(|(t, _)| t == "CLOSED_PLANAR" || t == "CLOSEDPLANAR_XOR"),
                             "a surface from {:?}",
                             read.geometric_types
                         );

@@ -93,6 +93,7 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         )
         .filter(|&t| t != 0.0),
         internal_points: !args.no_internal_points,
+        ..PsmOptions::default()
     };
     let result = reconstruct_with(stack, Some(cbr), &psm);
     bar.finish_and_clear();
@@ -149,6 +150,20 @@ pub fn run(args: ReconstructArgs) -> CliResult {
              reconstruction failed ({why})"
         );
     }
+    if let Some([with, without]) = r.stats.concavity_rule_redo {
+        crate::errln!(
+            "delone: note: redone without rule 2c (T12 tetrahedra filling concavities are kept, \
+             as the thesis keeps them; volumes there may be too large): genus {with} with it, \
+             {without} without (see --stats, \"concavity_rule_redo\")"
+        );
+    }
+    if let Some(why) = &r.stats.concavity_rule_fallback {
+        crate::errln!(
+            "delone: note: reconstructed without rule 2c (T12 tetrahedra filling concavities \
+             are kept, as the thesis keeps them; volumes there may be too large): with it the \
+             reconstruction failed ({why})"
+        );
+    }
     if let Some(why) = &r.stats.internal_points_fallback {
         // Not silent: the slabs have only the contours' points (module docs of psm).
         crate::errln!(
@@ -188,13 +203,19 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             .iter()
             .map(|s| format!("{}-{}", s[0], s[1]))
             .collect();
+        let how = if redo.without_concavity_rule {
+            "without rule 2c (T12 tetrahedra filling concavities kept)"
+        } else if redo.everywhere {
+            "without Steiner cones anywhere"
+        } else {
+            "without Steiner cones there"
+        };
         crate::errln!(
             "delone: note: {} handle(s) closed within slabs (levels {}; genus {}): redone \
-             without Steiner cones {}, genus {} (see --stats, \"cone_redo\")",
+             {how}, genus {} (see --stats, \"cone_redo\")",
             redo.handles_before,
             list.join(", "),
             redo.genus_before,
-            if redo.everywhere { "anywhere" } else { "there" },
             redo.genus_after
         );
     }

@@ -2,7 +2,9 @@
 //! decided with it: "is this angle obtuse" ([`dot_sign`], [`is_obtuse_at`]; condition 2 of the
 //! PSM, `psm::conditions`, and the encroachment test of the internal points, `psm::skeleton`)
 //! and the exact order of points along a direction ([`cmp_along`], [`dot_diff_sign`]; splicing
-//! points into a contour edge, `psm::conditions::split_contour_edges`).
+//! points into a contour edge, `psm::conditions::split_contour_edges`), and on which side of a
+//! segment two perpendicular bisectors cross ([`bisector_crossing_side`], from
+//! [`dot_diff_sum_sign`]; rule 2c of `psm::elimination`).
 //!
 //! The `robust` crate has no dot-product predicate, so this module carries its own small piece
 //! of Shewchuk's expansion arithmetic (Shewchuk 1997; Dekker 1971): the error-free
@@ -125,6 +127,76 @@ pub fn dot_diff_sign(a: Point2, b: Point2, c: Point2, d: Point2) -> Sign {
         grow_expansion(&mut e, h);
     }
     expansion_sign(&e)
+}
+
+/// Exact sign of `Σ (a − b)·(c − d)` over `terms`, by the expansion arithmetic of
+/// [`dot_diff_sign`] (each term's eight partial products accumulated into one expansion).
+/// Exact for coordinates in [`super::ORIENT2D_RANGE`] (degree 2).
+pub fn dot_diff_sum_sign(terms: &[(Point2, Point2, Point2, Point2)]) -> Sign {
+    let mut approx = 0.0;
+    let mut magnitude = 0.0;
+    for &(a, b, c, d) in terms {
+        let (px, py) = ((a.x - b.x) * (c.x - d.x), (a.y - b.y) * (c.y - d.y));
+        approx += px + py;
+        magnitude += px.abs() + py.abs();
+    }
+    // Per term as in `dot_diff_sign` (8ε on its absolute sum), plus one rounding per term of
+    // the sum: 16ε (ε = 2^-53) per term on the total absolute sum is safe.
+    let bound = 16.0 * f64::EPSILON * 0.5 * terms.len() as f64 * magnitude;
+    if approx > bound {
+        return Sign::Positive;
+    }
+    if -approx > bound {
+        return Sign::Negative;
+    }
+    let mut e: Vec<f64> = Vec::with_capacity(16 * terms.len());
+    for &(a, b, c, d) in terms {
+        let (ux, uxl) = two_diff(a.x, b.x);
+        let (uy, uyl) = two_diff(a.y, b.y);
+        let (vx, vxl) = two_diff(c.x, d.x);
+        let (vy, vyl) = two_diff(c.y, d.y);
+        for (p, q) in [
+            (ux, vx),
+            (ux, vxl),
+            (uxl, vx),
+            (uxl, vxl),
+            (uy, vy),
+            (uy, vyl),
+            (uyl, vy),
+            (uyl, vyl),
+        ] {
+            let (h, l) = two_prod(p, q);
+            grow_expansion(&mut e, l);
+            grow_expansion(&mut e, h);
+        }
+    }
+    expansion_sign(&e)
+}
+
+/// On which side of the line `a → b` the perpendicular bisectors of `ab` and `cd` meet:
+/// the exact sign of `orient2d(a, b, v)` for their crossing point `v`, without constructing
+/// `v`; `None` when the bisectors are parallel (`ab ∥ cd`, or `a = b`).
+///
+/// With `m` the midpoint of `ab` and `n` its normal `(b − a)` turned a quarter to the left,
+/// `v = m + t n` and `orient2d(a, b, v) = t |b − a|²`, where
+/// `t = (c + d − a − b)·(d − c) / (2 n·(d − c))`: the sign is that of the numerator,
+/// `(c − a)·(d − c) + (d − b)·(d − c)`, times that of `n·(d − c)`, which is
+/// `(rot b − rot a)·(d − c)` with `rot (x, y) = (−y, x)` (exact in f64). Both are dot
+/// products of coordinate differences ([`dot_diff_sum_sign`], [`dot_diff_sign`]). Used by
+/// rule 2c of `psm::elimination`: the crossing point is the JVD vertex of a T12 with edge
+/// `ab` on one level and `cd` on the other (the projection of its circumcentre).
+pub fn bisector_crossing_side(a: Point2, b: Point2, c: Point2, d: Point2) -> Option<Sign> {
+    let rot = |p: Point2| Point2::new(-p.y, p.x);
+    let den = dot_diff_sign(rot(b), rot(a), d, c);
+    if den == Sign::Zero || a == b {
+        return None;
+    }
+    let num = dot_diff_sum_sign(&[(c, a, d, c), (d, b, d, c)]);
+    Some(match (num, den) {
+        (Sign::Zero, _) => Sign::Zero,
+        (x, y) if x == y => Sign::Positive,
+        _ => Sign::Negative,
+    })
 }
 
 /// Exact order of `p` and `q` along the direction `t → h`: by the parameter of their

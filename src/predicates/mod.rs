@@ -46,7 +46,9 @@ pub mod dot;
 pub mod exact_sum;
 pub mod plane_filter;
 
-pub use dot::{cmp_along, dot_diff_sign, dot_sign, is_obtuse_at};
+pub use dot::{
+    bisector_crossing_side, cmp_along, dot_diff_sign, dot_diff_sum_sign, dot_sign, is_obtuse_at,
+};
 pub use exact_sum::ExactSum;
 pub use plane_filter::PlaneFilter;
 

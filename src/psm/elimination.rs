@@ -34,6 +34,22 @@
 //!    triangles is internal. A T12 with an edge on the external Voronoi skeleton (EVS) is thus
 //!    eliminated.
 //!
+//!    **2c. T12 in a concavity** (ours): a T12 whose two Delone edges are both contour edges
+//!    is 1-solid and 2-solid, yet where the material is concave — a hole, the notch of a star
+//!    — it can join two different sides of the concavity and fill a corner of it. Every check
+//!    passes and the cross-sections are exact; only the volume is wrong (a 4 × 4 square washer
+//!    with a 2 × 2 hole on two levels: 24 + 4/3 instead of 24; a disc with a hole, sheared:
+//!    +6 %). Such a T12 is eliminated (`Outside`) when its JVD vertex `v` — the crossing of
+//!    its two edges' perpendicular bisectors, the projection of its circumcentre — lies
+//!    strictly on the outer side of both contour edges (to their right, the material being on
+//!    the left; exact, `predicates::bisector_crossing_side`) **and** inside the convex hull of
+//!    the contour of one of the two edges (exact `orient2d` on `v` rounded once to f64, as
+//!    every constructed point). The hull condition keeps the walls of slanted convex tubes:
+//!    there the bisectors of the T12's edges are nearly parallel and cross far outside both
+//!    contours, and the T12 belongs to the tube (without it, sheared circles lost 0.5–12 % of
+//!    their volume). A crossing on an edge's line, parallel bisectors, or a `v` that does not
+//!    round to a finite point keep the T12 (rule 2 alone decides).
+//!
 //!    **2b. Detached T12** (ours; the thesis leaves these as non-manifold situations, §11.2.2):
 //!    around a contour edge of either level the slab's tetrahedra form a fan, from the Ti on
 //!    the edge's internal triangle through T12 tetrahedra (ordered as the edge's Voronoi edge
@@ -59,6 +75,7 @@
 
 use super::level::RefinedLevel;
 use super::slab::{NO_TET, Tet, TetKind};
+use crate::predicates::{Point2, Sign, bisector_crossing_side, lex_cmp2, orient2d};
 
 /// Why a tetrahedron was eliminated (or not).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,6 +93,9 @@ pub enum Fate {
     /// Rule 0: has a vertex in a region that the 2DSS maps to Φ on the slab's other level, or
     /// vertices in regions of two different mapping groups.
     Unmapped,
+    /// Rule 2c: T12 on two contour edges whose JVD vertex lies outside both, in the convex
+    /// hull of one of their contours (a T12 filling part of a concavity).
+    Outside,
 }
 
 /// Counters of the elimination (summed over slabs in the run statistics).
@@ -89,6 +109,9 @@ pub struct EliminationCounts {
     pub external_t2: usize,
     pub t12_not_solid: usize,
     pub t12_detached: usize,
+    /// Rule 2c: T12 in a concavity (JVD vertex outside both contour edges, inside the convex
+    /// hull of one of their contours).
+    pub t12_outside: usize,
     pub non_solid_t1: usize,
     pub non_solid_t2: usize,
     pub kept_t1: usize,
@@ -104,6 +127,7 @@ impl EliminationCounts {
         self.external_t2 += o.external_t2;
         self.t12_not_solid += o.t12_not_solid;
         self.t12_detached += o.t12_detached;
+        self.t12_outside += o.t12_outside;
         self.non_solid_t1 += o.non_solid_t1;
         self.non_solid_t2 += o.non_solid_t2;
         self.kept_t1 += o.kept_t1;
@@ -138,12 +162,13 @@ pub struct PhiVertices {
 }
 
 /// Applies rules 0–3 to the tetrahedra of the slab `lo`–`hi` (vertex ids slab-local); rule 0
-/// only with `phi`.
+/// only with `phi`, rule 2c only with `concavity_rule`.
 pub fn eliminate(
     lo: &RefinedLevel,
     hi: &RefinedLevel,
     tets: &[Tet],
     phi: Option<&PhiVertices>,
+    concavity_rule: bool,
 ) -> (Vec<Fate>, EliminationCounts) {
     let mut fate = Vec::with_capacity(tets.len());
     let mut c = EliminationCounts::default();
@@ -173,6 +198,7 @@ pub fn eliminate(
             groups.next().is_some_and(|g| groups.any(|h| h != g))
         })
     };
+    let mut hulls = [ConvexHulls::new(lo), ConvexHulls::new(hi)];
     for t in tets {
         if unmapped(t) {
             c.unmapped += 1;
@@ -198,6 +224,10 @@ pub fn eliminate(
             {
                 c.t12_not_solid += 1;
                 Fate::NotSolid
+            }
+            TetKind::T12 if concavity_rule && in_concavity(lo, hi, t.e1, t.e2, &mut hulls) => {
+                c.t12_outside += 1;
+                Fate::Outside
             }
             _ => Fate::Kept,
         };
@@ -261,6 +291,158 @@ pub fn eliminate(
         }
     }
     (fate, c)
+}
+
+/// The convex hulls of a level's contours (counter-clockwise, exact turns), computed when
+/// first asked for.
+struct ConvexHulls<'a> {
+    level: &'a RefinedLevel,
+    hulls: Vec<Option<Vec<Point2>>>,
+}
+
+impl<'a> ConvexHulls<'a> {
+    fn new(level: &'a RefinedLevel) -> Self {
+        ConvexHulls {
+            level,
+            hulls: vec![None; level.contours.len()],
+        }
+    }
+
+    /// Whether `v` lies strictly inside the convex hull of the contour through vertex `x`.
+    fn contains(&mut self, x: u32, v: Point2) -> bool {
+        let lv = self.level;
+        let Some(slot) = lv
+            .vertex_contour
+            .get(x as usize)
+            .and_then(|&ci| self.hulls.get_mut(ci as usize))
+        else {
+            return false;
+        };
+        let ci = lv.vertex_contour[x as usize] as usize;
+        let hull = slot.get_or_insert_with(|| {
+            let pts: Vec<Point2> = lv.contours[ci]
+                .iter()
+                .map(|&i| lv.points[i as usize])
+                .collect();
+            convex_hull(pts)
+        });
+        inside_convex(hull, v)
+    }
+}
+
+/// Andrew's monotone chain with exact turns: the hull's vertices counter-clockwise, without
+/// collinear ones.
+fn convex_hull(mut pts: Vec<Point2>) -> Vec<Point2> {
+    pts.sort_by(|p, q| lex_cmp2(*p, *q));
+    pts.dedup();
+    if pts.len() < 3 {
+        return pts;
+    }
+    let mut hull: Vec<Point2> = Vec::with_capacity(pts.len() + 1);
+    for pass in 0..2 {
+        let start = hull.len();
+        let chain: Box<dyn Iterator<Item = &Point2>> = if pass == 0 {
+            Box::new(pts.iter())
+        } else {
+            Box::new(pts.iter().rev())
+        };
+        for &p in chain {
+            while hull.len() >= start + 2
+                && orient2d(hull[hull.len() - 2], hull[hull.len() - 1], p) != Sign::Positive
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+/// Whether `v` lies strictly inside the counter-clockwise convex polygon `hull` (exact; a
+/// binary search for the wedge from `hull[0]` holding `v`).
+fn inside_convex(hull: &[Point2], v: Point2) -> bool {
+    let n = hull.len();
+    if n < 3 {
+        return false;
+    }
+    let o = hull[0];
+    if orient2d(o, hull[1], v) != Sign::Positive || orient2d(hull[n - 1], o, v) != Sign::Positive {
+        return false;
+    }
+    // The last k in 1..n−1 with v strictly left of o → hull[k].
+    let (mut lo, mut hi) = (1, n - 1);
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if orient2d(o, hull[mid], v) == Sign::Positive {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    orient2d(hull[lo], hull[lo + 1], v) == Sign::Positive
+}
+
+/// Rule 2c (module docs): the edges `e1` (lower level) and `e2` (upper level) of a T12 are
+/// both contour edges, the crossing point `v` of their perpendicular bisectors lies strictly
+/// to the right of both as each contour runs (outside the material), and `v` rounded to f64
+/// lies inside the convex hull of one of the two contours.
+fn in_concavity(
+    lo: &RefinedLevel,
+    hi: &RefinedLevel,
+    e1: [u32; 2],
+    e2: [u32; 2],
+    hulls: &mut [ConvexHulls<'_>; 2],
+) -> bool {
+    let directed = |lv: &RefinedLevel, [a, b]: [u32; 2]| {
+        if lv.contour_edges.contains(&(a, b)) {
+            Some((a, lv.points[a as usize], lv.points[b as usize]))
+        } else if lv.contour_edges.contains(&(b, a)) {
+            Some((b, lv.points[b as usize], lv.points[a as usize]))
+        } else {
+            None
+        }
+    };
+    let (Some((x1, a, b)), Some((x2, c, d))) = (directed(lo, e1), directed(hi, e2)) else {
+        return false;
+    };
+    if bisector_crossing_side(a, b, c, d) != Some(Sign::Negative)
+        || bisector_crossing_side(c, d, a, b) != Some(Sign::Negative)
+    {
+        return false;
+    }
+    let Some(v) = bisector_crossing(a, b, c, d) else {
+        return false;
+    };
+    let [h1, h2] = hulls;
+    h1.contains(x1, v) || h2.contains(x2, v)
+}
+
+/// The crossing point of the perpendicular bisectors of `ab` and `cd`, constructed in f64 and
+/// rounded once (relative to `a`: `w = v − a` solves `2 w·(b − a) = |b − a|²` and
+/// `2 w·(d − c) = |d − a|² − |c − a|²`); a coordinate below the predicates' range is taken as
+/// 0. None when it is not finite or beyond the range (the crossing is then far outside every
+/// contour).
+fn bisector_crossing(a: Point2, b: Point2, c: Point2, d: Point2) -> Option<Point2> {
+    let (ux, uy) = (b.x - a.x, b.y - a.y);
+    let (px, py) = (d.x - c.x, d.y - c.y);
+    let r1 = 0.5 * (ux * ux + uy * uy);
+    let (dx, dy, cx, cy) = (d.x - a.x, d.y - a.y, c.x - a.x, c.y - a.y);
+    let r2 = 0.5 * ((dx * dx + dy * dy) - (cx * cx + cy * cy));
+    let det = ux * py - uy * px;
+    let v = Point2::new(
+        a.x + (r1 * py - uy * r2) / det,
+        a.y + (ux * r2 - r1 * px) / det,
+    );
+    let range = crate::predicates::ORIENT2D_RANGE;
+    let fit = |t: f64| {
+        if t.is_finite() && t.abs() < range.min_abs {
+            Some(0.0)
+        } else {
+            range.contains(t).then_some(t)
+        }
+    };
+    Some(Point2::new(fit(v.x)?, fit(v.y)?))
 }
 
 /// Rule 2b (module docs): around a contour edge of either level, the slab's tetrahedra form a

@@ -132,6 +132,11 @@ pub struct PsmOptions {
     /// that fall inside its material. `false`: none, as in the fallback of
     /// [`reconstruct_with`].
     pub internal_points: bool,
+    /// Rule 2c of `elimination`: a T12 filling part of a concavity (its JVD vertex outside
+    /// both its contour edges, inside the convex hull of one of their contours) is eliminated.
+    /// `false`: the thesis's rules alone, as in the fallbacks of [`reconstruct_with`] (a
+    /// result refused with the rule, or with more handles than without it).
+    pub concavity_rule: bool,
 }
 
 impl Default for PsmOptions {
@@ -139,6 +144,7 @@ impl Default for PsmOptions {
         PsmOptions {
             overlap_threshold: Some(similarity::DEFAULT_THRESHOLD),
             internal_points: true,
+            concavity_rule: true,
         }
     }
 }
@@ -179,6 +185,15 @@ pub fn reconstruct(
 /// thousands of flat notches whose EVS vertices lie far out from the contour; inserted into the
 /// neighbouring levels and lifted, they leave places no repair makes manifold (the RT probe's
 /// sphere, 9 levels × 2,000 points: 11 non-manifold vertices with them, a clean mesh without).
+///
+/// Rule 2c of `elimination` ([`PsmOptions::concavity_rule`]; T12 tetrahedra filling part of a
+/// concavity) can take away the only tetrahedra that keep a contour vertex on the surface, or
+/// open places the repairs close with a handle. So: if every attempt above fails with it, all
+/// of them are made again without it (`stats.concavity_rule_fallback` keeps the first
+/// failure); and a result of genus > 0 in which the rule acted is reconstructed once more
+/// without it, the redo kept when it has as many shells and a lower genus
+/// (`stats.concavity_rule_redo`). The CLI notes both. Then the redo without Steiner cones
+/// (`redo_without_cones`) runs on the kept result, with the kept result's options.
 pub fn reconstruct_with(
     stack: &ContourStack,
     progress: Option<Progress>,
@@ -207,16 +222,55 @@ fn reconstruct_part(
     offset: usize,
 ) -> Result<Reconstruction, PsmError> {
     let t0 = Instant::now();
-    let mut r = reconstruct_fallbacks(stack, progress, options, offset, &[])?;
-    let redone = !r.stats.slab_handles.is_empty();
-    if redone {
-        r = redo_without_cones(stack, progress, options, offset, r);
+    let mut r = match reconstruct_fallbacks(stack, progress, options, offset, &[]) {
+        Ok(r) => r,
+        // Rule 2c can take away the only tetrahedra that keep a contour vertex on the surface
+        // or a place manifold: the thesis's rules alone are tried before giving up.
+        Err(e @ (PsmError::Check(_) | PsmError::LostVertex { .. })) if options.concavity_rule => {
+            let without = PsmOptions {
+                concavity_rule: false,
+                ..*options
+            };
+            after_fallback(
+                reconstruct_fallbacks(stack, progress, &without, offset, &[]),
+                e,
+                "rule 2c (T12 in concavities)",
+                |s, why| s.concavity_rule_fallback = Some(why),
+            )?
+        }
+        Err(e) => return Err(e),
+    };
+    // Rule 2c can open places that the repairs close with a handle: a result with genus is
+    // redone with the thesis's rules alone, and the redo kept when it has as many shells and a
+    // lower genus.
+    let genus = |r: &Reconstruction| -> i64 { r.stats.shells.iter().map(|s| s.genus).sum() };
+    let mut opts = *options;
+    let mut redone = false;
+    if opts.concavity_rule && genus(&r) > 0 && r.stats.elimination.t12_outside > 0 {
+        redone = true;
+        let off = PsmOptions {
+            concavity_rule: false,
+            ..opts
+        };
+        if let Ok(mut alt) = reconstruct_fallbacks(stack, progress, &off, offset, &[])
+            && alt.stats.shells.len() == r.stats.shells.len()
+            && genus(&alt) < genus(&r)
+        {
+            alt.stats.concavity_rule_redo = Some([genus(&r), genus(&alt)]);
+            r = alt;
+            opts = off;
+        }
+    }
+    if !r.stats.slab_handles.is_empty() {
+        redone = true;
+        r = redo_without_cones(stack, progress, &opts, offset, r);
     }
     // `total` is the kept attempt's; when attempts were redone (each leaves its trace in the
     // statistics), the rest of the time went to them.
     let st = &r.stats;
     if redone
         || st.internal_points_fallback.is_some()
+        || st.concavity_rule_fallback.is_some()
         || st.mapping_groups.fallback.is_some()
         || !st.mapping_groups.joined.is_empty()
     {
@@ -258,15 +312,20 @@ fn redo_without_cones(
         .collect();
     let all: Vec<u32> = (0..stack.levels.len().saturating_sub(1) as u32).collect();
     let (h1, g1) = (handles(&first), genus(&first));
-    let mut best: Option<(Reconstruction, bool)> = None;
+    // (no cones in these slabs, everywhere, rule 2c off).
+    let mut best: Option<(Reconstruction, bool, bool)> = None;
     // When every slab is flagged (a two-level stack), the second redo would be the first.
     let redos = if flagged == all {
-        vec![(flagged, false)]
+        vec![(flagged, false, false)]
     } else {
-        vec![(flagged, false), (all, true)]
+        vec![(flagged, false, false), (all, true, false)]
     };
-    for (slabs, everywhere) in redos {
-        let Ok(r) = reconstruct_fallbacks(stack, progress, options, offset, &slabs) else {
+    for (slabs, everywhere, rule_off) in redos {
+        let opts = PsmOptions {
+            concavity_rule: options.concavity_rule && !rule_off,
+            ..*options
+        };
+        let Ok(r) = reconstruct_fallbacks(stack, progress, &opts, offset, &slabs) else {
             continue;
         };
         let (h, g) = (handles(&r), genus(&r));
@@ -274,16 +333,17 @@ fn redo_without_cones(
             continue;
         }
         let key = |r: &Reconstruction| (genus(r), r.stats.repairs.forced_places, departures(r));
-        if best.as_ref().is_none_or(|(b, _)| key(&r) < key(b)) {
-            best = Some((r, everywhere));
+        if best.as_ref().is_none_or(|(b, _, _)| key(&r) < key(b)) {
+            best = Some((r, everywhere, rule_off));
         }
     }
     match best {
-        Some((mut r, everywhere)) => {
+        Some((mut r, everywhere, without_concavity_rule)) => {
             let genus_after = genus(&r);
             r.stats.cone_redo.push(stats::ConeRedo {
                 slabs: first.stats.slab_handles.iter().map(|s| s.levels).collect(),
                 everywhere,
+                without_concavity_rule,
                 handles_before: h1 as usize,
                 genus_before: g1,
                 genus_after,
@@ -623,8 +683,13 @@ fn reconstruct_once(
                 .filter(|_| !exempt)
                 .map(|s| phi_vertices(s, &levels[i], &levels[i + 1]));
             let (tets, jc) = slab::build(&levels[i], &levels[i + 1])?;
-            let (fates, ec) =
-                elimination::eliminate(&levels[i], &levels[i + 1], &tets, phi.as_ref());
+            let (fates, ec) = elimination::eliminate(
+                &levels[i],
+                &levels[i + 1],
+                &tets,
+                phi.as_ref(),
+                options.concavity_rule,
+            );
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             report(Stage::Slabs, d, slab_ids.len());
             let mg = sim.map_or(stats::MappingGroupCounts::default(), |s| {

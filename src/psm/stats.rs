@@ -111,6 +111,9 @@ pub struct ConeRedo {
     pub slabs: Vec<[usize; 2]>,
     /// Whether the kept redo had no cone anywhere (else none in `slabs` only).
     pub everywhere: bool,
+    /// Whether the kept redo is the one without rule 2c of `elimination` (T12 in
+    /// concavities), cones allowed.
+    pub without_concavity_rule: bool,
     /// The first result's handles inside slabs and total genus, and the redo's genus.
     pub handles_before: usize,
     pub genus_before: i64,
@@ -190,6 +193,12 @@ pub struct Stats {
     /// Set when the reconstruction with internal points failed its checks and was redone
     /// without them (`psm::reconstruct_with`): the first failure.
     pub internal_points_fallback: Option<String>,
+    /// Set when the reconstruction with rule 2c of `elimination` (T12 in concavities) failed
+    /// its checks and was redone without it (`psm::reconstruct_with`): the first failure.
+    pub concavity_rule_fallback: Option<String>,
+    /// Set when a result with genus was redone without rule 2c and the redo, as many shells
+    /// and a lower genus, was kept (`psm::reconstruct_with`): the genus with and without it.
+    pub concavity_rule_redo: Option<[i64; 2]>,
     /// 2DSS (chapter 3) over all slabs: kept mapping groups, those with Φ on one side (a
     /// contour that ends or starts there), and groups dropped by the filters of §3.3.
     pub mapping_groups: MappingGroupCounts,
@@ -229,6 +238,12 @@ impl Stats {
         self.internal_points += o.internal_points;
         if self.internal_points_fallback.is_none() {
             self.internal_points_fallback = o.internal_points_fallback.clone();
+        }
+        if self.concavity_rule_redo.is_none() {
+            self.concavity_rule_redo = o.concavity_rule_redo;
+        }
+        if self.concavity_rule_fallback.is_none() {
+            self.concavity_rule_fallback = o.concavity_rule_fallback.clone();
         }
         let (m, n) = (&mut self.mapping_groups, &o.mapping_groups);
         m.groups += n.groups;
