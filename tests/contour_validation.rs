@@ -487,6 +487,15 @@ proptest! {
             .collect();
         let mut s = stack(vec![(0.0, contours)]);
         let r = s.validate(&ValidationOptions::default());
+        // The brute force sees the polygons as the validation does: an explicit closing point
+        // (the first point again at the end) is removed before any check.
+        let polys: Vec<Vec<Point2>> = polys
+            .into_iter()
+            .map(|mut v| {
+                delone::contour::drop_closing_point(&mut v);
+                v
+            })
+            .collect();
         match r {
             Ok(_) => prop_assert!(!brute_force_meets(&polys)),
             Err(e) => match e.defect {

@@ -107,30 +107,11 @@ pub fn dot_diff_sign(a: Point2, b: Point2, c: Point2, d: Point2) -> Sign {
     if -det > bound {
         return Sign::Negative;
     }
-    let (ux, uxl) = two_diff(a.x, b.x);
-    let (uy, uyl) = two_diff(a.y, b.y);
-    let (vx, vxl) = two_diff(c.x, d.x);
-    let (vy, vyl) = two_diff(c.y, d.y);
-    let mut e: Vec<f64> = Vec::with_capacity(16);
-    for (p, q) in [
-        (ux, vx),
-        (ux, vxl),
-        (uxl, vx),
-        (uxl, vxl),
-        (uy, vy),
-        (uy, vyl),
-        (uyl, vy),
-        (uyl, vyl),
-    ] {
-        let (h, l) = two_prod(p, q);
-        grow_expansion(&mut e, l);
-        grow_expansion(&mut e, h);
-    }
-    expansion_sign(&e)
+    exact_dot_diff_sum_sign(&[(a, b, c, d)])
 }
 
 /// Exact sign of `Σ (a − b)·(c − d)` over `terms`, by the expansion arithmetic of
-/// [`dot_diff_sign`] (each term's eight partial products accumulated into one expansion).
+/// [`dot_diff_sign`] (after a floating-point filter on the whole sum).
 /// Exact for coordinates in [`super::ORIENT2D_RANGE`] (degree 2).
 pub fn dot_diff_sum_sign(terms: &[(Point2, Point2, Point2, Point2)]) -> Sign {
     let mut approx = 0.0;
@@ -149,6 +130,14 @@ pub fn dot_diff_sum_sign(terms: &[(Point2, Point2, Point2, Point2)]) -> Sign {
     if -approx > bound {
         return Sign::Negative;
     }
+    exact_dot_diff_sum_sign(terms)
+}
+
+/// The exact part of [`dot_diff_sign`] and [`dot_diff_sum_sign`]: each difference split
+/// exactly into a two-term expansion (two-diff), each term's eight partial products exact
+/// two-term expansions (two-product), all accumulated into one non-overlapping expansion
+/// whose most significant component has the sign of the sum.
+fn exact_dot_diff_sum_sign(terms: &[(Point2, Point2, Point2, Point2)]) -> Sign {
     let mut e: Vec<f64> = Vec::with_capacity(16 * terms.len());
     for &(a, b, c, d) in terms {
         let (ux, uxl) = two_diff(a.x, b.x);
