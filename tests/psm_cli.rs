@@ -11,14 +11,31 @@ use std::process::Command;
 
 /// Runs `delone ARGS` in `dir`; the run must succeed. Returns its stderr (notes).
 fn run_ok(dir: &std::path::Path, args: &[&str]) -> String {
+    let (code, _, err) = run(dir, args);
+    assert_eq!(code, Some(0), "{args:?}: {err}");
+    err
+}
+
+/// Runs `delone ARGS` in `dir`: its exit status, stdout and stderr.
+fn run(dir: &std::path::Path, args: &[&str]) -> (Option<i32>, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_delone"))
         .args(args)
         .current_dir(dir)
         .output()
         .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(out.status.success(), "{args:?}: {err}");
-    err
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A directory of this process for one test's files (`tag` names the test), created.
+fn temp_dir(tag: &str) -> std::path::PathBuf {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-psm-cli-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
 }
 
 /// An SLC file of one contour per level.
@@ -36,23 +53,9 @@ fn slc_text(levels: &[(f64, Vec<delone::predicates::Point2>)]) -> String {
 
 #[test]
 fn reconstruct_without_argument_writes_a_checked_mesh() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("delone-psm-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
-        .arg("reconstruct")
-        .arg("--stats")
-        .arg("stats.json")
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "exit {:?}: {}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let dir = temp_dir("sample");
+    let (code, stdout, stderr) = run(&dir, &["reconstruct", "--stats", "stats.json"]);
+    assert_eq!(code, Some(0), "{stderr}");
     assert!(stdout.contains("knot1_60.ply"), "{stdout}");
     // The summary gives the shells by genus (the knot is one torus) and the volume, the same
     // as `--stats` writes.
@@ -118,9 +121,7 @@ fn reconstruct_without_argument_writes_a_checked_mesh() {
 /// levels; `psm_shapes::interlocking_cs_close_a_handle_within_one_slab`).
 #[test]
 fn handle_within_one_slab_is_a_note() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("delone-psm-cli-cs-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("cs");
     let d = std::f64::consts::PI / 180.0;
     let slc = slc_text(&[
         (0.0, slicer::c_shape(30.0 * d, 330.0 * d)),
@@ -160,9 +161,7 @@ fn handle_within_one_slab_is_a_note() {
 /// ISM has no 2DSS; the PSM no polygoniser cell or solver).
 #[test]
 fn overlap_threshold_zero_turns_the_2dss_off() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("delone-psm-cli-2dss-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("2dss");
     std::fs::write(
         dir.join("apart.slc"),
         "SLC 0\nS 2\nv 4 z 0.0\n{\n0 0\n1 0\n1 1\n0 1\n}\nv 4 z 1.0\n{\n5 5\n6 5\n6 6\n5 6\n}\n",
@@ -186,13 +185,12 @@ fn overlap_threshold_zero_turns_the_2dss_off() {
     };
     assert_eq!(shells(&[]), 2);
     assert_eq!(shells(&["--overlap-threshold", "0"]), 1);
-    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
-        .args(["reconstruct", "apart.slc", "--overlap-threshold", "0.7"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("overlap threshold"));
+    let (code, _, stderr) = run(
+        &dir,
+        &["reconstruct", "apart.slc", "--overlap-threshold", "0.7"],
+    );
+    assert_eq!(code, Some(2));
+    assert!(stderr.contains("overlap threshold"));
     // An option of the other method is refused, not ignored, and no mesh is written.
     for (args, named) in [
         (
@@ -207,14 +205,13 @@ fn overlap_threshold_zero_turns_the_2dss_off() {
         ),
     ] {
         let _ = std::fs::remove_file(dir.join("foreign.ply"));
-        let out = Command::new(env!("CARGO_BIN_EXE_delone"))
-            .args(["reconstruct", "apart.slc", "-o", "foreign.ply", "-q"])
-            .args(args)
-            .current_dir(&dir)
-            .output()
-            .unwrap();
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        let all = [
+            &["reconstruct", "apart.slc", "-o", "foreign.ply", "-q"][..],
+            args,
+        ]
+        .concat();
+        let (code, _, stderr) = run(&dir, &all);
+        assert_eq!(code, Some(2), "{args:?}: {stderr}");
         assert!(
             stderr.contains(named) && stderr.contains("only"),
             "{args:?}: {stderr}"
@@ -230,9 +227,7 @@ fn overlap_threshold_zero_turns_the_2dss_off() {
 /// permutation). Before, the mesh was written in the rotated frame.
 #[test]
 fn sagittal_planes_give_a_mesh_in_the_input_frame() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("delone-psm-cli-sag-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("sag");
     let mut slc = String::from("SLC 1\nS 3\n");
     let mut points = Vec::new();
     for (k, x) in [0.0f64, 1.0, 2.0].into_iter().enumerate() {
@@ -264,9 +259,7 @@ fn sagittal_planes_give_a_mesh_in_the_input_frame() {
 /// CLI writes the mesh and a note naming the fallback and the first failure.
 #[test]
 fn fallback_without_internal_points_is_a_note() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("delone-psm-cli-noint-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("noint");
     let rings = slicer::rounded_sphere_rings(20.0, 9, 1500);
     let slc = slc_text(&rings);
     std::fs::write(dir.join("sphere.slc"), slc).unwrap();
@@ -288,9 +281,7 @@ fn fallback_without_internal_points_is_a_note() {
 /// knot's genus 1.
 #[test]
 fn no_internal_points_option_drops_them() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("delone-psm-cli-noip-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("noip");
     let run = |extra: &[&str]| -> serde_json::Value {
         let args = ["reconstruct", "-o", "knot.ply", "-q", "--stats", "s.json"];
         run_ok(&dir, &[&args[..], extra].concat());
@@ -323,9 +314,7 @@ fn no_internal_points_option_drops_them() {
 /// is refused with a hint.
 #[test]
 fn repeated_point_notes_name_file_and_line() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("delone-psm-cli-rep-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("rep");
     // Level 0's contour repeats its vertex 2 (1 0) on line 7; level 1's square has a spike out
     // to its vertex 3 (1.5 0.5, line 16) and back (vertex 4, line 17).
     let slc = "SLC 0\nS 2\nv 5 z 0.0\n{\n0 0\n1 0\n1 0\n1 1\n0 1\n}\n\
@@ -335,13 +324,8 @@ fn repeated_point_notes_name_file_and_line() {
         slc.replace("v 5 z 0.0\n{\n0 0\n1 0\n1 0\n", "v 4 z 0.0\n{\n0 0\n1 0\n"),
     )
     .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
-        .args(["reconstruct", "rep.slc", "-o", "rep.ply", "-q"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let (code, _, err) = run(&dir, &["reconstruct", "rep.slc", "-o", "rep.ply", "-q"]);
+    assert_eq!(code, Some(2), "{err}");
     assert!(
         err.contains("rep.slc:14: contour 1: level 1: self-intersection")
             && err.contains("folds back on itself at vertex 3"),
@@ -385,9 +369,7 @@ fn repeated_point_notes_name_file_and_line() {
 /// in `earlier_attempts`), and the mesh written is the bunny's genus.
 #[test]
 fn redo_without_cones_is_a_note() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("delone-psm-cli-redo-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("redo");
     let bunny =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/meshes/bunny.obj");
     run_ok(
@@ -437,22 +419,21 @@ fn redo_without_cones_is_a_note() {
 /// written explicitly closed, which is read without an option and noted.
 #[test]
 fn rt_volume_is_in_cubic_millimetres_and_centimetres() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("delone-psm-cli-rtvol-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("rtvol");
     let rt = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/rtstruct/pydicom_rtstruct.dcm");
-    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
-        .args(["reconstruct", rt.to_str().unwrap(), "--roi", "patient"])
-        .args(["-o", "box.ply"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let (stdout, stderr) = (
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr),
+    let (code, stdout, stderr) = run(
+        &dir,
+        &[
+            "reconstruct",
+            rt.to_str().unwrap(),
+            "--roi",
+            "patient",
+            "-o",
+            "box.ply",
+        ],
     );
-    assert!(out.status.success(), "{stderr}");
+    assert_eq!(code, Some(0), "{stderr}");
     assert!(
         stdout.contains("volume 2400000 mm³ = 2400.00 cm³"),
         "{stdout}"
@@ -472,8 +453,7 @@ fn rt_volume_is_in_cubic_millimetres_and_centimetres() {
 #[test]
 fn all_rois_writes_one_mesh_per_roi_and_names_the_one_that_fails() {
     use hostile_common::{Item, roi, rtstruct, square};
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("delone-psm-cli-allrois-{}", std::process::id()));
+    let dir = temp_dir("allrois");
     std::fs::create_dir_all(dir.join("out")).unwrap();
     let box_at = |dx: f64| {
         vec![
@@ -498,16 +478,11 @@ fn all_rois_writes_one_mesh_per_roi_and_names_the_one_that_fails() {
         roi(5, "Empty", vec![]),
     ]);
     std::fs::write(dir.join("rt.dcm"), bytes).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_delone"))
-        .args(["reconstruct", "rt.dcm", "--all-rois", "-o", "out/m.off"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let (stdout, stderr) = (
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr),
+    let (code, stdout, stderr) = run(
+        &dir,
+        &["reconstruct", "rt.dcm", "--all-rois", "-o", "out/m.off"],
     );
-    assert_eq!(out.status.code(), Some(2), "{stdout}{stderr}");
+    assert_eq!(code, Some(2), "{stdout}{stderr}");
     for name in ["m_Lobe_A.off", "m_Lobe_A_2.off"] {
         let mesh = read_mesh(dir.join("out").join(name)).unwrap();
         assert!(check(&mesh).is_ok(), "{name}");
@@ -529,13 +504,8 @@ fn all_rois_writes_one_mesh_per_roi_and_names_the_one_that_fails() {
         &["reconstruct", "rt.dcm", "--all-rois", "-o", "nowhere/m.ply"][..],
         &["reconstruct", "x.slc", "--all-rois"][..],
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_delone"))
-            .args(args)
-            .current_dir(&dir)
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        let (code, _, err) = run(&dir, args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
         assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
     }
     let _ = std::fs::remove_dir_all(&dir);

@@ -86,7 +86,7 @@ fuzz_target!(|data: &[u8]| {
                         assert!(
                             read.geometric_types
                                 .iter()
-                                .all(|(t, _)| t == "CLOSED_PLANAR" || t == "CLOSEDPLANAR_XOR"),
+                                .all(|(t, _)| delone::io::rtstruct::bounds_surface(t)),
                             "a surface from {:?}",
                             read.geometric_types
                         );

@@ -88,7 +88,7 @@ fn all_rois(args: ReconstructArgs) -> CliResult {
             crate::errln!("delone: note: {label}: no contours, skipped");
             continue;
         }
-        let closed = |t: &str| matches!(t, "CLOSED_PLANAR" | "CLOSEDPLANAR_XOR");
+        let closed = crate::io::rtstruct::bounds_surface;
         if let Some((t, n)) = roi.geometric_types.iter().find(|(t, _)| !closed(t)) {
             crate::errln!(
                 "delone: note: {label}: {n} contour(s) of type {t}, which bound no surface, \

@@ -203,19 +203,13 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             .iter()
             .map(|s| format!("{}-{}", s[0], s[1]))
             .collect();
-        let how = if redo.without_concavity_rule {
-            "without rule 2c (T12 tetrahedra filling concavities kept)"
-        } else if redo.everywhere {
-            "without Steiner cones anywhere"
-        } else {
-            "without Steiner cones there"
-        };
         crate::errln!(
             "delone: note: {} handle(s) closed within slabs (levels {}; genus {}): redone \
-             {how}, genus {} (see --stats, \"cone_redo\")",
+             without Steiner cones {}, genus {} (see --stats, \"cone_redo\")",
             redo.handles_before,
             list.join(", "),
             redo.genus_before,
+            if redo.everywhere { "anywhere" } else { "there" },
             redo.genus_after
         );
     }

@@ -477,14 +477,7 @@ fn validate_section(
                 check_value(i, v).map_err(e)?;
             }
         }
-        if let Some(vertex) = super::validate::drop_closing_point(&mut c.points) {
-            repairs.push(Repair::RemovedClosingPoint {
-                level: si,
-                contour: ci,
-                source: src.clone(),
-                vertex,
-            });
-        }
+        super::validate::drop_closing_point_noted(si, ci, &src, &mut c.points, repairs);
         let n0 = c.points.len();
         let removed =
             super::validate::remove_degenerate(&mut c.points, options.fix_repeated, folds_3d)

@@ -651,6 +651,25 @@ pub fn drop_closing_point<T: Copy + PartialEq>(points: &mut Vec<T>) -> Option<us
     })
 }
 
+/// [`drop_closing_point`] on contour `contour` of level (or section) `level`, reported as
+/// [`Repair::RemovedClosingPoint`].
+pub(crate) fn drop_closing_point_noted<T: Copy + PartialEq>(
+    level: usize,
+    contour: usize,
+    source: &SourceRef,
+    points: &mut Vec<T>,
+    repairs: &mut Vec<Repair>,
+) {
+    if let Some(vertex) = drop_closing_point(points) {
+        repairs.push(Repair::RemovedClosingPoint {
+            level,
+            contour,
+            source: source.clone(),
+            vertex,
+        });
+    }
+}
+
 /// [`repeated`], then with `fix` [`remove_spikes`] under `folds`: the consented removals of a
 /// contour, `None` when nothing was removed.
 pub(crate) fn remove_degenerate<T: Copy + PartialEq>(
@@ -999,14 +1018,7 @@ pub fn validate_level(
     }
     let mut kept_maps: Vec<Option<Vec<usize>>> = Vec::with_capacity(level.contours.len());
     for (ci, c) in level.contours.iter_mut().enumerate() {
-        if let Some(vertex) = drop_closing_point(&mut c.points) {
-            repairs.push(Repair::RemovedClosingPoint {
-                level: level_index,
-                contour: ci,
-                source: c.source.clone(),
-                vertex,
-            });
-        }
+        drop_closing_point_noted(level_index, ci, &c.source, &mut c.points, repairs);
         let n0 = c.points.len();
         match check_contour_2d(&mut c.points, options.fix_repeated) {
             Ok(removed) => {

@@ -105,6 +105,12 @@ pub struct RoiInfo {
     pub geometric_types: Vec<(String, usize)>,
 }
 
+/// Whether contours of this ContourGeometricType bound a region: CLOSED_PLANAR and
+/// CLOSEDPLANAR_XOR (read alike, see the module docs).
+pub fn bounds_surface(geometric_type: &str) -> bool {
+    matches!(geometric_type, "CLOSED_PLANAR" | "CLOSEDPLANAR_XOR")
+}
+
 fn dicom_err(m: impl Into<String>) -> ReadError {
     ReadError::new(ReadErrorKind::Dicom(m.into()))
 }
@@ -588,7 +594,7 @@ fn read_roi_in(obj: &InMemDicomObject, roi: Option<&str>) -> Result<(Raw, String
         .collect();
     if let Some(first) = types
         .iter()
-        .position(|t| !matches!(t.as_deref(), Some("CLOSED_PLANAR" | "CLOSEDPLANAR_XOR")))
+        .position(|t| !t.as_deref().is_some_and(bounds_surface))
     {
         let Some(t) = &types[first] else {
             return Err(dicom_err(format!(

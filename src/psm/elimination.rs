@@ -311,20 +311,17 @@ impl<'a> ConvexHulls<'a> {
     /// Whether `v` lies strictly inside the convex hull of the contour through vertex `x`.
     fn contains(&mut self, x: u32, v: Point2) -> bool {
         let lv = self.level;
-        let Some(slot) = lv
-            .vertex_contour
-            .get(x as usize)
-            .and_then(|&ci| self.hulls.get_mut(ci as usize))
-        else {
+        let Some(&ci) = lv.vertex_contour.get(x as usize) else {
             return false;
         };
-        let ci = lv.vertex_contour[x as usize] as usize;
+        let (Some(slot), Some(contour)) = (
+            self.hulls.get_mut(ci as usize),
+            lv.contours.get(ci as usize),
+        ) else {
+            return false;
+        };
         let hull = slot.get_or_insert_with(|| {
-            let pts: Vec<Point2> = lv.contours[ci]
-                .iter()
-                .map(|&i| lv.points[i as usize])
-                .collect();
-            convex_hull(pts)
+            convex_hull(contour.iter().map(|&i| lv.points[i as usize]).collect())
         });
         inside_convex(hull, v)
     }
@@ -338,24 +335,25 @@ fn convex_hull(mut pts: Vec<Point2>) -> Vec<Point2> {
     if pts.len() < 3 {
         return pts;
     }
-    let mut hull: Vec<Point2> = Vec::with_capacity(pts.len() + 1);
-    for pass in 0..2 {
-        let start = hull.len();
-        let chain: Box<dyn Iterator<Item = &Point2>> = if pass == 0 {
-            Box::new(pts.iter())
-        } else {
-            Box::new(pts.iter().rev())
-        };
-        for &p in chain {
-            while hull.len() >= start + 2
-                && orient2d(hull[hull.len() - 2], hull[hull.len() - 1], p) != Sign::Positive
-            {
-                hull.pop();
-            }
-            hull.push(p);
+    // Appends `p` to the chain that starts at `start`, popping what does not turn left.
+    fn grow(hull: &mut Vec<Point2>, start: usize, p: Point2) {
+        while hull.len() >= start + 2
+            && orient2d(hull[hull.len() - 2], hull[hull.len() - 1], p) != Sign::Positive
+        {
+            hull.pop();
         }
-        hull.pop();
+        hull.push(p);
     }
+    let mut hull: Vec<Point2> = Vec::with_capacity(pts.len() + 1);
+    for &p in &pts {
+        grow(&mut hull, 0, p);
+    }
+    hull.pop();
+    let start = hull.len();
+    for &p in pts.iter().rev() {
+        grow(&mut hull, start, p);
+    }
+    hull.pop();
     hull
 }
 

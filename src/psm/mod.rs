@@ -209,7 +209,7 @@ pub fn reconstruct_with(
     } else {
         reconstruct_part(stack, progress, options, 0)?
     };
-    r.stats.measures = stats::Measures::of(&r.mesh, stack);
+    r.stats.measures = stats::Measures::of(&r.mesh, r.report.signed_volume, stack);
     Ok(r)
 }
 
@@ -243,7 +243,7 @@ fn reconstruct_part(
     // Rule 2c can open places that the repairs close with a handle: a result with genus is
     // redone with the thesis's rules alone, and the redo kept when it has as many shells and a
     // lower genus.
-    let genus = |r: &Reconstruction| -> i64 { r.stats.shells.iter().map(|s| s.genus).sum() };
+    let genus = |r: &Reconstruction| r.stats.genus();
     let mut opts = *options;
     let mut redone = false;
     if opts.concavity_rule && genus(&r) > 0 && r.stats.elimination.t12_outside > 0 {
@@ -299,7 +299,7 @@ fn redo_without_cones(
 ) -> Reconstruction {
     let handles =
         |r: &Reconstruction| -> i64 { r.stats.slab_handles.iter().map(|s| s.handles as i64).sum() };
-    let genus = |r: &Reconstruction| -> i64 { r.stats.shells.iter().map(|s| s.genus).sum() };
+    let genus = |r: &Reconstruction| r.stats.genus();
     let departures = |r: &Reconstruction| {
         let c = &r.stats.cross_sections;
         c.contour_edges_missing + c.level_edges_outside + c.internal_points_on_levels
@@ -312,20 +312,15 @@ fn redo_without_cones(
         .collect();
     let all: Vec<u32> = (0..stack.levels.len().saturating_sub(1) as u32).collect();
     let (h1, g1) = (handles(&first), genus(&first));
-    // (no cones in these slabs, everywhere, rule 2c off).
-    let mut best: Option<(Reconstruction, bool, bool)> = None;
+    let mut best: Option<(Reconstruction, bool)> = None;
     // When every slab is flagged (a two-level stack), the second redo would be the first.
     let redos = if flagged == all {
-        vec![(flagged, false, false)]
+        vec![(flagged, false)]
     } else {
-        vec![(flagged, false, false), (all, true, false)]
+        vec![(flagged, false), (all, true)]
     };
-    for (slabs, everywhere, rule_off) in redos {
-        let opts = PsmOptions {
-            concavity_rule: options.concavity_rule && !rule_off,
-            ..*options
-        };
-        let Ok(r) = reconstruct_fallbacks(stack, progress, &opts, offset, &slabs) else {
+    for (slabs, everywhere) in redos {
+        let Ok(r) = reconstruct_fallbacks(stack, progress, options, offset, &slabs) else {
             continue;
         };
         let (h, g) = (handles(&r), genus(&r));
@@ -333,17 +328,16 @@ fn redo_without_cones(
             continue;
         }
         let key = |r: &Reconstruction| (genus(r), r.stats.repairs.forced_places, departures(r));
-        if best.as_ref().is_none_or(|(b, _, _)| key(&r) < key(b)) {
-            best = Some((r, everywhere, rule_off));
+        if best.as_ref().is_none_or(|(b, _)| key(&r) < key(b)) {
+            best = Some((r, everywhere));
         }
     }
     match best {
-        Some((mut r, everywhere, without_concavity_rule)) => {
+        Some((mut r, everywhere)) => {
             let genus_after = genus(&r);
             r.stats.cone_redo.push(stats::ConeRedo {
                 slabs: first.stats.slab_handles.iter().map(|s| s.levels).collect(),
                 everywhere,
-                without_concavity_rule,
                 handles_before: h1 as usize,
                 genus_before: g1,
                 genus_after,
@@ -907,7 +901,7 @@ fn reconstruct_once(
     }
     stats.shells = assembly::shells(&report);
     let level_z: Vec<f64> = stack.levels.iter().map(|l| l.z).collect();
-    let genus = stats.shells.iter().map(|s| s.genus).sum();
+    let genus = stats.genus();
     stats.slab_handles = topology::slab_handles_of_genus(&mesh, &level_z, level_offset, genus);
     let t4 = Instant::now();
     stats.seconds.check = (t4 - t3).as_secs_f64();
@@ -1160,15 +1154,9 @@ fn defect_places(
     }
 }
 
-/// Signed volume (f64, for output only).
+/// Signed volume (f64, for output only): [`TriMesh::signed_volume`].
 pub fn signed_volume(mesh: &TriMesh) -> f64 {
-    let mut v = 0.0;
-    for f in &mesh.triangles {
-        let [a, b, c]: [Point3; 3] = f.map(|i| mesh.vertices[i as usize]);
-        v += a.x * (b.y * c.z - b.z * c.y) - a.y * (b.x * c.z - b.z * c.x)
-            + a.z * (b.x * c.y - b.y * c.x);
-    }
-    v / 6.0
+    mesh.signed_volume()
 }
 
 #[cfg(test)]

@@ -111,9 +111,6 @@ pub struct ConeRedo {
     pub slabs: Vec<[usize; 2]>,
     /// Whether the kept redo had no cone anywhere (else none in `slabs` only).
     pub everywhere: bool,
-    /// Whether the kept redo is the one without rule 2c of `elimination` (T12 in
-    /// concavities), cones allowed.
-    pub without_concavity_rule: bool,
     /// The first result's handles inside slabs and total genus, and the redo's genus.
     pub handles_before: usize,
     pub genus_before: i64,
@@ -138,8 +135,13 @@ pub struct Measures {
 }
 
 impl Measures {
-    /// The measures of `mesh`, reconstructed from `stack`.
-    pub fn of(mesh: &crate::mesh::TriMesh, stack: &crate::contour::ContourStack) -> Measures {
+    /// The measures of `mesh`, reconstructed from `stack`; `volume` is the signed volume its
+    /// check computed (`MeshReport::signed_volume`).
+    pub fn of(
+        mesh: &crate::mesh::TriMesh,
+        volume: f64,
+        stack: &crate::contour::ContourStack,
+    ) -> Measures {
         let areas: Vec<Option<f64>> = stack.levels.iter().map(level_area).collect();
         let volume_trapezoid = stack
             .levels
@@ -148,7 +150,7 @@ impl Measures {
             .filter_map(|(l, a)| Some(0.5 * (a[0]? + a[1]?) * (l[1].z - l[0].z)))
             .sum();
         Measures {
-            volume: mesh.signed_volume(),
+            volume,
             area: mesh.area(),
             volume_trapezoid,
         }
@@ -224,6 +226,11 @@ pub struct Stats {
 }
 
 impl Stats {
+    /// The sum of the shells' genera.
+    pub fn genus(&self) -> i64 {
+        self.shells.iter().map(|s| s.genus).sum()
+    }
+
     /// Adds the statistics of another run (a separate part of the stack, see
     /// `psm::reconstruct_with`): counts and seconds summed, shells and joined contours
     /// appended, the first fallback reason kept. `levels`, `shells` and the output counts are
