@@ -179,3 +179,99 @@ fn even_planes_see_one_zero_and_do_not_repeat() {
         assert!(slice_z(&bipyramid, z).is_ok(), "plane {z} refused");
     }
 }
+
+/// A cube of side 2 whose faces are 2 × 2 grids of squares (each cut in two triangles),
+/// outward, turned by 90° about the x axis with f64's cos(π/2) = 6.1e-17: vertices that
+/// should share a z value (the middle row of the grids, z = 0) now differ by about 1e-17.
+fn turned_grid_cube() -> TriMesh {
+    use delone::predicates::Point3;
+    use std::collections::HashMap;
+    let mut index: HashMap<[i32; 3], u32> = HashMap::new();
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    let (c, s) = (
+        std::f64::consts::FRAC_PI_2.cos(),
+        std::f64::consts::FRAC_PI_2.sin(),
+    );
+    assert!(c != 0.0);
+    let mut vertex = |p: [i32; 3], vertices: &mut Vec<Point3>| {
+        *index.entry(p).or_insert_with(|| {
+            let (x, y, z) = (p[0] as f64, p[1] as f64, p[2] as f64);
+            vertices.push(Point3::new(x, c * y - s * z, s * y + c * z));
+            (vertices.len() - 1) as u32
+        })
+    };
+    for axis in 0..3 {
+        for sign in [-1, 1] {
+            let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+            for i in -1..1 {
+                for j in -1..1 {
+                    let corner = |di: i32, dj: i32| {
+                        let mut p = [0; 3];
+                        p[axis] = sign;
+                        p[u] = i + di;
+                        p[v] = j + dj;
+                        p
+                    };
+                    // (u, v, axis) is a right-handed frame, so (0,0) (1,0) (1,1) turns about
+                    // +axis: outward on the + face, reversed on the − face.
+                    let mut quad = [corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1)];
+                    if sign < 0 {
+                        quad.reverse();
+                    }
+                    let q = quad.map(|p| vertex(p, &mut vertices));
+                    triangles.push([q[0], q[1], q[2]]);
+                    triangles.push([q[0], q[2], q[3]]);
+                }
+            }
+        }
+    }
+    TriMesh::new(vertices, triangles)
+}
+
+/// The automatic planes keep clear of vertices that are not on them but within rounding of
+/// them: a plane between z = 0 and z = 6e-17 (where the former rule, "move off a vertex to the
+/// midpoint to the next vertex z value", put the middle plane of this cube) cuts the edges
+/// from a vertex at z = 0 to the row above at points that round to that vertex, and the
+/// reader refuses the repeated points; every automatic plane slices into contours that read
+/// back.
+#[test]
+fn automatic_planes_keep_clear_of_vertices_within_rounding() {
+    use delone::io::read::{Format, ReadOptions, read_contours_from_bytes};
+    let m = turned_grid_cube();
+    assert!(m.signed_volume() > 7.99 && m.signed_volume() < 8.01);
+    let mut zs: Vec<f64> = m.vertices.iter().map(|p| p.z).collect();
+    zs.sort_by(f64::total_cmp);
+    zs.dedup();
+    let near_zero: Vec<f64> = zs.iter().copied().filter(|z| z.abs() < 1e-9).collect();
+    assert!(near_zero.len() >= 2, "{near_zero:?}");
+    let reads_back = |z: f64| {
+        let loops = slice_z(&m, z).unwrap();
+        let mut buf = Vec::new();
+        write_slc0(&mut buf, &[(z, loops)]).unwrap();
+        read_contours_from_bytes(&buf, Format::Slc, &ReadOptions::default()).is_ok()
+    };
+    let between = 0.5 * (near_zero[0] + near_zero[1]);
+    assert!(
+        !reads_back(between),
+        "the plane z = {between} should give repeated points"
+    );
+    for n in [1, 3, 7, 45] {
+        let planes = even_planes(&m, n);
+        assert_eq!(planes.len(), n, "{planes:?}");
+        for &z in &planes {
+            assert!(reads_back(z), "{n} planes: z = {z} does not read back");
+            // Clear of the vertices by more than rounding: a quarter of the largest clearance
+            // within z ± s/8 (spacing s = 2 / (n + 1)), which is s/8 here since the vertex
+            // rows are one apart.
+            let clearance = zs
+                .iter()
+                .map(|v| (v - z).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                clearance > 0.5 / (n + 1) as f64 / 8.0,
+                "{n} planes: z = {z}"
+            );
+        }
+    }
+}

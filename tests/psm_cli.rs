@@ -363,22 +363,38 @@ fn repeated_point_notes_name_file_and_line() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The bunny (genus 0) sliced at 20 planes: its first reconstruction has a handle inside slab
-/// 5–6 (README, known limits until session 13); the redo without Steiner cones there is kept,
-/// said in a note naming the slab and both genera, recorded in `--stats` (`cone_redo`, its time
-/// in `earlier_attempts`), and the mesh written is the bunny's genus.
+/// The bunny (genus 0) sliced at the 20 planes `z_min + k (z_max − z_min) / 21`, k = 1..20 (what
+/// `--planes 20` gave until session 15; it now moves planes off nearby vertices): its first
+/// reconstruction has a handle inside slab 5–6 (README, known limits until session 13); the
+/// redo without Steiner cones there is kept, said in a note naming the slab and both genera,
+/// recorded in `--stats` (`cone_redo`, its time in `earlier_attempts`), and the mesh written is
+/// the bunny's genus.
 #[test]
 fn redo_without_cones_is_a_note() {
     let dir = temp_dir("redo");
     let bunny =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/meshes/bunny.obj");
+    let mesh = read_mesh(&bunny).unwrap();
+    let zs = || {
+        mesh.triangles
+            .iter()
+            .flatten()
+            .map(|&i| mesh.vertices[i as usize].z)
+    };
+    let (lo, hi) = (
+        zs().fold(f64::INFINITY, f64::min),
+        zs().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let planes: Vec<String> = (1..=20)
+        .map(|k| (lo + k as f64 * (hi - lo) / 21.0 + 0.0).to_string())
+        .collect();
     run_ok(
         &dir,
         &[
             "slice",
             bunny.to_str().unwrap(),
-            "--planes",
-            "20",
+            "--z",
+            &planes.join(","),
             "-o",
             "b20.slc",
         ],

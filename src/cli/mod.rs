@@ -169,8 +169,8 @@ pub struct SliceArgs {
     /// Number of planes, evenly spaced strictly inside the mesh's z extent.
     #[arg(long, default_value_t = 20)]
     pub planes: usize,
-    /// Explicit z values (overrides --planes).
-    #[arg(long, value_delimiter = ',')]
+    /// Explicit z values, comma-separated (overrides --planes); may start with a minus sign.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub z: Vec<f64>,
 }
 

@@ -1,8 +1,9 @@
 //! `delone slice MESH -o OUT.slc [--planes N | --z a,b,c]`: cuts a mesh with planes z = const
 //! ([`crate::mesh::slice_z`]) and writes the sections as an SLC 0 file
 //! ([`crate::mesh::write_slc0`]). `--planes N` spaces N planes evenly strictly inside the
-//! mesh's z extent, moving any that lands on a vertex z value to the midpoint to the next one
-//! ([`crate::mesh::slice::even_planes`]); `--z` gives them explicitly. An explicit plane through
+//! mesh's z extent, each moved by at most an eighth of the spacing where it would pass through
+//! or within rounding of a vertex ([`crate::mesh::slice::even_planes`]); `--z` gives them
+//! explicitly. An explicit plane through
 //! a vertex, or a section that does not close, is an error (exit status 2) naming the plane;
 //! so are slices that the reader would refuse (they are read back before anything is
 //! written) and more than [`MAX_PLANES`] planes.

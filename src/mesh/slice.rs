@@ -9,7 +9,10 @@
 //! Degenerate sections are refused, not resolved: a plane through a vertex (some vertex z equal
 //! to the plane's z) gives [`SliceError::VertexOnPlane`] — choose planes that avoid the vertex z
 //! values (`delone slice --z` or another `--planes` count). A section that does not close
-//! (boundary edges) or that branches (non-manifold edges) is an error as well.
+//! (boundary edges) or that branches (non-manifold edges) is an error as well. A plane that
+//! misses every vertex but passes within rounding of one gives section points that round to
+//! the same f64 (repeated points, which `delone slice` refuses when it reads its slices back);
+//! [`even_planes`] keeps the automatic planes clear of that.
 //!
 //! Orientation: for an outward-oriented closed mesh, each loop runs counter-clockwise seen from
 //! +z around material (outer walls) and clockwise around holes, as SPEC.md §1 wants: the
@@ -116,13 +119,22 @@ pub fn slice_z(mesh: &TriMesh, z: f64) -> Result<Vec<Vec<Point2>>, SliceError> {
     Ok(loops)
 }
 
-/// `n` planes evenly spaced strictly inside the z extent of the referenced vertices:
-/// `z_k = z_min + (k + 1) (z_max − z_min) / (n + 1)`, except that a plane landing exactly on a
-/// vertex z value is moved to the midpoint between that value and the next larger vertex z
-/// value (so the automatic planes are never refused; a plane is dropped in the pathological
-/// case that no f64 lies strictly between two adjacent vertex z values, and a moved plane that
-/// lands on another is kept once). Empty for an empty or flat mesh. Vertex z values −0 and +0
-/// are one value (the slicer compares with `==`).
+/// `n` planes spaced evenly strictly inside the z extent of the referenced vertices, each kept
+/// well away from the vertex z values: the nominal plane is `z_k = z_min + (k + 1) s` with
+/// `s = (z_max − z_min) / (n + 1)`; its clearance is its distance to the nearest vertex z value.
+/// Within `z_k ± s / 8`, the point of largest clearance is found (the middle of a gap between
+/// consecutive vertex z values, or the window's end where a gap runs past it); the nominal
+/// plane is kept unless its clearance is less than a quarter of that largest one, and moved
+/// there otherwise.
+///
+/// So a plane never passes through a vertex (the slicer would refuse it), and not within
+/// rounding of one either: a mesh rotated by 90° has vertices whose z values differ by
+/// 1e-17 where they should be equal, and a plane between them cuts edges at points that round
+/// to the same f64 (repeated points, which the contour reader refuses). On a dense mesh the
+/// nominal planes are nearly always kept. A plane is dropped in the pathological case that no
+/// f64 lies strictly between two adjacent vertex z values, and a plane that lands on another is
+/// kept once. Empty for an empty or flat mesh. Vertex z values −0 and +0 are one value (the
+/// slicer compares with `==`).
 pub fn even_planes(mesh: &TriMesh, n: usize) -> Vec<f64> {
     let mut zs: Vec<f64> = mesh
         .triangles
@@ -141,19 +153,48 @@ pub fn even_planes(mesh: &TriMesh, n: usize) -> Vec<f64> {
     if lo >= hi {
         return Vec::new();
     }
+    let s = (hi - lo) / (n + 1) as f64;
     let mut planes: Vec<f64> = (0..n)
-        .map(|k| {
-            let z = lo + (k + 1) as f64 * (hi - lo) / (n + 1) as f64 + 0.0;
-            match zs.binary_search_by(|v| v.total_cmp(&z)) {
-                Ok(i) if i + 1 < zs.len() => 0.5 * (zs[i] + zs[i + 1]) + 0.0,
-                _ => z,
-            }
-        })
-        .filter(|z| zs.binary_search_by(|v| v.total_cmp(z)).is_err())
+        .filter_map(|k| clear_plane(&zs, lo + (k + 1) as f64 * s + 0.0, s / 8.0))
         .collect();
     planes.sort_by(f64::total_cmp);
     planes.dedup();
     planes
+}
+
+/// The plane near `z` (within `z ± w`) kept clear of the sorted, distinct vertex z values `zs`
+/// (at least two, `zs[0] < z < zs[last]`), as [`even_planes`] describes; `None` if no plane
+/// strictly between two vertex z values exists there.
+fn clear_plane(zs: &[f64], z: f64, w: f64) -> Option<f64> {
+    let clearance = |c: f64, a: f64, b: f64| (c - a).min(b - c);
+    let (lo_w, hi_w) = (z - w, z + w);
+    // The first gap that reaches into the window: from the last vertex z value at or below
+    // its lower end.
+    let first = zs.partition_point(|&v| v <= lo_w).saturating_sub(1);
+    let mut best: Option<(f64, f64)> = None; // (clearance, plane)
+    let mut nominal = 0.0;
+    for g in zs[first..].windows(2) {
+        let (a, b) = (g[0], g[1]);
+        if a >= hi_w {
+            break;
+        }
+        if a < z && z < b {
+            nominal = clearance(z, a, b);
+        }
+        let c = (0.5 * (a + b)).clamp(a.max(lo_w), b.min(hi_w)) + 0.0;
+        let d = clearance(c, a, b);
+        if d > 0.0
+            && best.is_none_or(|(bd, bc)| d > bd || (d == bd && (c - z).abs() < (bc - z).abs()))
+        {
+            best = Some((d, c));
+        }
+    }
+    let (bd, bc) = best?;
+    Some(if nominal > 0.0 && nominal >= 0.25 * bd {
+        z
+    } else {
+        bc
+    })
 }
 
 /// Writes slices in the SLC 0 format: `SLC 0`, `S <slices>`, per slice
