@@ -199,7 +199,11 @@ fn malformed_files_give_typed_errors_with_lines() {
     let e = parse_off("OFF\n1000000000 1 0\n0 0 0\n").unwrap_err();
     assert!(matches!(e.kind, ReadErrorKind::CountTooLarge { .. }), "{e}");
     let e = parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2 0\n").unwrap_err();
-    assert!(matches!(e.kind, ReadErrorKind::Unsupported(_)), "{e}");
+    assert!(
+        matches!(e.kind, ReadErrorKind::BadFace { face: 0, .. }),
+        "{e}"
+    );
+    assert_eq!(e.line, Some(6));
     let e = parse_off("OFF\n3 1 0\n0 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n").unwrap_err();
     assert!(matches!(e.kind, ReadErrorKind::NonFinite { .. }), "{e}");
     assert_eq!(e.line, Some(4));
@@ -208,8 +212,12 @@ fn malformed_files_give_typed_errors_with_lines() {
     let e = parse_off("OFF\n3 1 0\n0 0 0\n1e300 0 0\n0 1 0\n3 0 1 2\n").unwrap_err();
     assert!(matches!(e.kind, ReadErrorKind::OutOfRange { .. }), "{e}");
 
+    // 1 2 3 4 is not the square's order: its edges 2-3 and 4-1 cross.
     let e = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3 4\n").unwrap_err();
-    assert!(matches!(e.kind, ReadErrorKind::Unsupported(_)), "{e}");
+    assert!(
+        matches!(e.kind, ReadErrorKind::BadFace { face: 0, .. }),
+        "{e}"
+    );
     assert_eq!(e.line, Some(5));
     let e = parse_obj("v 0 0 0\nf 1 2 3\n").unwrap_err();
     assert_eq!(e.line, Some(2));
@@ -356,4 +364,175 @@ fn brep_refuses_broken_links() {
         let e = parse_brep(&text.replacen(from, to, 1)).unwrap_err();
         assert!(e.line.is_some(), "{from}: {e}");
     }
+}
+
+/// An L-shaped prism (non-convex hexagons at both ends, six quads around) written with
+/// polygon faces as OBJ, OFF, ASCII PLY and binary PLY: each reads into the triangles of its
+/// faces (4 per hexagon, 2 per quad, in the file's face order), passes the mesh check, and
+/// has the prism's volume exactly (3 × 2, the L's area times its height 2).
+#[test]
+fn polygon_faces_are_cut_into_triangles() {
+    // The L: (0,0) (2,0) (2,1) (1,1) (1,2) (0,2); bottom at z = 0 (seen from below: reversed),
+    // top at z = 2.
+    let l = [
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (2.0, 1.0),
+        (1.0, 1.0),
+        (1.0, 2.0),
+        (0.0, 2.0),
+    ];
+    let mut vertices = Vec::new();
+    for z in [0.0, 2.0] {
+        for &(x, y) in &l {
+            vertices.push([x, y, z]);
+        }
+    }
+    let mut faces: Vec<Vec<usize>> = vec![(0..6).rev().collect(), (6..12).collect()];
+    for i in 0..6 {
+        let j = (i + 1) % 6;
+        faces.push(vec![i, j, j + 6, i + 6]);
+    }
+    let obj: String = vertices
+        .iter()
+        .map(|v| format!("v {} {} {}\n", v[0], v[1], v[2]))
+        .chain(faces.iter().map(|f| {
+            let idx: Vec<String> = f.iter().map(|i| (i + 1).to_string()).collect();
+            format!("f {}\n", idx.join(" "))
+        }))
+        .collect();
+    let face_lines: Vec<String> = faces
+        .iter()
+        .map(|f| {
+            let idx: Vec<String> = f.iter().map(|i| i.to_string()).collect();
+            format!("{} {}\n", f.len(), idx.join(" "))
+        })
+        .collect();
+    let vertex_lines: Vec<String> = vertices
+        .iter()
+        .map(|v| format!("{} {} {}\n", v[0], v[1], v[2]))
+        .collect();
+    let off = format!(
+        "OFF\n12 {} 0\n{}{}",
+        faces.len(),
+        vertex_lines.concat(),
+        face_lines.concat()
+    );
+    let header = |format: &str| {
+        format!(
+            "ply\nformat {format} 1.0\nelement vertex 12\nproperty double x\nproperty double y\n\
+             property double z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+            faces.len()
+        )
+    };
+    let ply_ascii = format!(
+        "{}{}{}",
+        header("ascii"),
+        vertex_lines.concat(),
+        face_lines.concat()
+    );
+    let mut ply_bin = header("binary_little_endian").into_bytes();
+    for v in &vertices {
+        for c in v {
+            ply_bin.extend_from_slice(&f64::to_le_bytes(*c));
+        }
+    }
+    for f in &faces {
+        ply_bin.push(f.len() as u8);
+        for &i in f {
+            ply_bin.extend_from_slice(&(i as i32).to_le_bytes());
+        }
+    }
+    let meshes = [
+        ("obj", parse_obj(&obj).unwrap()),
+        ("off", parse_off(&off).unwrap()),
+        ("ply ascii", parse_ply(ply_ascii.as_bytes()).unwrap()),
+        ("ply binary", parse_ply(&ply_bin).unwrap()),
+    ];
+    for (what, m) in &meshes {
+        assert_eq!(m.triangles.len(), 4 + 4 + 6 * 2, "{what}");
+        // File order: the bottom hexagon's 4 triangles use only vertices 0..6, the top's only
+        // 6..12, then each quad's two.
+        assert!(m.triangles[..4].iter().flatten().all(|&i| i < 6), "{what}");
+        assert!(
+            m.triangles[4..8].iter().flatten().all(|&i| i >= 6),
+            "{what}"
+        );
+        for (q, pair) in m.triangles[8..].chunks(2).enumerate() {
+            let quad: std::collections::BTreeSet<u32> =
+                faces[2 + q].iter().map(|&i| i as u32).collect();
+            assert!(
+                pair.iter().flatten().all(|i| quad.contains(i)),
+                "{what}: quad {q}"
+            );
+        }
+        let report = check(m);
+        assert!(report.is_ok(), "{what}: {report:?}");
+        assert_eq!(m.signed_volume(), 6.0, "{what}");
+    }
+    assert_eq!(meshes[0].1.triangles, meshes[1].1.triangles);
+    assert_eq!(meshes[1].1.triangles, meshes[2].1.triangles);
+    assert_eq!(meshes[2].1.triangles, meshes[3].1.triangles);
+}
+
+/// A polygon face with vertices on a straight line (a square with a midpoint on each side)
+/// becomes triangles none of which has zero area; and the faces that cannot be cut are refused
+/// with the face and the line: a bow tie, a face naming a vertex twice, a face with two
+/// vertices, a spike folding back, two vertices at one place, and more vertices than read.
+#[test]
+fn polygon_faces_with_straight_angles_and_bad_polygons() {
+    let octagon = "OFF\n8 1 0\n0 0 0\n1 0 0\n2 0 0\n2 1 0\n2 2 0\n1 2 0\n0 2 0\n0 1 0\n\
+                   8 0 1 2 3 4 5 6 7\n";
+    let m = parse_off(octagon).unwrap();
+    assert_eq!(m.triangles.len(), 6);
+    for t in &m.triangles {
+        let [a, b, c] = t.map(|i| m.vertices[i as usize]);
+        let cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+        assert!(cross > 0.0, "{t:?} of {:?}: no area or turned", m.triangles);
+    }
+    let area: f64 = m
+        .triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| m.vertices[i as usize]);
+            ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)) / 2.0
+        })
+        .sum();
+    assert_eq!(area, 4.0);
+
+    let square = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 1 1 0\n";
+    let cases: [(&str, &str); 6] = [
+        ("f 1 2 4 3\n", "its edges 1 and 3 meet"),
+        ("f 1 2 3 2\n", "names vertex 1 twice"),
+        ("f 1 2\n", "at least 3 vertices"),
+        ("f 1 5 2 3\n", "folds back at its vertex 1"),
+        ("f 1 2 6 3 4\n", "its vertices 2 and 3 are at one place"),
+        // (1,1) twice, not adjacent: the edges from them touch.
+        ("f 1 2 3 5 6 4\n", "meet"),
+    ];
+    for (face, why) in cases {
+        let e = parse_obj(&format!("{square}{face}")).unwrap_err();
+        assert!(
+            matches!(e.kind, ReadErrorKind::BadFace { face: 0, .. }),
+            "{face}: {e}"
+        );
+        assert_eq!(e.line, Some(7), "{face}: {e}");
+        assert!(e.to_string().contains(why), "{face}: {e}");
+    }
+    let big: String = (0..1025)
+        .map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 1025.0;
+            format!("v {} {} 0\n", a.cos(), a.sin())
+        })
+        .chain(std::iter::once(format!(
+            "f {}\n",
+            (1..=1025)
+                .map(|i| i.to_string())
+                .collect::<Vec<_>>()
+                .join(" ")
+        )))
+        .collect();
+    let e = parse_obj(&big).unwrap_err();
+    assert!(matches!(e.kind, ReadErrorKind::Unsupported(_)), "{e}");
+    assert_eq!(e.line, Some(1026));
 }

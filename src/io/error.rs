@@ -104,6 +104,14 @@ pub enum ReadErrorKind {
     /// others do not: an ROI's contours must be all axial (z = const), all sagittal or all
     /// coronal.
     NotAxial { axis: char, value: f64 },
+    /// Meshes: a polygon face (0-based `face`, of `vertices` vertices) that cannot be cut into
+    /// triangles ([`crate::io::polygon_face`]): it names a vertex twice, or it is not a simple
+    /// polygon.
+    BadFace {
+        face: usize,
+        vertices: usize,
+        reason: String,
+    },
 }
 
 impl ReadError {
@@ -221,6 +229,15 @@ impl fmt::Display for ReadErrorKind {
                 "ROI {:?} is ambiguous: it matches {}; choose one by number",
                 one_line(requested),
                 one_line(&candidates.join(", "))
+            ),
+            BadFace {
+                face,
+                vertices,
+                reason,
+            } => write!(
+                f,
+                "face {face} ({vertices} vertices) cannot be cut into triangles: {}",
+                one_line(reason)
             ),
             NotAxial { axis, value } => write!(
                 f,

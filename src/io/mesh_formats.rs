@@ -23,6 +23,7 @@
 
 use super::brep::{Brep, BrepError};
 use super::error::{ReadError, ReadErrorKind};
+use super::polygon_face::{MAX_FACE_VERTICES, push_face};
 use crate::mesh::TriMesh;
 use crate::mesh::check::{MeshCheckError, MeshReport, require_ok};
 use crate::predicates::{EXACT_RANGE, Point3};
@@ -391,11 +392,14 @@ fn index_error(face: usize, index: i64, n: usize) -> ReadErrorKind {
     ))
 }
 
-/// Parses Wavefront OBJ text: `v x y z [w]` (w must be 1) and triangular `f` lines
-/// (`i`, `i/t`, `i//n`, `i/t/n`; negative indices count back from the last vertex).
+/// Parses Wavefront OBJ text: `v x y z [w]` (w must be 1) and `f` lines of three or more
+/// vertices (`i`, `i/t`, `i//n`, `i/t/n`; negative indices count back from the last vertex;
+/// polygons are cut into triangles by [`super::polygon_face`]).
 pub fn parse_obj(s: &str) -> Result<TriMesh, ReadError> {
     let mut m = TriMesh::default();
-    let mut pending: Vec<(usize, [i64; 3])> = Vec::new();
+    // Faces as (line, start, length) into `pending_idx` (1-based, relative ones resolved).
+    let mut pending: Vec<(usize, usize, usize)> = Vec::new();
+    let mut pending_idx: Vec<i64> = Vec::new();
     for (ln, raw) in s.lines().enumerate() {
         let line = ln + 1;
         let body = raw.split('#').next().unwrap_or("");
@@ -427,19 +431,10 @@ pub fn parse_obj(s: &str) -> Result<TriMesh, ReadError> {
             }
             "f" => {
                 let t: Vec<&str> = toks.collect();
-                if t.len() != 3 {
-                    return Err(err(
-                        ReadErrorKind::Unsupported(format!(
-                            "face with {} vertices (only triangles are read)",
-                            t.len()
-                        )),
-                        line,
-                    ));
-                }
-                let mut idx = [0i64; 3];
-                for (k, tok) in t.iter().enumerate() {
+                let start = pending_idx.len();
+                for tok in &t {
                     let first = tok.split('/').next().unwrap_or("");
-                    idx[k] = first.parse::<i64>().map_err(|_| {
+                    let mut i = first.parse::<i64>().map_err(|_| {
                         err(
                             ReadErrorKind::BadNumber {
                                 token: tok.to_string(),
@@ -447,25 +442,25 @@ pub fn parse_obj(s: &str) -> Result<TriMesh, ReadError> {
                             line,
                         )
                     })?;
-                    if idx[k] < 0 {
+                    if i < 0 {
                         // Relative to the vertices read so far; checked here, where the
                         // message can give the index as written.
                         let so_far = m.vertices.len();
-                        if idx[k] < -(so_far as i64) {
+                        if i < -(so_far as i64) {
                             return Err(err(
                                 ReadErrorKind::Syntax(format!(
-                                    "face {}: relative vertex index {} reaches before the \
+                                    "face {}: relative vertex index {i} reaches before the \
                                      first vertex ({so_far} vertices read so far)",
                                     pending.len(),
-                                    idx[k]
                                 )),
                                 line,
                             ));
                         }
-                        idx[k] += so_far as i64 + 1;
+                        i += so_far as i64 + 1;
                     }
+                    pending_idx.push(i);
                 }
-                pending.push((line, idx));
+                pending.push((line, start, t.len()));
             }
             "vt" | "vn" | "vp" | "g" | "o" | "s" | "usemtl" | "mtllib" => {}
             other => {
@@ -478,22 +473,24 @@ pub fn parse_obj(s: &str) -> Result<TriMesh, ReadError> {
     }
     let n = m.vertices.len();
     m.triangles.reserve(pending.len());
-    for (f, (line, idx)) in pending.into_iter().enumerate() {
-        let mut t = [0u32; 3];
-        for k in 0..3 {
-            if idx[k] < 1 || idx[k] > n as i64 {
-                return Err(err(index_error(f, idx[k], n), line));
+    let mut face = Vec::new();
+    for (f, (line, start, len)) in pending.into_iter().enumerate() {
+        face.clear();
+        for &i in &pending_idx[start..start + len] {
+            if i < 1 || i > n as i64 {
+                return Err(err(index_error(f, i, n), line));
             }
-            t[k] = (idx[k] - 1) as u32;
+            face.push((i - 1) as u32);
         }
-        m.triangles.push(t);
+        push_face(&mut m, f, &face).map_err(|k| err(k, line))?;
     }
     Ok(m)
 }
 
 /// Parses OFF text: optional `#` comments and blank lines, the `OFF` keyword (its counts may
 /// follow on the same line), `V F E`, V vertex lines (extra values such as colours skipped), F
-/// face lines `3 a b c` (extra values skipped).
+/// face lines `n i_1 … i_n` (extra values such as colours skipped; n ≥ 4 is cut into triangles
+/// by [`super::polygon_face`]).
 pub fn parse_off(s: &str) -> Result<TriMesh, ReadError> {
     let mut lines = s
         .lines()
@@ -538,6 +535,7 @@ pub fn parse_off(s: &str) -> Result<TriMesh, ReadError> {
         vertices: Vec::with_capacity(nv as usize),
         triangles: Vec::with_capacity(nf as usize),
     };
+    let mut face = Vec::new();
     for k in 0..nv {
         let (l, text) = lines.next().ok_or_else(|| {
             ReadError::new(ReadErrorKind::CountMismatch {
@@ -569,29 +567,32 @@ pub fn parse_off(s: &str) -> Result<TriMesh, ReadError> {
         })?;
         let t: Vec<&str> = text.split_whitespace().collect();
         let arity = count(t.first().copied().unwrap_or(""), l)?;
-        if arity != 3 {
+        if arity > MAX_FACE_VERTICES as u64 {
             return Err(err(
                 ReadErrorKind::Unsupported(format!(
-                    "face with {arity} vertices (only triangles are read)"
+                    "face {k} with {arity} vertices (at most {MAX_FACE_VERTICES} are read)"
                 )),
                 l,
             ));
         }
-        if t.len() < 4 {
+        if (t.len() as u64) < arity + 1 {
             return Err(err(
-                ReadErrorKind::Syntax("a triangle needs 3 indices".into()),
+                ReadErrorKind::Syntax(format!(
+                    "a face of {arity} vertices needs {arity} indices, found {}",
+                    t.len().saturating_sub(1)
+                )),
                 l,
             ));
         }
-        let mut tri = [0u32; 3];
-        for j in 0..3 {
-            let i = count(t[j + 1], l)?;
+        face.clear();
+        for tok in &t[1..=arity as usize] {
+            let i = count(tok, l)?;
             if i >= nv {
                 return Err(err(index_error(k as usize, i as i64, nv as usize), l));
             }
-            tri[j] = i as u32;
+            face.push(i as u32);
         }
-        m.triangles.push(tri);
+        push_face(&mut m, k as usize, &face).map_err(|e| err(e, l))?;
     }
     if let Some((l, _)) = lines.next() {
         return Err(err(
@@ -808,7 +809,8 @@ impl PlyBody<'_> {
 }
 
 /// Parses a PLY file (ASCII, binary little- or big-endian) with a `vertex` element holding
-/// `x y z` and a `face` element holding a `vertex_indices` (or `vertex_index`) list of 3.
+/// `x y z` and a `face` element holding a `vertex_indices` (or `vertex_index`) list of 3 or more
+/// (polygons are cut into triangles by [`super::polygon_face`]).
 pub fn parse_ply(b: &[u8]) -> Result<TriMesh, ReadError> {
     let mut pos = 0usize;
     let mut line = 0usize;
@@ -938,6 +940,8 @@ pub fn parse_ply(b: &[u8]) -> Result<TriMesh, ReadError> {
     let mut m = TriMesh::default();
     let mut have_vertices = false;
     let mut have_faces = false;
+    // Faces of more than three vertices: (triangles read before it, face index, line, indices).
+    let mut polygons: Vec<(usize, usize, Option<usize>, Vec<u32>)> = Vec::new();
     for el in &elements {
         match el.name.as_str() {
             "vertex" => {
@@ -986,22 +990,29 @@ pub fn parse_ply(b: &[u8]) -> Result<TriMesh, ReadError> {
                             continue;
                         };
                         let n = body.value(*ct)?;
-                        if n != 3.0 {
+                        if !(n >= 0.0 && n <= MAX_FACE_VERTICES as f64 && n.fract() == 0.0) {
                             return Err(body.here(ReadErrorKind::Unsupported(format!(
-                                "face {f} with {n} vertices (only triangles are read)"
+                                "face {f} with {n} vertices (at most {MAX_FACE_VERTICES} are read)"
                             ))));
                         }
-                        let mut t = [0u32; 3];
-                        for tk in &mut t {
+                        let at = body.here(ReadErrorKind::Syntax(String::new()));
+                        let mut face = Vec::with_capacity(n as usize);
+                        for _ in 0..n as usize {
                             let i = body.value(*it)?;
                             if !(i >= 0.0 && i < u32::MAX as f64 && i.fract() == 0.0) {
                                 return Err(body.here(ReadErrorKind::Syntax(format!(
                                     "face {f}: vertex index {i} is not a valid index"
                                 ))));
                             }
-                            *tk = i as u32;
+                            face.push(i as u32);
                         }
-                        m.triangles.push(t);
+                        if let [a, b, c] = face[..] {
+                            m.triangles.push([a, b, c]);
+                        } else {
+                            // Cut once the vertices are known (they may come after the faces),
+                            // in file order: before the triangle read next.
+                            polygons.push((m.triangles.len(), f, at.line, face));
+                        }
                     }
                 }
                 have_faces = true;
@@ -1045,9 +1056,33 @@ pub fn parse_ply(b: &[u8]) -> Result<TriMesh, ReadError> {
         .enumerate()
         .find(|(_, t)| t.iter().any(|&i| i as usize >= n))
     {
+        // The face's index in the file: triangles before it plus the polygons read before it.
+        let f = f + polygons.iter().take_while(|p| p.0 <= f).count();
         let bad = t.iter().copied().find(|&i| i as usize >= n).unwrap_or(0);
         return Err(ReadError::new(index_error(f, bad as i64, n)));
     }
+    if polygons.is_empty() {
+        return Ok(m);
+    }
+    let triangles = std::mem::take(&mut m.triangles);
+    let mut rest = triangles.iter();
+    let mut taken = 0;
+    for (at, f, line, face) in polygons {
+        m.triangles.extend(rest.by_ref().take(at - taken));
+        taken = at;
+        let located = |k: ReadErrorKind| {
+            let e = ReadError::new(k);
+            match line {
+                Some(l) => e.at_line(l),
+                None => e,
+            }
+        };
+        if let Some(&bad) = face.iter().find(|&&i| i as usize >= n) {
+            return Err(located(index_error(f, bad as i64, n)));
+        }
+        push_face(&mut m, f, &face).map_err(located)?;
+    }
+    m.triangles.extend(rest);
     Ok(m)
 }
 

@@ -13,3 +13,4 @@ pub mod slc;
 // Mesh readers and writers (owned by the mesh work).
 pub mod brep;
 pub mod mesh_formats;
+pub mod polygon_face;
