@@ -231,7 +231,8 @@ fn malformed_files_give_typed_errors_with_lines() {
     let e = parse_stl(&stl).unwrap_err();
     assert!(matches!(e.kind, ReadErrorKind::CountMismatch { .. }), "{e}");
     let e = parse_stl(b"solid x\nfacet normal 0 0 0\n").unwrap_err();
-    assert!(matches!(e.kind, ReadErrorKind::Unsupported(_)), "{e}");
+    assert!(matches!(e.kind, ReadErrorKind::UnexpectedEof { .. }), "{e}");
+    assert_eq!(e.line, Some(2));
 
     let e = parse_ply(
         b"ply\nformat ascii 1.0\nelement vertex 99999999\nproperty float x\nend_header\n",
@@ -535,4 +536,84 @@ fn polygon_faces_with_straight_angles_and_bad_polygons() {
     let e = parse_obj(&big).unwrap_err();
     assert!(matches!(e.kind, ReadErrorKind::Unsupported(_)), "{e}");
     assert_eq!(e.line, Some(1026));
+}
+
+/// ASCII STL, as CAD tools write it: the sphere written as ASCII STL (any keyword case, two
+/// solids, names after `solid` and `endsolid`, blank lines) reads back to the same mesh as its
+/// binary STL (the coordinates are f32 values, printed exactly), welded, and passes the check;
+/// a binary STL whose header starts with "solid" is still read as binary; malformed ASCII STL
+/// gives typed errors with lines.
+#[test]
+fn ascii_stl_reads_like_binary_stl() {
+    let m = sphere();
+    let mut bin = Vec::new();
+    write_to(&mut bin, &m, MeshFormat::Stl).unwrap();
+    let from_bin = parse_stl(&bin).unwrap();
+    let mut ascii = String::from("solid sphere966 from the tests\n");
+    for (k, t) in from_bin.triangles.iter().enumerate() {
+        if k == from_bin.triangles.len() / 2 {
+            ascii.push_str("endsolid sphere966\n\nSOLID second half\n");
+        }
+        ascii.push_str("  facet normal 0 0 1e-3\n    OUTER LOOP\n");
+        for &i in t {
+            let p = from_bin.vertices[i as usize];
+            // f32 values print exactly as f64 decimals.
+            ascii.push_str(&format!("      vertex {:?} {:?} {:?}\n", p.x, p.y, p.z));
+        }
+        ascii.push_str("    endloop\n  endfacet\n");
+    }
+    ascii.push_str("endsolid second half\n");
+    let from_ascii = parse_stl(ascii.as_bytes()).unwrap();
+    assert_eq!(from_ascii.vertices, from_bin.vertices);
+    assert_eq!(from_ascii.triangles, from_bin.triangles);
+    assert!(check(&from_ascii).is_ok());
+    let path = tmp("ascii.stl");
+    std::fs::write(&path, &ascii).unwrap();
+    assert_eq!(read_mesh(&path).unwrap().triangles, from_bin.triangles);
+
+    let mut solid_header = bin.clone();
+    solid_header[..5].copy_from_slice(b"solid");
+    assert_eq!(
+        parse_stl(&solid_header).unwrap().triangles,
+        from_bin.triangles
+    );
+
+    let facet = |body: &str| format!("solid t\nfacet normal 0 0 1\nouter loop\n{body}endsolid t\n");
+    let tri = "vertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
+    assert_eq!(
+        parse_stl(facet(tri).as_bytes()).unwrap().triangles,
+        vec![[0, 1, 2]]
+    );
+    let cases: [(String, usize, &str); 5] = [
+        (
+            facet("vertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\n"),
+            6,
+            "with 2 vertices",
+        ),
+        (
+            facet("vertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nvertex 1 1 0\nendloop\nendfacet\n"),
+            7,
+            "more than 3",
+        ),
+        (
+            facet("vertex 0 0 x\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"),
+            4,
+            "not a number",
+        ),
+        (
+            facet("vertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendfacet\n"),
+            7,
+            "expected \"endloop\"",
+        ),
+        (
+            facet("vertex 0 0 0\nvertex 1e999 0 0\nvertex 0 1 0\nendloop\nendfacet\n"),
+            5,
+            "not finite",
+        ),
+    ];
+    for (text, line, why) in cases {
+        let e = parse_stl(text.as_bytes()).unwrap_err();
+        assert_eq!(e.line, Some(line), "{text}: {e}");
+        assert!(e.to_string().contains(why), "{text}: {e}");
+    }
 }

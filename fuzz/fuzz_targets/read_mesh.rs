@@ -1,4 +1,4 @@
-//! Oracle: arbitrary bytes read as OBJ, OFF, binary STL and PLY (`parse_obj`, `parse_off`,
+//! Oracle: arbitrary bytes read as OBJ, OFF, STL (binary or ASCII) and PLY (`parse_obj`, `parse_off`,
 //! `parse_stl`, `parse_ply`, what `delone check` reads) give `Ok` or a typed `ReadError` (one
 //! line, its line inside the file), never a panic, and no allocation sized by an unchecked
 //! count. On `Ok`: every face index is in range, every coordinate is finite and in the exact

@@ -603,15 +603,25 @@ pub fn parse_off(s: &str) -> Result<TriMesh, ReadError> {
     Ok(m)
 }
 
-/// Parses a binary STL: 80-byte header, `u32` facet count, 50 bytes per facet (normal, three
-/// vertices as f32, attribute). The file size must match the count. Vertices are welded by
-/// exact equality in order of first appearance.
+/// Parses an STL file, binary or ASCII.
+///
+/// Binary: 80-byte header, `u32` facet count, 50 bytes per facet (normal, three vertices as
+/// f32, attribute); the file size must match the count. A file whose size does not match and
+/// that starts with `solid` (after blanks) is read as ASCII STL ([`parse_stl_ascii`]); a binary
+/// file whose header happens to start with `solid` is still binary when its size matches.
+/// Vertices are welded by exact equality in order of first appearance; the facet normals are
+/// not used (the orientation is the vertex order's).
 pub fn parse_stl(b: &[u8]) -> Result<TriMesh, ReadError> {
+    let ascii = || {
+        let start = b
+            .iter()
+            .position(|c| !c.is_ascii_whitespace())
+            .unwrap_or(b.len());
+        b[start..].starts_with(b"solid")
+    };
     if b.len() < 84 {
-        if b.starts_with(b"solid") {
-            return Err(ReadError::new(ReadErrorKind::Unsupported(
-                "ASCII STL (only binary STL is read)".into(),
-            )));
+        if ascii() {
+            return parse_stl_ascii(text(b)?);
         }
         return Err(ReadError::new(ReadErrorKind::UnexpectedEof {
             expected: "the 84-byte binary STL header".into(),
@@ -620,10 +630,8 @@ pub fn parse_stl(b: &[u8]) -> Result<TriMesh, ReadError> {
     let n = u32::from_le_bytes([b[80], b[81], b[82], b[83]]) as u64;
     let expected = 84 + 50 * n;
     if expected != b.len() as u64 {
-        if b.starts_with(b"solid") {
-            return Err(ReadError::new(ReadErrorKind::Unsupported(
-                "ASCII STL (only binary STL is read)".into(),
-            )));
+        if ascii() {
+            return parse_stl_ascii(text(b)?);
         }
         return Err(ReadError::new(ReadErrorKind::CountMismatch {
             what: "bytes for the declared facets".into(),
@@ -653,6 +661,148 @@ pub fn parse_stl(b: &[u8]) -> Result<TriMesh, ReadError> {
     }
     m.weld_exact();
     Ok(m)
+}
+
+/// Parses ASCII STL: one or more `solid [name] … endsolid [name]` blocks of facets
+/// `facet normal nx ny nz / outer loop / vertex x y z` × 3 `/ endloop / endfacet` (keywords in
+/// any case, tokens separated by any blanks and line breaks). Coordinates are read as f64 from
+/// their decimal text (not rounded to f32 as in binary STL). Vertices are welded by exact
+/// equality in order of first appearance; the normals are read (they must be numbers) but not
+/// used. A facet loop of other than three vertices is refused.
+pub fn parse_stl_ascii(s: &str) -> Result<TriMesh, ReadError> {
+    let mut toks = StlTokens {
+        it: Box::new(
+            s.lines()
+                .enumerate()
+                .flat_map(|(i, l)| l.split_whitespace().map(move |t| (i + 1, t))),
+        ),
+        line: 1,
+    };
+    let mut m = TriMesh::default();
+    let mut tok = toks.next("solid")?;
+    loop {
+        // `solid [name]`: the name runs to the end of its line.
+        toks.keyword(tok, "solid")?;
+        let name_line = tok.0;
+        tok = toks.next("facet or endsolid")?;
+        while tok.0 == name_line && !is(tok, "facet") && !is(tok, "endsolid") {
+            tok = toks.next("facet or endsolid")?;
+        }
+        while !is(tok, "endsolid") {
+            toks.keyword(tok, "facet")?;
+            let t = toks.next("normal")?;
+            toks.keyword(t, "normal")?;
+            for _ in 0..3 {
+                let (l, t) = toks.next("a normal coordinate")?;
+                match t.parse::<f64>() {
+                    Ok(v) if v.is_finite() => {}
+                    Ok(v) => return Err(err(ReadErrorKind::NonFinite { value: v }, l)),
+                    Err(_) => {
+                        let token = t.to_string();
+                        return Err(err(ReadErrorKind::BadNumber { token }, l));
+                    }
+                }
+            }
+            for want in ["outer", "loop"] {
+                let t = toks.next(want)?;
+                toks.keyword(t, want)?;
+            }
+            let facet = m.triangles.len();
+            let mut tri = [0u32; 3];
+            let mut k = 0;
+            loop {
+                let t = toks.next("vertex or endloop")?;
+                let unsupported = |k: String| {
+                    err(
+                        ReadErrorKind::Unsupported(format!(
+                            "facet {facet} with {k} vertices (STL facets are triangles)"
+                        )),
+                        t.0,
+                    )
+                };
+                if k == 3 {
+                    if is(t, "vertex") {
+                        return Err(unsupported("more than 3".into()));
+                    }
+                    toks.keyword(t, "endloop")?;
+                    break;
+                }
+                if is(t, "endloop") {
+                    return Err(unsupported(k.to_string()));
+                }
+                toks.keyword(t, "vertex")?;
+                let mut c = [0f64; 3];
+                for cj in &mut c {
+                    let (l, t) = toks.next("a vertex coordinate")?;
+                    *cj = coordinate(t, l)?;
+                }
+                tri[k] = m.vertices.len() as u32;
+                m.vertices.push(Point3::new(c[0], c[1], c[2]));
+                k += 1;
+            }
+            m.triangles.push(tri);
+            let t = toks.next("endfacet")?;
+            toks.keyword(t, "endfacet")?;
+            tok = toks.next("facet or endsolid")?;
+        }
+        // `endsolid [name]`: the name runs to the end of its line; then another solid, or the
+        // end of the file.
+        let end_line = tok.0;
+        loop {
+            match toks.it.next() {
+                None => {
+                    m.weld_exact();
+                    return Ok(m);
+                }
+                Some((l, _)) if l == end_line => continue,
+                Some(t) => {
+                    toks.line = t.0;
+                    tok = t;
+                    break;
+                }
+            }
+        }
+    }
+}
+
+/// Whether the token is the keyword `want` (any case).
+fn is(tok: (usize, &str), want: &str) -> bool {
+    tok.1.eq_ignore_ascii_case(want)
+}
+
+/// The tokens of an ASCII STL file with their lines.
+struct StlTokens<'a> {
+    it: Box<dyn Iterator<Item = (usize, &'a str)> + 'a>,
+    /// The line of the last token (for the end-of-file error).
+    line: usize,
+}
+
+impl<'a> StlTokens<'a> {
+    fn next(&mut self, expected: &str) -> Result<(usize, &'a str), ReadError> {
+        match self.it.next() {
+            Some(t) => {
+                self.line = t.0;
+                Ok(t)
+            }
+            None => Err(err(
+                ReadErrorKind::UnexpectedEof {
+                    expected: expected.into(),
+                },
+                self.line,
+            )),
+        }
+    }
+
+    fn keyword(&self, tok: (usize, &str), want: &str) -> Result<(), ReadError> {
+        if is(tok, want) {
+            Ok(())
+        } else {
+            Err(err(
+                ReadErrorKind::Syntax(format!("expected {want:?}, found {:?}", tok.1)),
+                tok.0,
+            ))
+        }
+    }
 }
 
 /// Scalar types of PLY properties.
