@@ -97,3 +97,89 @@ fn slice_writes_one_contour_per_plane_of_the_sphere() {
     assert_eq!(code, 2);
     assert!(err.contains("passes through vertex"), "{err}");
 }
+
+/// `slice --axis x` and `--axis y`: the knot cut by 30 planes x = const (y = const) is written
+/// as SLC 1, every point on its plane (the coordinate along the axis equal to the plane's
+/// origin), the normal the axis; `reconstruct` gives a genus-1 mesh in the knot's own frame,
+/// within one plane spacing of the knot (symmetric Hausdorff distance) and within 5 % of its
+/// volume.
+#[test]
+fn slice_along_x_and_y_reconstructs_in_the_mesh_frame() {
+    use delone::io::mesh_formats::read_mesh;
+    use delone::mesh::{check, hausdorff};
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("delone-mesh-cli-axis-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = data("meshes/knot1.off");
+    let knot = read_mesh(&p).unwrap();
+    for (axis, k) in [("x", 0usize), ("y", 1usize)] {
+        let slc = dir.join(format!("knot_{axis}.slc"));
+        let ply = dir.join(format!("knot_{axis}.ply"));
+        let (code, _, err) = delone(&[
+            "slice",
+            p.to_str().unwrap(),
+            "--axis",
+            axis,
+            "--planes",
+            "30",
+            "-o",
+            slc.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{axis}: {err}");
+        let text = std::fs::read_to_string(&slc).unwrap();
+        assert!(text.starts_with("SLC 1\nS 30\n"), "{axis}");
+        let coord =
+            |l: &str, i: usize| -> f64 { l.split_whitespace().nth(i).unwrap().parse().unwrap() };
+        let mut plane = f64::NAN;
+        let mut points = 0;
+        for l in text.lines() {
+            if l.starts_with("o ") {
+                plane = coord(l, 1 + k);
+            } else if l.starts_with("n ") {
+                let n: Vec<f64> = (1..4).map(|i| coord(l, i)).collect();
+                let mut e = vec![0.0; 3];
+                e[k] = 1.0;
+                assert_eq!(n, e, "{axis}: {l}");
+            } else if l.split_whitespace().count() == 3 && !l.starts_with('v') {
+                assert_eq!(coord(l, k), plane, "{axis}: {l}");
+                points += 1;
+            }
+        }
+        assert!(points > 1000, "{axis}: {points}");
+        let (code, _, err) = delone(&[
+            "reconstruct",
+            slc.to_str().unwrap(),
+            "-q",
+            "-o",
+            ply.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{axis}: {err}");
+        let mesh = read_mesh(&ply).unwrap();
+        let report = check(&mesh);
+        assert!(report.is_ok(), "{axis}: {report:?}");
+        let genus: u32 = report
+            .components
+            .iter()
+            .map(|c| c.genus.unwrap_or(99))
+            .sum();
+        assert_eq!(genus, 1, "{axis}");
+        let along = |q: &delone::predicates::Point3| [q.x, q.y, q.z][k];
+        let (lo, hi) = knot
+            .vertices
+            .iter()
+            .map(along)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        let spacing = (hi - lo) / 31.0;
+        // As in psm_real: the end caps sit one spacing from the knot's extremes, so the
+        // distance equals the spacing there; 1e-9 absorbs the rounding of the measurements.
+        let h = hausdorff(&knot, &mesh, 20_000).max();
+        assert!(
+            h <= spacing * (1.0 + 1e-9),
+            "{axis}: Hausdorff {h} > spacing {spacing}"
+        );
+        let (v0, v1) = (knot.signed_volume(), mesh.signed_volume());
+        assert!((v1 - v0).abs() <= 0.05 * v0, "{axis}: volume {v1} vs {v0}");
+    }
+}

@@ -166,12 +166,18 @@ pub struct SliceArgs {
     /// Output .slc file.
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Number of planes, evenly spaced strictly inside the mesh's z extent.
+    /// Number of planes, evenly spaced strictly inside the mesh's extent along the axis.
     #[arg(long, default_value_t = 20)]
     pub planes: usize,
-    /// Explicit z values, comma-separated (overrides --planes); may start with a minus sign.
+    /// Explicit plane positions along the axis, comma-separated (overrides --planes); may start
+    /// with a minus sign.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub z: Vec<f64>,
+    /// The axis the planes are normal to: z (planes z = const, written as SLC 0), or x or y
+    /// (planes x = const or y = const, written as SLC 1 with 3D points, which `reconstruct`
+    /// reads in the mesh's own frame).
+    #[arg(long, default_value = "z", value_parser = ["x", "y", "z"])]
+    pub axis: String,
 }
 
 #[derive(Args, Debug)]

@@ -1,17 +1,21 @@
-//! `delone slice MESH -o OUT.slc [--planes N | --z a,b,c]`: cuts a mesh with planes z = const
-//! ([`crate::mesh::slice_z`]) and writes the sections as an SLC 0 file
-//! ([`crate::mesh::write_slc0`]). `--planes N` spaces N planes evenly strictly inside the
-//! mesh's z extent, each moved by at most an eighth of the spacing where it would pass through
-//! or within rounding of a vertex ([`crate::mesh::slice::even_planes`]); `--z` gives them
-//! explicitly. An explicit plane through
-//! a vertex, or a section that does not close, is an error (exit status 2) naming the plane;
-//! so are slices that the reader would refuse (they are read back before anything is
-//! written) and more than [`MAX_PLANES`] planes.
+//! `delone slice MESH -o OUT.slc [--planes N | --z a,b,c] [--axis x|y|z]`: cuts a mesh with
+//! planes normal to the axis (z by default; [`crate::mesh::slice_z`] on the mesh turned so
+//! that the axis is z, [`crate::mesh::slice::to_axis_frame`], a cyclic permutation of the
+//! coordinates, exact) and writes the sections: planes z = const as an SLC 0 file
+//! ([`crate::mesh::write_slc0`]), planes x = const or y = const as an SLC 1 file with 3D points
+//! in the mesh's frame ([`crate::mesh::slice::write_slc1_axis`]), which `reconstruct` turns to
+//! z = const and back, so its mesh lies on the original. `--planes N` spaces N planes evenly
+//! strictly inside the mesh's extent along the axis, each moved by at most an eighth of the
+//! spacing where it would pass through or within rounding of a vertex
+//! ([`crate::mesh::slice::even_planes`]); `--z` gives their positions along the axis
+//! explicitly. An explicit plane through a vertex, or a section that does not close, is an
+//! error (exit status 2) naming the plane; so are slices that the reader would refuse (they
+//! are read back before anything is written) and more than [`MAX_PLANES`] planes.
 
 use super::{CliResult, SliceArgs};
 use crate::io::mesh_formats::read_mesh;
 use crate::io::read::{Format, ReadOptions, read_contours_from_bytes};
-use crate::mesh::slice::{even_planes, slice_z, write_slc0};
+use crate::mesh::slice::{even_planes, slice_z, to_axis_frame, write_slc0, write_slc1_axis};
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -20,7 +24,14 @@ use std::process::ExitCode;
 pub const MAX_PLANES: usize = 100_000;
 
 pub fn run(args: SliceArgs) -> CliResult {
-    let mesh = read_mesh(&args.mesh)?;
+    let axis = match args.axis.as_str() {
+        "x" => 0,
+        "y" => 1,
+        _ => 2,
+    };
+    // Planes normal to x or y: the mesh turned so that the axis is z (a cyclic permutation of
+    // the coordinates, exact), sliced, and the sections written back in the mesh's frame.
+    let mesh = to_axis_frame(&read_mesh(&args.mesh)?, axis);
     let planes = if args.z.is_empty() {
         if args.planes == 0 {
             return Err("--planes must be at least 1".into());
@@ -30,9 +41,12 @@ pub fn run(args: SliceArgs) -> CliResult {
         }
         let p = even_planes(&mesh, args.planes);
         if p.is_empty() {
-            return Err(
-                format!("{}: the mesh has no z extent to slice", args.mesh.display()).into(),
-            );
+            return Err(format!(
+                "{}: the mesh has no {} extent to slice",
+                args.mesh.display(),
+                args.axis
+            )
+            .into());
         }
         p
     } else {
@@ -49,8 +63,12 @@ pub fn run(args: SliceArgs) -> CliResult {
     // pinches) are refused here, not left for the reader (a plane that misses the mesh is a
     // level without contours, which the reader takes).
     let mut buf = Vec::new();
-    write_slc0(&mut buf, &slices)
-        .map_err(|e| format!("{}: cannot write: {e}", args.output.display()))?;
+    if axis == 2 {
+        write_slc0(&mut buf, &slices)
+    } else {
+        write_slc1_axis(&mut buf, axis, &slices)
+    }
+    .map_err(|e| format!("{}: cannot write: {e}", args.output.display()))?;
     if let Err(e) = read_contours_from_bytes(&buf, Format::Slc, &ReadOptions::default()) {
         return Err(format!(
             "{}: its slices are not valid contours, so nothing was written ({e}; lines of the \

@@ -20,7 +20,7 @@
 //! plane to the point on its edge going up).
 
 use super::TriMesh;
-use crate::predicates::Point2;
+use crate::predicates::{Point2, Point3};
 use std::collections::HashMap;
 use std::io::{self, Write};
 
@@ -195,6 +195,63 @@ fn clear_plane(zs: &[f64], z: f64, w: f64) -> Option<f64> {
     } else {
         bc
     })
+}
+
+/// The mesh with its coordinates permuted cyclically so that `axis` (0 = x, 1 = y, 2 = z)
+/// becomes z: `(y, z, x)` for x, `(z, x, y)` for y, unchanged for z. A cyclic permutation is a
+/// rotation (exact, orientation kept), so [`slice_z`] of the result cuts the mesh with planes
+/// normal to `axis`; [`from_axis_frame`] maps the section points back.
+pub fn to_axis_frame(mesh: &TriMesh, axis: usize) -> TriMesh {
+    let vertices = mesh
+        .vertices
+        .iter()
+        .map(|p| match axis {
+            0 => Point3::new(p.y, p.z, p.x),
+            1 => Point3::new(p.z, p.x, p.y),
+            _ => *p,
+        })
+        .collect();
+    TriMesh::new(vertices, mesh.triangles.clone())
+}
+
+/// A point `(u, v)` on the plane at `w` in the frame of [`to_axis_frame`], in the mesh's
+/// coordinates (the inverse permutation).
+pub fn from_axis_frame(axis: usize, u: f64, v: f64, w: f64) -> Point3 {
+    match axis {
+        0 => Point3::new(w, u, v),
+        1 => Point3::new(v, w, u),
+        _ => Point3::new(u, v, w),
+    }
+}
+
+/// Writes slices normal to `axis` (0 = x, 1 = y; sections in the frame of
+/// [`to_axis_frame`]) in the SLC 1 format: per slice the plane's origin (on the axis) and its
+/// normal (the axis's unit vector), then the contours as 3D points in the mesh's coordinates.
+/// Seen from the normal's side, outer walls run counter-clockwise as in [`write_slc0`].
+pub fn write_slc1_axis<W: Write>(
+    w: &mut W,
+    axis: usize,
+    slices: &[(f64, Vec<Vec<Point2>>)],
+) -> io::Result<()> {
+    writeln!(w, "SLC 1")?;
+    writeln!(w, "S {}", slices.len())?;
+    for (c, loops) in slices {
+        let n: usize = loops.iter().map(Vec::len).sum();
+        let o = from_axis_frame(axis, 0.0, 0.0, *c);
+        let nn = from_axis_frame(axis, 0.0, 0.0, 1.0);
+        writeln!(w, "v {n}")?;
+        writeln!(w, "o {:?} {:?} {:?}", o.x, o.y, o.z)?;
+        writeln!(w, "n {:?} {:?} {:?}", nn.x, nn.y, nn.z)?;
+        for l in loops {
+            writeln!(w, "{{")?;
+            for p in l {
+                let q = from_axis_frame(axis, p.x, p.y, *c);
+                writeln!(w, "{:?} {:?} {:?}", q.x, q.y, q.z)?;
+            }
+            writeln!(w, "}}")?;
+        }
+    }
+    Ok(())
 }
 
 /// Writes slices in the SLC 0 format: `SLC 0`, `S <slices>`, per slice
