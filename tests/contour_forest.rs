@@ -208,8 +208,8 @@ fn oblique_parallel_sections_rotate_and_non_parallel_refuse() {
                 contours: vec![tri(2.0, 0)],
             },
             Section {
-                plane: plane(1.0),
-                contours: vec![tri(1.0, 1)],
+                plane: plane(0.1),
+                contours: vec![tri(0.1, 1)],
             },
         ],
     };
@@ -218,7 +218,10 @@ fn oblique_parallel_sections_rotate_and_non_parallel_refuse() {
     assert!(matches!(conv, StackConversion::Rotated { .. }));
     // Sorted by the rotated z = x.
     assert_eq!(st.levels.len(), 2);
-    assert!((st.levels[0].z - 1.0).abs() < 1e-12 && (st.levels[1].z - 2.0).abs() < 1e-12);
+    // Planes x = const: the frame is a signed permutation, the levels' z exactly the planes'
+    // (the mean of three 0.1 would be 0.10000000000000002).
+    assert_eq!((st.levels[0].z, st.levels[1].z), (0.1, 2.0));
+    assert!(matches!(conv, StackConversion::Rotated { max_offset, .. } if max_offset == 0.0));
     assert_eq!(st.levels[0].contours[0].source.contour_index, 1);
     let (forests, _) = st.prepare(&ValidationOptions::default()).unwrap();
     assert_eq!(forests[0].max_depth(), 0);

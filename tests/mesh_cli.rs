@@ -132,6 +132,7 @@ fn slice_along_x_and_y_reconstructs_in_the_mesh_frame() {
             |l: &str, i: usize| -> f64 { l.split_whitespace().nth(i).unwrap().parse().unwrap() };
         let mut plane = f64::NAN;
         let mut points = 0;
+        let mut input: Vec<[f64; 3]> = Vec::new();
         for l in text.lines() {
             if l.starts_with("o ") {
                 plane = coord(l, 1 + k);
@@ -142,6 +143,7 @@ fn slice_along_x_and_y_reconstructs_in_the_mesh_frame() {
                 assert_eq!(n, e, "{axis}: {l}");
             } else if l.split_whitespace().count() == 3 && !l.starts_with('v') {
                 assert_eq!(coord(l, k), plane, "{axis}: {l}");
+                input.push([coord(l, 0), coord(l, 1), coord(l, 2)]);
                 points += 1;
             }
         }
@@ -162,6 +164,20 @@ fn slice_along_x_and_y_reconstructs_in_the_mesh_frame() {
             .iter()
             .map(|c| c.genus.unwrap_or(99))
             .sum();
+        // Turned to z = const and back exactly: every input point is a mesh vertex, bit for bit
+        // (up to the sign of a zero: `+ 0.0` maps −0 to +0).
+        let bits = |p: [f64; 3]| p.map(|c| (c + 0.0).to_bits());
+        let vertices: std::collections::HashSet<[u64; 3]> = mesh
+            .vertices
+            .iter()
+            .map(|p| bits([p.x, p.y, p.z]))
+            .collect();
+        for q in &input {
+            assert!(
+                vertices.contains(&bits(*q)),
+                "{axis}: input point {q:?} is not a mesh vertex"
+            );
+        }
         assert_eq!(genus, 1, "{axis}");
         let along = |q: &delone::predicates::Point3| [q.x, q.y, q.z][k];
         let (lo, hi) = knot

@@ -308,6 +308,7 @@ impl CrossSections {
             conversion = StackConversion::Exact;
         } else {
             let nn = [n.x, n.y, n.z];
+            let axis_aligned = nn.iter().filter(|v| **v != 0.0).count() == 1;
             let l = norm(nn);
             let e3 = [nn[0] / l, nn[1] / l, nn[2] / l];
             // The coordinate axis least aligned with the normal gives a well-conditioned e1.
@@ -339,10 +340,14 @@ impl CrossSections {
                     });
                 }
                 let o = s.plane.origin;
-                let z = if count > 0 {
-                    zs / count as f64
-                } else {
-                    dot(e3, [o.x, o.y, o.z])
+                let first = s.contours.iter().flat_map(|c| c.points.first()).next();
+                let z = match first {
+                    // A plane normal to an axis: the frame is a signed permutation, e3·p is
+                    // ±p's coordinate exactly, and the validation put every point exactly on
+                    // the plane: the level's z is that coordinate, not a rounded mean.
+                    Some(&p) if axis_aligned => dot(e3, [p.x, p.y, p.z]),
+                    _ if count > 0 => zs / count as f64,
+                    _ => dot(e3, [o.x, o.y, o.z]),
                 };
                 for c in &s.contours {
                     for &p in &c.points {

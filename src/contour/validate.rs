@@ -327,9 +327,11 @@ pub enum Repair {
         vertices: usize,
         max_distance: f64,
     },
-    /// Oblique parallel planes were rotated to z = const ([`super::CrossSections::to_stack`]):
-    /// the rotated coordinates are constructions rounded once; `max_offset` is the largest
-    /// distance of a rotated vertex from its level's z (the level takes the mean).
+    /// Parallel planes that are not z = const were rotated to z = const
+    /// ([`super::CrossSections::to_stack`]). Oblique planes: the rotated coordinates are
+    /// constructions rounded once; `max_offset` is the largest distance of a rotated vertex from
+    /// its level's z (the level takes the mean). Planes normal to the x or y axis: a signed
+    /// permutation of the coordinates, exact, and `max_offset` is 0.
     Rotated { levels: usize, max_offset: f64 },
     /// A keyhole contour (one polygon running out to a hole and back along the same segment,
     /// [`ContourDefect::KeyholeCut`]) was split at its `cuts` zero-width cuts into `loops`
@@ -503,9 +505,15 @@ impl fmt::Display for Repair {
                  different z? Each level is reconstructed as written (a thin slab joins them)",
                 level + 1
             ),
+            Repair::Rotated { levels, max_offset } if *max_offset == 0.0 => write!(
+                f,
+                "{levels} parallel levels on planes normal to the x or y axis turned to z = const \
+                 (a permutation of the coordinates: exact; the mesh is turned back)"
+            ),
             Repair::Rotated { levels, max_offset } => write!(
                 f,
-                "{levels} oblique parallel levels rotated to z = const (max offset {max_offset:e})"
+                "{levels} oblique parallel levels rotated to z = const (max offset {max_offset:e}; \
+                 the mesh is rotated back)"
             ),
         }
     }
