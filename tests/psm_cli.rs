@@ -526,3 +526,72 @@ fn all_rois_writes_one_mesh_per_roi_and_names_the_one_that_fails() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--method auto`: the shared knot cut by 7 planes y = const (so few that the PSM's repairs
+/// cannot make its slabs manifold; README, known limits) is refused by the PSM, whose error
+/// names `--method auto`; with `--method auto` the ISM builds it, said in a note that gives the
+/// PSM's first failure, and the mesh written passes the check with the knot's genus. A file
+/// that cannot be read is not handed to the ISM: the error is the reader's, once.
+#[test]
+fn method_auto_falls_back_to_the_ism_where_the_psm_fails() {
+    let dir = temp_dir("auto");
+    let knot = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/meshes/knot1.off");
+    run_ok(
+        &dir,
+        &[
+            "slice",
+            knot.to_str().unwrap(),
+            "--axis",
+            "y",
+            "--planes",
+            "7",
+            "-o",
+            "k7.slc",
+        ],
+    );
+    let (code, _, err) = run(&dir, &["reconstruct", "k7.slc", "-o", "psm.ply", "-q"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--method auto"), "{err}");
+    assert!(!dir.join("psm.ply").exists());
+    let err = run_ok(
+        &dir,
+        &[
+            "reconstruct",
+            "k7.slc",
+            "--method",
+            "auto",
+            "-o",
+            "auto.ply",
+            "-q",
+        ],
+    );
+    assert!(
+        err.contains("the polyhedral method could not build a checked mesh")
+            && err.contains("reconstructing with the implicit method instead"),
+        "{err}"
+    );
+    let mesh = read_mesh(dir.join("auto.ply")).unwrap();
+    let report = check(&mesh);
+    assert!(report.is_ok(), "{report:?}");
+    let genus: u32 = report
+        .components
+        .iter()
+        .map(|c| c.genus.unwrap_or(99))
+        .sum();
+    assert_eq!(genus, 1);
+    let (code, _, err) = run(
+        &dir,
+        &[
+            "reconstruct",
+            "missing.slc",
+            "--method",
+            "auto",
+            "-o",
+            "m.ply",
+        ],
+    );
+    assert_eq!(code, Some(2), "{err}");
+    assert_eq!(err.matches("missing.slc").count(), 1, "{err}");
+    assert!(!err.contains("implicit"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

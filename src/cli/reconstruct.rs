@@ -13,11 +13,13 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             ("--overlap-threshold", args.overlap_threshold.is_some()),
             ("--no-internal-points", args.no_internal_points),
         ],
+        // Either method may run: the options of both apply.
+        Method::Auto => &[],
     };
     if let Some((name, _)) = foreign.iter().find(|(_, given)| *given) {
         let (method, other) = match args.method {
             Method::Psm => ("psm", "ism"),
-            Method::Ism => ("ism", "psm"),
+            _ => ("ism", "psm"),
         };
         return Err(format!(
             "{name} applies to --method {other} only; it has no meaning with --method {method}"
@@ -27,9 +29,35 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     if args.all_rois {
         return all_rois(args);
     }
+    by_method(args)
+}
+
+/// One reconstruction by `args.method`. `auto`: the PSM, and the ISM only where the PSM's
+/// result failed its checks ([`super::reconstruct_psm::PsmCannotBuild`]); errors of the input
+/// (files, contours) are not retried, since the ISM reads the same contours.
+fn by_method(args: ReconstructArgs) -> CliResult {
     match args.method {
         Method::Psm => super::reconstruct_psm::run(args),
         Method::Ism => super::reconstruct_ism::run(args),
+        Method::Auto => match super::reconstruct_psm::run(args.clone()) {
+            Err(e)
+                if e.downcast_ref::<super::reconstruct_psm::PsmCannotBuild>()
+                    .is_some() =>
+            {
+                // The first failure only (the error lists every fallback's; --method psm
+                // prints it whole).
+                let text = e.to_string();
+                let first = text.split(" (repairs").next().unwrap_or(&text);
+                crate::errln!(
+                    "delone: note: the polyhedral method could not build a checked mesh \
+                     ({first}; --method psm gives the whole error): reconstructing with the \
+                     implicit method instead (--method auto); its surface passes near the \
+                     contours, not exactly through them"
+                );
+                super::reconstruct_ism::run(args)
+            }
+            r => r,
+        },
     }
 }
 
@@ -137,10 +165,7 @@ fn all_rois(args: ReconstructArgs) -> CliResult {
             preview: per_roi(&args.preview, &tag),
             ..args.clone()
         };
-        let r = match args.method {
-            Method::Psm => super::reconstruct_psm::run(one),
-            Method::Ism => super::reconstruct_ism::run(one),
-        };
+        let r = by_method(one);
         match r {
             Ok(_) => done += 1,
             Err(e) => {

@@ -29,6 +29,19 @@ pub const SAMPLE: &[u8] = include_bytes!("../../examples/data/knot1_60.slc");
 /// The bundled sample's name, used for the default output path.
 pub const SAMPLE_NAME: &str = "knot1_60";
 
+/// The PSM could not build a mesh that passes its checks from contours that were valid (its
+/// fallbacks included): what `--method auto` hands to the ISM.
+#[derive(Debug)]
+pub struct PsmCannotBuild(pub String);
+
+impl std::fmt::Display for PsmCannotBuild {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for PsmCannotBuild {}
+
 pub fn run(args: ReconstructArgs) -> CliResult {
     let options = ReadOptions {
         roi: args.roi.clone(),
@@ -100,11 +113,13 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     let mut r = result.map_err(|e| match e {
         // A mesh that no fallback made right: name the other method, which does not build on
         // the levels' Voronoi diagrams (README, known limits).
-        crate::psm::PsmError::Check(_) | crate::psm::PsmError::LostVertex { .. } => format!(
-            "{place}: {e} (the implicit method, --method ism, does not build on the contours' \
-             Voronoi diagrams and may reconstruct this input)"
-        ),
-        e => format!("{place}: {e}"),
+        crate::psm::PsmError::Check(_) | crate::psm::PsmError::LostVertex { .. } => {
+            Box::new(PsmCannotBuild(format!(
+                "{place}: {e} (the implicit method, --method ism or --method auto, does not \
+                 build on the contours' Voronoi diagrams and may reconstruct this input)"
+            ))) as Box<dyn std::error::Error + Send + Sync>
+        }
+        e => format!("{place}: {e}").into(),
     })?;
     // Parallel planes that are not z = const were rotated to z = const for the PSM
     // (`CrossSections::to_stack`): the mesh goes back to the input's frame, p = x' e1 + y' e2
