@@ -148,6 +148,21 @@ fn slice_along_x_and_y_reconstructs_in_the_mesh_frame() {
             }
         }
         assert!(points > 1000, "{axis}: {points}");
+        // A plane beside the knot: SLC 1 has no empty section, and the error names the plane.
+        let (code, _, err) = delone(&[
+            "slice",
+            p.to_str().unwrap(),
+            "--axis",
+            axis,
+            "--z=0,100",
+            "-o",
+            dir.join("miss.slc").to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{axis}: {err}");
+        assert!(
+            err.contains(&format!("the plane {axis} = 100 misses the mesh")),
+            "{err}"
+        );
         let (code, _, err) = delone(&[
             "reconstruct",
             slc.to_str().unwrap(),

@@ -55,6 +55,17 @@ pub fn run(args: SliceArgs) -> CliResult {
     let mut slices = Vec::with_capacity(planes.len());
     for &z in &planes {
         let loops = slice_z(&mesh, z).map_err(|e| format!("{}: {e}", args.mesh.display()))?;
+        // SLC 0 keeps a plane that misses the mesh as a level without contours; SLC 1 has no
+        // empty sections (the reader refuses them): say which plane, rather than the reader.
+        if loops.is_empty() && axis != 2 {
+            return Err(format!(
+                "{}: the plane {} = {z} misses the mesh (an SLC 1 section needs a contour: \
+                 leave the plane out)",
+                args.mesh.display(),
+                args.axis
+            )
+            .into());
+        }
         slices.push((z, loops));
     }
     // What is written must be a contour file that `reconstruct` takes: the slices are read
