@@ -417,6 +417,7 @@ fn redo_without_cones_is_a_note() {
     );
     let stats: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("s.json")).unwrap()).unwrap();
+    assert_eq!(stats["method"], "psm", "{stats}");
     assert_eq!(stats["cone_redo"][0]["genus_after"], 0, "{stats}");
     assert_eq!(stats["slab_handles"], serde_json::json!([]), "{stats}");
     assert!(
@@ -563,6 +564,8 @@ fn method_auto_falls_back_to_the_ism_where_the_psm_fails() {
             "-o",
             "auto.ply",
             "-q",
+            "--stats",
+            "auto.json",
         ],
     );
     assert!(
@@ -570,6 +573,9 @@ fn method_auto_falls_back_to_the_ism_where_the_psm_fails() {
             && err.contains("reconstructing with the implicit method instead"),
         "{err}"
     );
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("auto.json")).unwrap()).unwrap();
+    assert_eq!(stats["method"], "ism", "{stats}");
     let mesh = read_mesh(dir.join("auto.ply")).unwrap();
     let report = check(&mesh);
     assert!(report.is_ok(), "{report:?}");

@@ -139,7 +139,13 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         super::preview::write_preview(&r.mesh, &r.report, png)?;
     }
     if let Some(sp) = &args.stats {
-        let json = serde_json::to_string_pretty(&r.stats)?;
+        // "method" first, as in the ISM's statistics (with --method auto either may write).
+        let mut obj = serde_json::Map::new();
+        obj.insert("method".into(), "psm".into());
+        if let serde_json::Value::Object(m) = serde_json::to_value(&r.stats)? {
+            obj.extend(m);
+        }
+        let json = serde_json::to_string_pretty(&obj)?;
         std::fs::write(sp, json + "\n")
             .map_err(|e| format!("cannot write statistics to {}: {e}", sp.display()))?;
     }
