@@ -275,3 +275,17 @@ fn automatic_planes_keep_clear_of_vertices_within_rounding() {
         }
     }
 }
+
+/// A plane that cuts well is not moved: a bipyramid (apexes at z = 0 and 4, equator at
+/// z = 2.0004) gets, at 3 planes, exactly z = 1, 2, 3 (the formula's values, computed here),
+/// though the plane z = 2 passes 0.0004 from the equator's vertices (session 15's rule moved it
+/// to the largest clearance; on the bunny at 20 planes that moved a plane off an ear's edge).
+#[test]
+fn planes_that_cut_well_are_not_moved() {
+    let m = off(
+        "OFF\n6 8 0\n1 0 2.0004\n0 1 2.0004\n-1 0 2.0004\n0 -1 2.0004\n0 0 4\n0 0 0\n\
+                 3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 4\n3 1 0 5\n3 2 1 5\n3 3 2 5\n3 0 3 5\n",
+    );
+    let want: Vec<f64> = (1..=3).map(|k| k as f64 * 4.0 / 4.0).collect();
+    assert_eq!(even_planes(&m, 3), want);
+}

@@ -119,22 +119,25 @@ pub fn slice_z(mesh: &TriMesh, z: f64) -> Result<Vec<Vec<Point2>>, SliceError> {
     Ok(loops)
 }
 
-/// `n` planes spaced evenly strictly inside the z extent of the referenced vertices, each kept
-/// well away from the vertex z values: the nominal plane is `z_k = z_min + (k + 1) s` with
-/// `s = (z_max − z_min) / (n + 1)`; its clearance is its distance to the nearest vertex z value.
-/// Within `z_k ± s / 8`, the point of largest clearance is found (the middle of a gap between
-/// consecutive vertex z values, or the window's end where a gap runs past it); the nominal
-/// plane is kept unless its clearance is less than a quarter of that largest one, and moved
-/// there otherwise.
+/// `n` planes spaced evenly strictly inside the z extent of the referenced vertices: the
+/// nominal plane `z_k = z_min + (k + 1) s` with `s = (z_max − z_min) / (n + 1)` is kept when it
+/// passes through no vertex and its sections are valid contours (the checks the contour reader
+/// makes, `contour::validate::validate_level`, strict options). Otherwise it is moved: its
+/// clearance is its distance to the nearest vertex z value; within `z_k ± s / 8`, the point of
+/// largest clearance is found (the middle of a gap between consecutive vertex z values, or the
+/// window's end where a gap runs past it), and the plane goes there unless its own clearance is
+/// at least a quarter of that largest one.
 ///
 /// So a plane never passes through a vertex (the slicer would refuse it), and not within
 /// rounding of one either: a mesh rotated by 90° has vertices whose z values differ by
 /// 1e-17 where they should be equal, and a plane between them cuts edges at points that round
-/// to the same f64 (repeated points, which the contour reader refuses). On a dense mesh the
-/// nominal planes are nearly always kept. A plane is dropped in the pathological case that no
-/// f64 lies strictly between two adjacent vertex z values, and a plane that lands on another is
-/// kept once. Empty for an empty or flat mesh. Vertex z values −0 and +0 are one value (the
-/// slicer compares with `==`).
+/// to the same f64 (repeated points, which the contour reader refuses). A plane is moved only
+/// where it must be: moving one that cuts well changes which thin features the planes meet (on
+/// the bunny at 20 planes, a plane 0.00024 from an ear vertex moved by 0.013 missed the ear's
+/// edge, and the reconstruction's distance to the original grew from 0.36 to 0.47). A plane is
+/// dropped in the pathological case that no f64 lies strictly between two adjacent vertex z
+/// values, and a plane that lands on another is kept once. Empty for an empty or flat mesh.
+/// Vertex z values −0 and +0 are one value (the slicer compares with `==`).
 pub fn even_planes(mesh: &TriMesh, n: usize) -> Vec<f64> {
     let mut zs: Vec<f64> = mesh
         .triangles
@@ -155,11 +158,45 @@ pub fn even_planes(mesh: &TriMesh, n: usize) -> Vec<f64> {
     }
     let s = (hi - lo) / (n + 1) as f64;
     let mut planes: Vec<f64> = (0..n)
-        .filter_map(|k| clear_plane(&zs, lo + (k + 1) as f64 * s + 0.0, s / 8.0))
+        .filter_map(|k| {
+            let z = lo + (k + 1) as f64 * (hi - lo) / (n + 1) as f64 + 0.0;
+            if zs.binary_search_by(|v| v.total_cmp(&z)).is_err() && sections_valid(mesh, z) {
+                Some(z)
+            } else {
+                clear_plane(&zs, z, s / 8.0)
+            }
+        })
         .collect();
     planes.sort_by(f64::total_cmp);
     planes.dedup();
     planes
+}
+
+/// Whether the plane `z` cuts `mesh` in sections the contour reader takes (no vertex on the
+/// plane, closed unbranched loops, valid contours under strict options).
+fn sections_valid(mesh: &TriMesh, z: f64) -> bool {
+    use crate::contour::validate::{ValidationOptions, validate_level};
+    use crate::contour::{Contour, Level, SourceRef};
+    let Ok(loops) = slice_z(mesh, z) else {
+        return false;
+    };
+    let mut level = Level {
+        z,
+        contours: loops
+            .into_iter()
+            .map(|points| Contour {
+                points,
+                source: SourceRef::default(),
+            })
+            .collect(),
+    };
+    validate_level(
+        0,
+        &mut level,
+        &ValidationOptions::default(),
+        &mut Vec::new(),
+    )
+    .is_ok()
 }
 
 /// The plane near `z` (within `z ± w`) kept clear of the sorted, distinct vertex z values `zs`
