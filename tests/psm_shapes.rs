@@ -802,3 +802,64 @@ fn concavities_are_not_filled_by_t12_across_them() {
         );
     }
 }
+
+/// Two concentric circles of 400 points each, radii 0.5 and 1 on levels `dz` apart, each point
+/// moved radially by a random amount below a quarter of its contour's spacing (xorshift, seed
+/// `seed`), as a segmentation's rough contour is.
+fn noisy_frustum(seed: u64, dz: f64) -> ContourStack {
+    use delone::predicates::Point2;
+    let mut rnd = delone::mesh::unit_stream(seed);
+    let mut ring = |r: f64| -> Vec<Point2> {
+        let h = std::f64::consts::TAU * r / 400.0;
+        (0..400)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / 400.0;
+                let s = r + 0.5 * h * (rnd() - 0.5);
+                Point2::new(s * a.cos(), s * a.sin())
+            })
+            .collect()
+    };
+    let (lo, hi) = (ring(0.5), ring(1.0));
+    ContourStack {
+        levels: vec![slicer::level(0.0, vec![lo]), slicer::level(dz, vec![hi])],
+    }
+}
+
+/// Rule 2d (`psm::elimination`), as the default's second attempt: on the noisy frustum the
+/// thesis's rule 2 eliminates every T12 above the notches of the small contour, and the
+/// repairs have to force hundreds of places and close handles (seed 1: 379 forced places,
+/// genus 10, when this test was written). With the default options the stack is redone with
+/// rule 2d: the result must be the frustum (one shell, genus 0) with fewer forced places than
+/// without the rule, every input vertex on it, its departures from the cross-sections reported
+/// exactly, and its volume that of the smooth frustum within 2 %.
+#[test]
+fn rough_contour_inside_the_next_is_redone_with_the_band_rule() {
+    use delone::psm::{BandRule, PsmOptions, reconstruct_with};
+    let dz = 0.25;
+    let stack = noisy_frustum(1, dz);
+    let never = PsmOptions {
+        band_rule: BandRule::Never,
+        ..Default::default()
+    };
+    let without = reconstruct_with(&stack, None, &never).unwrap_or_else(|e| panic!("{e}"));
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
+    let (f0, f1) = (
+        without.stats.repairs.forced_places,
+        r.stats.repairs.forced_places,
+    );
+    assert_eq!(
+        r.stats.band_rule_redo,
+        Some([f0, f1]),
+        "{:?}",
+        r.stats.repairs
+    );
+    assert!(f1 < f0 && r.stats.elimination.t12_band > 0, "{f0} -> {f1}");
+    assert_genus(&r, &[0]);
+    assert_cross_section_stats(&stack, &r);
+    let smooth = std::f64::consts::PI * dz / 3.0 * (0.25 + 0.5 + 1.0);
+    let v = r.stats.measures.volume;
+    assert!(
+        (v - smooth).abs() < 0.02 * smooth,
+        "volume {v}, smooth {smooth}"
+    );
+}

@@ -178,6 +178,20 @@ pub fn run(args: ReconstructArgs) -> CliResult {
              {without} without (see --stats, \"concavity_rule_redo\")"
         );
     }
+    if let Some(why) = &r.stats.band_rule_fallback {
+        crate::errln!(
+            "delone: note: reconstructed with rule 2d (T12 tetrahedra above a contour's notches \
+             kept where the other level's material covers them): without it the reconstruction \
+             failed ({why})"
+        );
+    }
+    if let Some([without, with]) = r.stats.band_rule_redo {
+        crate::errln!(
+            "delone: note: redone with rule 2d (T12 tetrahedra above a contour's notches kept \
+             where the other level's material covers them): {without} forced place(s) without \
+             it, {with} with it (see --stats, \"band_rule_redo\")"
+        );
+    }
     if let Some(why) = &r.stats.concavity_rule_fallback {
         crate::errln!(
             "delone: note: reconstructed without rule 2c (T12 tetrahedra filling concavities \

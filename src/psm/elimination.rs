@@ -61,6 +61,25 @@
 //!    internal Ti, every T12 after the first eliminated one is eliminated too: the kept part
 //!    of the fan is one run attached to the inside, so the edge has exactly two surface faces
 //!    from this slab. No level cross-section changes (a T12 has no base).
+//!    **2d. T12 in the band above a contour's notches** (ours; only in the attempts
+//!    `psm::reconstruct_with` makes with `PsmOptions::band_rule`): a T12 with one solid Delone
+//!    edge and one that is not (on its level's external skeleton) is kept when the midpoint of
+//!    the non-solid edge (rounded once) lies strictly inside the other level's material (an
+//!    exact visibility walk from the solid edge, `RefinedLevel::strictly_inside_from`). Where
+//!    a rough contour (a segmentation's staircase, radial noise) lies several point spacings
+//!    inside the next level's, its notches have external triangles and skeleton edges that
+//!    rule 2 would eliminate with every T12 above them: pockets from the notches up to the
+//!    other level, each pinching a vertex there, and the repairs then fill them by force or
+//!    close them with handles (two noisy concentric circles, 400 points each, radii 0.5 and 1,
+//!    0.25 apart, seeds 1–4 of `tests/psm_shapes.rs`: 211–379 forced places and genus 1–11
+//!    without the rule, 6–11 and genus 0 with it, the volume within 0.7 % of the smooth
+//!    frustum's). The non-solid edge must close a notch: its ends on one contour at most
+//!    `NOTCH_SPAN` (4) contour edges apart; a concave bay of a smooth contour is wider, and
+//!    without that limit the rule bridged the bays of the knot cut by 7 planes (too coarse
+//!    for the PSM; `tests/psm_cli.rs`) and a closed mesh came out where the PSM must refuse.
+//!    Even so it is a second attempt, not a default (`psm::reconstruct_with`). A notch's mouth then touches the level
+//!    plane (an edge on the plane outside the contour, counted in
+//!    `cross_sections.level_edges_outside`); the level's region is unchanged.
 //! 3. **Non-solid connections** (§5.5): the kept Ti tetrahedra are grouped by face adjacency
 //!    (two T1 sharing a vertical face: adjacent bases with the same apex; the JVD's Ti–Ti
 //!    edges); a group with no face shared with a kept T12 is eliminated.
@@ -73,7 +92,7 @@
 //! last level) or it was eliminated too, keeping the base would leave a dangling face or a
 //! doubled membrane; the union rule drops it instead, so the result stays closed.
 
-use super::level::RefinedLevel;
+use super::level::{NO_CONTOUR, RefinedLevel};
 use super::slab::{NO_TET, Tet, TetKind};
 use crate::predicates::{Point2, Sign, bisector_crossing_side, lex_cmp2, orient2d};
 
@@ -112,6 +131,9 @@ pub struct EliminationCounts {
     /// Rule 2c: T12 in a concavity (JVD vertex outside both contour edges, inside the convex
     /// hull of one of their contours).
     pub t12_outside: usize,
+    /// Rule 2d: T12 with one edge not solid kept, that edge's midpoint being strictly inside
+    /// the other level's material (the band above a contour's notches).
+    pub t12_band: usize,
     pub non_solid_t1: usize,
     pub non_solid_t2: usize,
     pub kept_t1: usize,
@@ -128,6 +150,7 @@ impl EliminationCounts {
         self.t12_not_solid += o.t12_not_solid;
         self.t12_detached += o.t12_detached;
         self.t12_outside += o.t12_outside;
+        self.t12_band += o.t12_band;
         self.non_solid_t1 += o.non_solid_t1;
         self.non_solid_t2 += o.non_solid_t2;
         self.kept_t1 += o.kept_t1;
@@ -162,13 +185,14 @@ pub struct PhiVertices {
 }
 
 /// Applies rules 0–3 to the tetrahedra of the slab `lo`–`hi` (vertex ids slab-local); rule 0
-/// only with `phi`, rule 2c only with `concavity_rule`.
+/// only with `phi`, rule 2c only with `concavity_rule`, rule 2d only with `band_rule`.
 pub fn eliminate(
     lo: &RefinedLevel,
     hi: &RefinedLevel,
     tets: &[Tet],
     phi: Option<&PhiVertices>,
     concavity_rule: bool,
+    band_rule: bool,
 ) -> (Vec<Fate>, EliminationCounts) {
     let mut fate = Vec::with_capacity(tets.len());
     let mut c = EliminationCounts::default();
@@ -199,6 +223,7 @@ pub fn eliminate(
         })
     };
     let mut hulls = [ConvexHulls::new(lo), ConvexHulls::new(hi)];
+    let mut positions = [LoopPositions::new(lo), LoopPositions::new(hi)];
     for t in tets {
         if unmapped(t) {
             c.unmapped += 1;
@@ -222,8 +247,13 @@ pub fn eliminate(
             TetKind::T12
                 if !(lo.edge_solid(t.e1[0], t.e1[1]) && hi.edge_solid(t.e2[0], t.e2[1])) =>
             {
-                c.t12_not_solid += 1;
-                Fate::NotSolid
+                if band_rule && in_band(lo, hi, t.e1, t.e2, &mut positions) {
+                    c.t12_band += 1;
+                    Fate::Kept
+                } else {
+                    c.t12_not_solid += 1;
+                    Fate::NotSolid
+                }
             }
             TetKind::T12 if concavity_rule && in_concavity(lo, hi, t.e1, t.e2, &mut hulls) => {
                 c.t12_outside += 1;
@@ -291,6 +321,82 @@ pub fn eliminate(
         }
     }
     (fate, c)
+}
+
+/// Rule 2d: a T12 with one solid Delone edge and one that is not (on its level's external
+/// skeleton) whose non-solid edge's midpoint (rounded once) lies strictly inside the material
+/// of the other level: the band between a contour and a larger one around it, above the
+/// notches of the smaller one.
+/// The non-solid edge must close a notch: its ends on one contour, at most [`NOTCH_SPAN`]
+/// contour edges apart (a concave bay of a smooth contour, which the rule must not bridge, is
+/// wider).
+fn in_band(
+    lo: &RefinedLevel,
+    hi: &RefinedLevel,
+    e1: [u32; 2],
+    e2: [u32; 2],
+    positions: &mut [LoopPositions; 2],
+) -> bool {
+    let (s1, s2) = (lo.edge_solid(e1[0], e1[1]), hi.edge_solid(e2[0], e2[1]));
+    let mid = |l: &RefinedLevel, e: [u32; 2]| {
+        let (a, b) = (l.points[e[0] as usize], l.points[e[1] as usize]);
+        Point2::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y))
+    };
+    let [p_lo, p_hi] = positions;
+    match (s1, s2) {
+        (false, true) => p_lo.notch(e1) && hi.strictly_inside_from(mid(lo, e1), e2[0], e2[1]),
+        (true, false) => p_hi.notch(e2) && lo.strictly_inside_from(mid(hi, e2), e1[0], e1[1]),
+        _ => false,
+    }
+}
+
+/// Rule 2d's widest notch, in contour edges between the ends of the edge that closes it.
+const NOTCH_SPAN: usize = 4;
+
+/// Each vertex's place in its refined contour loop, computed when first asked for.
+struct LoopPositions<'a> {
+    level: &'a RefinedLevel,
+    place: Option<Vec<u32>>,
+}
+
+impl<'a> LoopPositions<'a> {
+    fn new(level: &'a RefinedLevel) -> Self {
+        LoopPositions { level, place: None }
+    }
+
+    /// Whether `a b` joins two vertices of one contour at most [`NOTCH_SPAN`] edges apart.
+    fn notch(&mut self, [a, b]: [u32; 2]) -> bool {
+        let lv = self.level;
+        let place = self.place.get_or_insert_with(|| {
+            let mut place = vec![u32::MAX; lv.points.len()];
+            for c in &lv.contours {
+                for (k, &v) in c.iter().enumerate() {
+                    if let Some(p) = place.get_mut(v as usize) {
+                        *p = k as u32;
+                    }
+                }
+            }
+            place
+        });
+        let (Some(&ca), Some(&cb)) = (
+            lv.vertex_contour.get(a as usize),
+            lv.vertex_contour.get(b as usize),
+        ) else {
+            return false;
+        };
+        let (Some(&pa), Some(&pb), Some(c)) = (
+            place.get(a as usize),
+            place.get(b as usize),
+            lv.contours.get(ca as usize),
+        ) else {
+            return false;
+        };
+        if ca != cb || ca == NO_CONTOUR || pa == u32::MAX || pb == u32::MAX {
+            return false;
+        }
+        let d = (pa as usize).abs_diff(pb as usize);
+        d.min(c.len() - d) <= NOTCH_SPAN
+    }
 }
 
 /// The convex hulls of a level's contours (counter-clockwise, exact turns), computed when

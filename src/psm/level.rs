@@ -373,6 +373,48 @@ impl RefinedLevel {
         })
     }
 
+    /// Whether the point `m` lies strictly inside this level's material: a visibility walk
+    /// (exact `orient2d`) from the triangle on the Delone edge `(a, b)` to the triangle holding
+    /// `m`, whose class decides. A point on a contour edge or on a vertex, outside the
+    /// triangulation, or (as a guard) a walk longer than the triangle count, is not strictly
+    /// inside.
+    pub fn strictly_inside_from(&self, m: Point2, a: u32, b: u32) -> bool {
+        let start = self
+            .edge_tri
+            .get(&(a, b))
+            .or_else(|| self.edge_tri.get(&(b, a)));
+        let Some(&start) = start else {
+            return false;
+        };
+        let mut t = start;
+        for _ in 0..=self.triangles.len() {
+            let tri = self.triangles[t as usize];
+            let mut next = None;
+            let mut on_boundary = false;
+            for k in 0..3 {
+                let (p, q) = (tri[k], tri[(k + 1) % 3]);
+                let (pp, pq) = (self.points[p as usize], self.points[q as usize]);
+                match orient2d(pp, pq, m) {
+                    Sign::Negative => {
+                        next = Some(self.edge_tri.get(&(q, p)).copied());
+                        break;
+                    }
+                    Sign::Zero if m == pp || m == pq || self.is_contour_edge(p, q) => {
+                        on_boundary = true;
+                    }
+                    _ => {}
+                }
+            }
+            match next {
+                // Beyond a hull edge: outside the triangulation.
+                Some(None) => return false,
+                Some(Some(u)) => t = u,
+                None => return self.internal[t as usize] && !on_boundary,
+            }
+        }
+        false
+    }
+
     /// Whether `a b` is a contour edge, in either direction.
     pub fn is_contour_edge(&self, a: u32, b: u32) -> bool {
         self.contour_edges.contains(&(a, b)) || self.contour_edges.contains(&(b, a))

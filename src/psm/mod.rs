@@ -137,6 +137,21 @@ pub struct PsmOptions {
     /// `false`: the thesis's rules alone, as in the fallbacks of [`reconstruct_with`] (a
     /// result refused with the rule, or with more handles than without it).
     pub concavity_rule: bool,
+    /// Rule 2d of `elimination` (T12 in the band above a contour's notches).
+    pub band_rule: BandRule,
+}
+
+/// When rule 2d of `elimination` applies ([`PsmOptions::band_rule`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BandRule {
+    /// Never: the thesis's rule 2 alone.
+    Never,
+    /// A second attempt (the default): where the result without the rule is refused, or needs
+    /// forced repairs, the stack is reconstructed with it, and that result kept when it is
+    /// accepted and better ([`reconstruct_with`]).
+    Fallback,
+    /// In every slab of the attempt.
+    Always,
 }
 
 impl Default for PsmOptions {
@@ -145,6 +160,7 @@ impl Default for PsmOptions {
             overlap_threshold: Some(similarity::DEFAULT_THRESHOLD),
             internal_points: true,
             concavity_rule: true,
+            band_rule: BandRule::Fallback,
         }
     }
 }
@@ -215,7 +231,70 @@ pub fn reconstruct_with(
 
 /// [`reconstruct_with`] on a stack whose levels all have contours: `stack` is the part of a
 /// larger stack that starts at its level `offset`, and errors name the larger stack's levels.
+/// With [`BandRule::Fallback`]: the attempts of [`reconstruct_rules`] without rule 2d, then,
+/// if they are refused or needed forced repairs at one contour vertex in a hundred or more,
+/// with it; a refusal without the rule takes the result with it (`stats.band_rule_fallback`
+/// keeps the first failure), and a result with forced repairs takes it when it has fewer
+/// forced places, as many shells, no higher genus and no more contour edges off the surface
+/// (`stats.band_rule_redo`: the forced places without and with the rule).
 fn reconstruct_part(
+    stack: &ContourStack,
+    progress: Option<Progress>,
+    options: &PsmOptions,
+    offset: usize,
+) -> Result<Reconstruction, PsmError> {
+    if options.band_rule != BandRule::Fallback {
+        return reconstruct_rules(stack, progress, options, offset);
+    }
+    let t0 = Instant::now();
+    let without = PsmOptions {
+        band_rule: BandRule::Never,
+        ..*options
+    };
+    let with = PsmOptions {
+        band_rule: BandRule::Always,
+        ..*options
+    };
+    let forced = |r: &Reconstruction| r.stats.repairs.forced_places;
+    let mut r = match reconstruct_rules(stack, progress, &without, offset) {
+        Err(e @ (PsmError::Check(_) | PsmError::LostVertex { .. })) => after_fallback(
+            reconstruct_rules(stack, progress, &with, offset),
+            e,
+            "rule 2d (T12 in the band above a contour's notches)",
+            |s, why| s.band_rule_fallback = Some(why),
+        )?,
+        Err(e) => return Err(e),
+        // Worth a second attempt where the repairs acted at more than one contour vertex in a
+        // hundred (the rough contours rule 2d is for; "BODY" has 35 forced places for 51,846
+        // vertices and gains nothing from it, at three times the time).
+        Ok(r) if forced(&r) > 0 && 100 * forced(&r) >= r.stats.contour_vertices => {
+            match reconstruct_rules(stack, progress, &with, offset) {
+                Ok(mut alt)
+                    if forced(&alt) < forced(&r)
+                        && alt.stats.shells.len() == r.stats.shells.len()
+                        && alt.stats.genus() <= r.stats.genus()
+                        && alt.stats.cross_sections.contour_edges_missing
+                            <= r.stats.cross_sections.contour_edges_missing =>
+                {
+                    alt.stats.band_rule_redo = Some([forced(&r), forced(&alt)]);
+                    alt
+                }
+                _ => r,
+            }
+        }
+        Ok(r) => return Ok(r),
+    };
+    // The kept attempt's own time stays in `total`'s share; the rest went to the others.
+    let all = t0.elapsed().as_secs_f64();
+    let s = &mut r.stats.seconds;
+    s.earlier_attempts = (all - (s.total - s.earlier_attempts)).max(0.0);
+    s.total = all;
+    Ok(r)
+}
+
+/// [`reconstruct_part`] with rule 2d as `options` say: the fallbacks and redos of rule 2c, the
+/// 2DSS and the internal points, and the redo without Steiner cones.
+fn reconstruct_rules(
     stack: &ContourStack,
     progress: Option<Progress>,
     options: &PsmOptions,
@@ -683,6 +762,7 @@ fn reconstruct_once(
                 &tets,
                 phi.as_ref(),
                 options.concavity_rule,
+                options.band_rule == BandRule::Always,
             );
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             report(Stage::Slabs, d, slab_ids.len());

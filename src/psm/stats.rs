@@ -201,6 +201,13 @@ pub struct Stats {
     /// Set when a result with genus was redone without rule 2c and the redo, as many shells
     /// and a lower genus, was kept (`psm::reconstruct_with`): the genus with and without it.
     pub concavity_rule_redo: Option<[i64; 2]>,
+    /// Set when the reconstruction without rule 2d of `elimination` (T12 in the band above a
+    /// contour's notches) failed its checks and was redone with it (`psm::reconstruct_with`):
+    /// the first failure.
+    pub band_rule_fallback: Option<String>,
+    /// Set when a result with forced repairs was redone with rule 2d and the redo kept
+    /// (`psm::reconstruct_with`): the forced places without and with it.
+    pub band_rule_redo: Option<[usize; 2]>,
     /// 2DSS (chapter 3) over all slabs: kept mapping groups, those with Φ on one side (a
     /// contour that ends or starts there), and groups dropped by the filters of §3.3.
     pub mapping_groups: MappingGroupCounts,
@@ -251,6 +258,12 @@ impl Stats {
         }
         if self.concavity_rule_fallback.is_none() {
             self.concavity_rule_fallback = o.concavity_rule_fallback.clone();
+        }
+        if self.band_rule_fallback.is_none() {
+            self.band_rule_fallback = o.band_rule_fallback.clone();
+        }
+        if self.band_rule_redo.is_none() {
+            self.band_rule_redo = o.band_rule_redo;
         }
         let (m, n) = (&mut self.mapping_groups, &o.mapping_groups);
         m.groups += n.groups;
