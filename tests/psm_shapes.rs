@@ -863,3 +863,63 @@ fn rough_contour_inside_the_next_is_redone_with_the_band_rule() {
         "volume {v}, smooth {smooth}"
     );
 }
+
+/// Rule 2d as the default's fallback: the first four levels of the noisy torso of
+/// `benches/psm_stack.py` (`noisy 40 1000`; 1,000 points a level, the level-0 contour about
+/// a hundred point spacings inside the level-1 one) are refused without the rule, however the
+/// other fallbacks try (the test checks it with `BandRule::Never`), and built with it: one
+/// genus-0 shell (a pole cap of the torso), every input vertex on it, its departures from the
+/// cross-sections reported exactly, the first failure kept in the statistics, and its volume
+/// within 2 % of the frustum rule on the contour areas (h/3 (A0 + √(A0 A1) + A1) per slab,
+/// exact for homothetic sections; these are nearly so, but for the noise; the trapezoid rule
+/// is 2.5 % high on the cone-like first slab).
+#[test]
+fn rough_pole_refused_without_the_band_rule_is_built_with_it() {
+    use delone::psm::{BandRule, PsmError, PsmOptions, reconstruct_with};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/slc/noisy_torso_pole_4levels.slc"
+    );
+    let input =
+        delone::io::read::read_contours(std::path::Path::new(path), &Default::default()).unwrap();
+    let stack = input.stack_or_err().unwrap().clone();
+    let never = PsmOptions {
+        band_rule: BandRule::Never,
+        ..Default::default()
+    };
+    let first = match reconstruct_with(&stack, None, &never) {
+        Err(e @ PsmError::Check(_)) => e.to_string(),
+        Err(e) => panic!("refused for another reason: {e}"),
+        Ok(r) => panic!(
+            "built without rule 2d now ({} forced places): pick another stack",
+            r.stats.repairs.forced_places
+        ),
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(r.stats.band_rule_fallback.as_deref(), Some(first.as_str()));
+    assert!(r.stats.elimination.t12_band > 0);
+    assert_genus(&r, &[0]);
+    assert_cross_section_stats(&stack, &r);
+    let area = |l: &delone::contour::Level| {
+        let p = &l.contours[0].points;
+        let n = p.len();
+        (0..n)
+            .map(|i| p[i].x * p[(i + 1) % n].y - p[(i + 1) % n].x * p[i].y)
+            .sum::<f64>()
+            .abs()
+            / 2.0
+    };
+    let frustum: f64 = stack
+        .levels
+        .windows(2)
+        .map(|w| {
+            let (a0, a1) = (area(&w[0]), area(&w[1]));
+            (w[1].z - w[0].z) / 3.0 * (a0 + (a0 * a1).sqrt() + a1)
+        })
+        .sum();
+    let v = r.stats.measures.volume;
+    assert!(
+        (v - frustum).abs() < 0.02 * frustum,
+        "volume {v}, frustum rule {frustum}"
+    );
+}

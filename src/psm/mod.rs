@@ -233,7 +233,10 @@ pub fn reconstruct_with(
 /// larger stack that starts at its level `offset`, and errors name the larger stack's levels.
 /// With [`BandRule::Fallback`]: the attempts of [`reconstruct_rules`] without rule 2d, then,
 /// if they are refused or needed forced repairs at one contour vertex in a hundred or more,
-/// with it; a refusal without the rule takes the result with it (`stats.band_rule_fallback`
+/// once with it (the default rules and the redos of a result with genus, but no fallback
+/// without rule 2c or the internal points: on the noisy 200 × 2500 torso of
+/// `benches/psm_stack.py` none of those was accepted with the rule, and they took 280 s of a
+/// 351 s refusal); a refusal without the rule takes the result with it (`stats.band_rule_fallback`
 /// keeps the first failure), and a result with forced repairs takes it when it has fewer
 /// forced places, as many shells, no higher genus and no more contour edges off the surface
 /// (`stats.band_rule_redo`: the forced places without and with the rule).
@@ -244,7 +247,7 @@ fn reconstruct_part(
     offset: usize,
 ) -> Result<Reconstruction, PsmError> {
     if options.band_rule != BandRule::Fallback {
-        return reconstruct_rules(stack, progress, options, offset);
+        return reconstruct_rules(stack, progress, options, offset, true);
     }
     let t0 = Instant::now();
     let without = PsmOptions {
@@ -256,11 +259,11 @@ fn reconstruct_part(
         ..*options
     };
     let forced = |r: &Reconstruction| r.stats.repairs.forced_places;
-    let mut r = match reconstruct_rules(stack, progress, &without, offset) {
+    let mut r = match reconstruct_rules(stack, progress, &without, offset, true) {
         Err(e @ (PsmError::Check(_) | PsmError::LostVertex { .. })) => after_fallback(
-            reconstruct_rules(stack, progress, &with, offset),
+            reconstruct_rules(stack, progress, &with, offset, false),
             e,
-            "rule 2d (T12 in the band above a contour's notches)",
+            "without rule 2d (T12 in the band above a contour's notches)",
             |s, why| s.band_rule_fallback = Some(why),
         )?,
         Err(e) => return Err(e),
@@ -268,7 +271,7 @@ fn reconstruct_part(
         // hundred (the rough contours rule 2d is for; "BODY" has 35 forced places for 51,846
         // vertices and gains nothing from it, at three times the time).
         Ok(r) if forced(&r) > 0 && 100 * forced(&r) >= r.stats.contour_vertices => {
-            match reconstruct_rules(stack, progress, &with, offset) {
+            match reconstruct_rules(stack, progress, &with, offset, false) {
                 Ok(mut alt)
                     if forced(&alt) < forced(&r)
                         && alt.stats.shells.len() == r.stats.shells.len()
@@ -292,28 +295,32 @@ fn reconstruct_part(
     Ok(r)
 }
 
-/// [`reconstruct_part`] with rule 2d as `options` say: the fallbacks and redos of rule 2c, the
-/// 2DSS and the internal points, and the redo without Steiner cones.
+/// [`reconstruct_part`] with rule 2d as `options` say: the fallbacks of the 2DSS, those of
+/// rule 2c and of the internal points when `fallbacks`, the redos of a result with genus
+/// (without rule 2c, without Steiner cones).
 fn reconstruct_rules(
     stack: &ContourStack,
     progress: Option<Progress>,
     options: &PsmOptions,
     offset: usize,
+    fallbacks: bool,
 ) -> Result<Reconstruction, PsmError> {
     let t0 = Instant::now();
-    let mut r = match reconstruct_fallbacks(stack, progress, options, offset, &[]) {
+    let mut r = match reconstruct_fallbacks(stack, progress, options, offset, &[], fallbacks) {
         Ok(r) => r,
         // Rule 2c can take away the only tetrahedra that keep a contour vertex on the surface
         // or a place manifold: the thesis's rules alone are tried before giving up.
-        Err(e @ (PsmError::Check(_) | PsmError::LostVertex { .. })) if options.concavity_rule => {
+        Err(e @ (PsmError::Check(_) | PsmError::LostVertex { .. }))
+            if fallbacks && options.concavity_rule =>
+        {
             let without = PsmOptions {
                 concavity_rule: false,
                 ..*options
             };
             after_fallback(
-                reconstruct_fallbacks(stack, progress, &without, offset, &[]),
+                reconstruct_fallbacks(stack, progress, &without, offset, &[], true),
                 e,
-                "rule 2c (T12 in concavities)",
+                "with rule 2c (T12 in concavities) too",
                 |s, why| s.concavity_rule_fallback = Some(why),
             )?
         }
@@ -331,7 +338,7 @@ fn reconstruct_rules(
             concavity_rule: false,
             ..opts
         };
-        if let Ok(mut alt) = reconstruct_fallbacks(stack, progress, &off, offset, &[])
+        if let Ok(mut alt) = reconstruct_fallbacks(stack, progress, &off, offset, &[], fallbacks)
             && alt.stats.shells.len() == r.stats.shells.len()
             && genus(&alt) < genus(&r)
         {
@@ -399,7 +406,7 @@ fn redo_without_cones(
         vec![(flagged, false), (all, true)]
     };
     for (slabs, everywhere) in redos {
-        let Ok(r) = reconstruct_fallbacks(stack, progress, options, offset, &slabs) else {
+        let Ok(r) = reconstruct_fallbacks(stack, progress, options, offset, &slabs, true) else {
             continue;
         };
         let (h, g) = (handles(&r), genus(&r));
@@ -428,20 +435,23 @@ fn redo_without_cones(
 }
 
 /// [`reconstruct_part`] without its time keeping and its redo; no Steiner cone in the slabs
-/// `no_cones` (lower levels, numbered in `stack`).
+/// `no_cones` (lower levels, numbered in `stack`); the fallback without internal points only
+/// with `fallbacks`.
 fn reconstruct_fallbacks(
     stack: &ContourStack,
     progress: Option<Progress>,
     options: &PsmOptions,
     offset: usize,
     no_cones: &[u32],
+    fallbacks: bool,
 ) -> Result<Reconstruction, PsmError> {
     let mut internal = 0;
     let e = match reconstruct_2dss(stack, progress, options, offset, no_cones, &mut internal) {
         Ok(r) => return Ok(r),
         Err(e) => e,
     };
-    if !(options.internal_points
+    if !(fallbacks
+        && options.internal_points
         && internal > 0
         && matches!(e, PsmError::Check(_) | PsmError::LostVertex { .. }))
     {
@@ -454,7 +464,7 @@ fn reconstruct_fallbacks(
     after_fallback(
         reconstruct_2dss(stack, progress, &without, offset, no_cones, &mut internal),
         e,
-        "the internal points",
+        "with the internal points too",
         |s, why| s.internal_points_fallback = Some(why),
     )
 }
@@ -536,11 +546,12 @@ fn reconstruct_runs(
 }
 
 /// The outcome of a fallback run after the failure `first`: a success keeps `first` in its
-/// statistics (`record`); a failed check names both failures (`with`: what the first run had).
+/// statistics (`record`); a failed check names both failures (`first_was`: how the first run
+/// differed, "with the internal points too").
 fn after_fallback(
     second: Result<Reconstruction, PsmError>,
     first: PsmError,
-    with: &str,
+    first_was: &str,
     record: impl FnOnce(&mut Stats, String),
 ) -> Result<Reconstruction, PsmError> {
     match second {
@@ -549,7 +560,7 @@ fn after_fallback(
             Ok(r)
         }
         Err(PsmError::Check(s) | PsmError::LostVertex { what: s, .. }) => {
-            Err(PsmError::Check(format!("{s}; with {with} too: {first}")))
+            Err(PsmError::Check(format!("{s}; {first_was}: {first}")))
         }
         Err(other) => Err(other),
     }
@@ -603,7 +614,7 @@ fn reconstruct_2dss(
     after_fallback(
         once(&off, &[], &mut unmapped, internal),
         e,
-        "the 2DSS mapping groups",
+        "with the 2DSS mapping groups too",
         |s, why| s.mapping_groups.fallback = Some(why),
     )
 }
