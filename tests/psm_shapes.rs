@@ -873,8 +873,9 @@ fn rough_contour_inside_the_next_is_redone_with_the_band_rule() {
 /// within 2 % of the frustum rule on the contour areas (h/3 (A0 + √(A0 A1) + A1) per slab,
 /// exact for homothetic sections; these are nearly so, but for the noise; the trapezoid rule
 /// is 2.5 % high on the cone-like first slab).
+/// Its first two levels alone: the redo with rule 2d is kept (one shell, genus 0).
 #[test]
-fn rough_pole_refused_without_the_band_rule_is_built_with_it() {
+fn rough_pole_is_built_with_the_band_rule() {
     use delone::psm::{BandRule, PsmError, PsmOptions, reconstruct_with};
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -922,4 +923,22 @@ fn rough_pole_refused_without_the_band_rule_is_built_with_it() {
         (v - frustum).abs() < 0.02 * frustum,
         "volume {v}, frustum rule {frustum}"
     );
+    // Its first two levels alone are built without the rule, but with hundreds of forced
+    // places, an extra shell and handles (1,609 places, 2 shells, genus 53 when this test
+    // was written): the redo with it has fewer shells (a redo used to be kept only with as
+    // many, and was not) and must be kept.
+    let two = ContourStack {
+        levels: stack.levels[..2].to_vec(),
+    };
+    let without = reconstruct_with(&two, None, &never).unwrap_or_else(|e| panic!("{e}"));
+    assert!(without.stats.genus() > 0 && without.stats.shells.len() > 1);
+    let r = reconstruct(&two, None).unwrap_or_else(|e| panic!("{e}"));
+    let (f0, f1) = (
+        without.stats.repairs.forced_places,
+        r.stats.repairs.forced_places,
+    );
+    assert_eq!(r.stats.band_rule_redo, Some([f0, f1]));
+    assert!(f1 < f0, "{f0} -> {f1}");
+    assert_genus(&r, &[0]);
+    assert_cross_section_stats(&two, &r);
 }

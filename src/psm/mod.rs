@@ -210,6 +210,11 @@ pub fn reconstruct(
 /// without it, the redo kept when it has as many shells and a lower genus
 /// (`stats.concavity_rule_redo`). The CLI notes both. Then the redo without Steiner cones
 /// (`redo_without_cones`) runs on the kept result, with the kept result's options.
+///
+/// Rule 2d of `elimination` ([`PsmOptions::band_rule`]; T12 tetrahedra above a rough
+/// contour's notches) is, by default, a second attempt made on each part (`reconstruct_part`)
+/// when all of the above is refused or needed forced repairs at one contour vertex in a
+/// hundred or more (`stats.band_rule_fallback`, `stats.band_rule_redo`).
 pub fn reconstruct_with(
     stack: &ContourStack,
     progress: Option<Progress>,
@@ -238,7 +243,9 @@ pub fn reconstruct_with(
 /// `benches/psm_stack.py` none of those was accepted with the rule, and they took 280 s of a
 /// 351 s refusal); a refusal without the rule takes the result with it (`stats.band_rule_fallback`
 /// keeps the first failure), and a result with forced repairs takes it when it has fewer
-/// forced places, as many shells, no higher genus and no more contour edges off the surface
+/// forced places, no more shells (the 2DSS keeps unmapped contours apart with or without the
+/// rule; an extra shell without it is the repairs'), no higher genus and no more contour edges
+/// off the surface
 /// (`stats.band_rule_redo`: the forced places without and with the rule).
 fn reconstruct_part(
     stack: &ContourStack,
@@ -274,7 +281,7 @@ fn reconstruct_part(
             match reconstruct_rules(stack, progress, &with, offset, false) {
                 Ok(mut alt)
                     if forced(&alt) < forced(&r)
-                        && alt.stats.shells.len() == r.stats.shells.len()
+                        && alt.stats.shells.len() <= r.stats.shells.len()
                         && alt.stats.genus() <= r.stats.genus()
                         && alt.stats.cross_sections.contour_edges_missing
                             <= r.stats.cross_sections.contour_edges_missing =>
