@@ -517,19 +517,23 @@ fn shift_levels(text: &str, by: usize) -> String {
     out.join(" ")
 }
 
+/// The parallel stack of `tests/data/slc/NAME` (provenance in the README there).
+fn test_slc(name: &str) -> ContourStack {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/slc")
+        .join(name);
+    let input = delone::io::read::read_contours(&path, &Default::default())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    input.stack_or_err().expect("parallel stack").clone()
+}
+
 /// A part after an empty level is reconstructed apart; when it fails, the error names the
 /// levels of the whole stack, not those of the part (it named the part's before). The part
 /// is a stack the PSM refuses (tests/data/slc/README.md); below it, two discs and an empty
 /// level: its levels 0, 1, 2 are the stack's 3, 4, 5.
 #[test]
 fn error_in_a_later_part_names_the_stack_levels() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/slc/tripod_3levels.slc"
-    );
-    let input =
-        delone::io::read::read_contours(std::path::Path::new(path), &Default::default()).unwrap();
-    let tripod = input.stack_or_err().unwrap().clone();
+    let tripod = test_slc("tripod_3levels.slc");
     let alone = match reconstruct(&tripod, None) {
         Err(e) => e.to_string(),
         Ok(_) => panic!("the tripod's three levels reconstruct now: pick another refused stack"),
@@ -877,13 +881,7 @@ fn rough_contour_inside_the_next_is_redone_with_the_band_rule() {
 #[test]
 fn rough_pole_is_built_with_the_band_rule() {
     use delone::psm::{BandRule, PsmError, PsmOptions, reconstruct_with};
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/slc/noisy_torso_pole_4levels.slc"
-    );
-    let input =
-        delone::io::read::read_contours(std::path::Path::new(path), &Default::default()).unwrap();
-    let stack = input.stack_or_err().unwrap().clone();
+    let stack = test_slc("noisy_torso_pole_4levels.slc");
     let never = PsmOptions {
         band_rule: BandRule::Never,
         ..Default::default()
