@@ -147,8 +147,8 @@ pub enum BandRule {
     /// Never: the thesis's rule 2 alone.
     Never,
     /// A second attempt (the default): where the result without the rule is refused, or needs
-    /// forced repairs, the stack is reconstructed with it, and that result kept when it is
-    /// accepted and better ([`reconstruct_with`]).
+    /// forced repairs at one contour vertex in a hundred or more, the stack is reconstructed
+    /// with it, and that result kept when it is accepted and better ([`reconstruct_with`]).
     Fallback,
     /// In every slab of the attempt.
     Always,
@@ -241,12 +241,12 @@ pub fn reconstruct_with(
 /// once with it (the default rules and the redos of a result with genus, but no fallback
 /// without rule 2c or the internal points: on the noisy 200 × 2500 torso of
 /// `benches/psm_stack.py` none of those was accepted with the rule, and they took 280 s of a
-/// 351 s refusal); a refusal without the rule takes the result with it (`stats.band_rule_fallback`
-/// keeps the first failure), and a result with forced repairs takes it when it has fewer
-/// forced places, no more shells (the 2DSS keeps unmapped contours apart with or without the
-/// rule; an extra shell without it is the repairs'), no higher genus and no more contour edges
-/// off the surface
-/// (`stats.band_rule_redo`: the forced places without and with the rule).
+/// 351 s refusal); a refusal without the rule takes the result with it
+/// (`stats.band_rule_fallback` keeps the first failure), and a result with forced repairs
+/// takes it when it has fewer forced places, no more shells (the 2DSS keeps unmapped contours
+/// apart with or without the rule; an extra shell without it is the repairs'), no higher genus
+/// and no more contour edges off the surface (`stats.band_rule_redo`: the forced places
+/// without and with the rule).
 fn reconstruct_part(
     stack: &ContourStack,
     progress: Option<Progress>,
@@ -294,12 +294,17 @@ fn reconstruct_part(
         }
         Ok(r) => return Ok(r),
     };
-    // The kept attempt's own time stays in `total`'s share; the rest went to the others.
+    charge_earlier_attempts(&mut r.stats, t0);
+    Ok(r)
+}
+
+/// The time since `t0`, when attempts before the kept one ran since then: `seconds.total`
+/// becomes all of it, and `seconds.earlier_attempts` all but the kept attempt's own share.
+fn charge_earlier_attempts(stats: &mut Stats, t0: Instant) {
     let all = t0.elapsed().as_secs_f64();
-    let s = &mut r.stats.seconds;
+    let s = &mut stats.seconds;
     s.earlier_attempts = (all - (s.total - s.earlier_attempts)).max(0.0);
     s.total = all;
-    Ok(r)
 }
 
 /// [`reconstruct_part`] with rule 2d as `options` say: the fallbacks of the 2DSS, those of
@@ -367,10 +372,7 @@ fn reconstruct_rules(
         || st.mapping_groups.fallback.is_some()
         || !st.mapping_groups.joined.is_empty()
     {
-        let all = t0.elapsed().as_secs_f64();
-        let s = &mut r.stats.seconds;
-        s.earlier_attempts = (all - s.total).max(0.0);
-        s.total = all;
+        charge_earlier_attempts(&mut r.stats, t0);
     }
     Ok(r)
 }
