@@ -120,13 +120,13 @@ pub fn slice_z(mesh: &TriMesh, z: f64) -> Result<Vec<Vec<Point2>>, SliceError> {
 }
 
 /// `n` planes spaced evenly strictly inside the z extent of the referenced vertices: the
-/// nominal plane `z_k = z_min + (k + 1) s` with `s = (z_max − z_min) / (n + 1)` is kept when it
-/// passes through no vertex and its sections are valid contours (the checks the contour reader
-/// makes, `contour::validate::validate_level`, strict options). Otherwise it is moved: its
-/// clearance is its distance to the nearest vertex z value; within `z_k ± s / 8`, the point of
-/// largest clearance is found (the middle of a gap between consecutive vertex z values, or the
-/// window's end where a gap runs past it), and the plane goes there unless its own clearance is
-/// at least a quarter of that largest one.
+/// nominal plane `z_k = z_min + (k + 1)(z_max − z_min) / (n + 1)` (spacing `s`, the quotient)
+/// is kept when it passes through no vertex and its sections are valid contours (the checks
+/// the contour reader makes, `contour::validate::validate_level`, default options: nothing
+/// fixed). Otherwise it is moved: its clearance is its distance to the nearest vertex z value;
+/// within `z_k ± s / 8`, the point of largest clearance is found (the middle of a gap between
+/// consecutive vertex z values, or the window's end where a gap runs past it), and the plane
+/// goes there unless its own clearance is at least a quarter of that largest one.
 ///
 /// So a plane never passes through a vertex (the slicer would refuse it), and not within
 /// rounding of one either: a mesh rotated by 90° has vertices whose z values differ by
@@ -173,7 +173,7 @@ pub fn even_planes(mesh: &TriMesh, n: usize) -> Vec<f64> {
 }
 
 /// Whether the plane `z` cuts `mesh` in sections the contour reader takes (no vertex on the
-/// plane, closed unbranched loops, valid contours under strict options).
+/// plane, closed unbranched loops, valid contours under the default options).
 fn sections_valid(mesh: &TriMesh, z: f64) -> bool {
     use crate::contour::validate::{ValidationOptions, validate_level};
     use crate::contour::{Contour, Level, SourceRef};

@@ -77,9 +77,9 @@
 //!    `NOTCH_SPAN` (4) contour edges apart; a concave bay of a smooth contour is wider, and
 //!    without that limit the rule bridged the bays of the knot cut by 7 planes (too coarse
 //!    for the PSM; `tests/psm_cli.rs`) and a closed mesh came out where the PSM must refuse.
-//!    Even so it is a second attempt, not a default (`psm::reconstruct_with`). A notch's mouth then touches the level
-//!    plane (an edge on the plane outside the contour, counted in
-//!    `cross_sections.level_edges_outside`); the level's region is unchanged.
+//!    Even so it is a second attempt, not a default (`psm::reconstruct_with`). A notch's
+//!    mouth then touches the level plane (an edge on the plane outside the contour, counted
+//!    in `cross_sections.level_edges_outside`); the level's region is unchanged.
 //! 3. **Non-solid connections** (§5.5): the kept Ti tetrahedra are grouped by face adjacency
 //!    (two T1 sharing a vertical face: adjacent bases with the same apex; the JVD's Ti–Ti
 //!    edges); a group with no face shared with a kept T12 is eliminated.
