@@ -5,8 +5,17 @@
 //! the exact triangle boxes, so an overlap query never misses a pair whose closed boxes touch.
 //! Used for candidate pairs of the self-intersection test and for nearest-triangle queries of
 //! the Hausdorff distance.
+//!
+//! For the pair traversal the items may carry a second bound, [`Diag`]: their extents along
+//! the six diagonals `x ± y`, `x ± z`, `y ± z`, rounded outward. A box is a poor bound for a
+//! long thin face at an angle to the axes — the faces between two fine contour levels, a
+//! point spacing wide and a slab high, run along the contour — and two such faces side by side
+//! have overlapping boxes where their diagonal extents are apart (a face whose contour runs at
+//! 45° to the axes). Two bounds apart along any axis or diagonal mean the items are apart (a
+//! separating direction), so the extra test only removes pairs that cannot meet.
 
 use super::Aabb;
+use crate::predicates::Point3;
 
 const LEAF_SIZE: usize = 4;
 
@@ -21,6 +30,82 @@ struct Node {
     right: u32,
     /// Items in the subtree.
     size: u32,
+    /// The union of the items' diagonal bounds ([`Diag::ALL`] without them).
+    diag: Diag,
+}
+
+/// A conservative bound of a set of points along the six diagonals `x + y`, `x − y`, `x + z`,
+/// `x − z`, `y + z`, `y − z`: for every point and diagonal `k`, `lo[k] ≤` the exact value
+/// `≤ hi[k]` (the f64 sum is widened by one step each way, which covers its rounding, then
+/// rounded outward to f32 to keep the bound small).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Diag {
+    lo: [f32; 6],
+    hi: [f32; 6],
+}
+
+impl Diag {
+    /// The empty bound (the identity of [`Diag::union`]).
+    pub const EMPTY: Diag = Diag {
+        lo: [f32::INFINITY; 6],
+        hi: [f32::NEG_INFINITY; 6],
+    };
+    /// The bound of everything: overlaps every bound.
+    pub const ALL: Diag = Diag {
+        lo: [f32::NEG_INFINITY; 6],
+        hi: [f32::INFINITY; 6],
+    };
+
+    /// The bound of `points` ([`Diag::ALL`] if a coordinate is NaN).
+    pub fn of_points(points: &[Point3]) -> Diag {
+        let mut d = Diag::EMPTY;
+        for p in points {
+            let v = [
+                p.x + p.y,
+                p.x - p.y,
+                p.x + p.z,
+                p.x - p.z,
+                p.y + p.z,
+                p.y - p.z,
+            ];
+            for (k, x) in v.into_iter().enumerate() {
+                if x.is_nan() {
+                    return Diag::ALL;
+                }
+                d.lo[k] = d.lo[k].min(down32(x.next_down()));
+                d.hi[k] = d.hi[k].max(up32(x.next_up()));
+            }
+        }
+        d
+    }
+
+    /// The smallest bound holding both.
+    pub fn union(self, o: Diag) -> Diag {
+        let mut r = self;
+        for k in 0..6 {
+            r.lo[k] = r.lo[k].min(o.lo[k]);
+            r.hi[k] = r.hi[k].max(o.hi[k]);
+        }
+        r
+    }
+
+    /// Whether the two bounds overlap (touching counts) on all six diagonals.
+    #[inline]
+    pub fn overlaps(&self, o: &Diag) -> bool {
+        (0..6).all(|k| self.lo[k] <= o.hi[k] && o.lo[k] <= self.hi[k])
+    }
+}
+
+/// The largest f32 not above `x` (f32::MAX for a finite `x` beyond it, -inf below -f32::MAX).
+fn down32(x: f64) -> f32 {
+    let y = x as f32;
+    if f64::from(y) > x { y.next_down() } else { y }
+}
+
+/// The smallest f32 not below `x`.
+fn up32(x: f64) -> f32 {
+    let y = x as f32;
+    if f64::from(y) < x { y.next_up() } else { y }
 }
 
 /// A BVH over items with boxes (item `i` is the caller's index `ids[i]`).
@@ -29,12 +114,25 @@ pub struct Bvh {
     nodes: Vec<Node>,
     items: Vec<u32>,
     boxes: Vec<Aabb>,
+    /// The items' diagonal bounds, indexed like `boxes` (empty: none given).
+    diags: Vec<Diag>,
 }
 
 impl Bvh {
     /// Builds the hierarchy over `boxes` (indexed by the caller's ids `0..boxes.len()`), keeping
     /// only the ids with `include[i]`.
     pub fn build(boxes: Vec<Aabb>, include: impl Fn(usize) -> bool) -> Bvh {
+        Bvh::build_with_diagonals(boxes, Vec::new(), include)
+    }
+
+    /// As [`Bvh::build`], with each item's diagonal bound too (`diags` indexed like `boxes`,
+    /// or empty), which the pair traversal [`Bvh::par_self_overlaps`] tests as well.
+    pub fn build_with_diagonals(
+        boxes: Vec<Aabb>,
+        diags: Vec<Diag>,
+        include: impl Fn(usize) -> bool,
+    ) -> Bvh {
+        assert!(diags.is_empty() || diags.len() == boxes.len());
         let mut items: Vec<u32> = (0..boxes.len() as u32)
             .filter(|&i| include(i as usize))
             .collect();
@@ -42,13 +140,35 @@ impl Bvh {
         let mut nodes = Vec::with_capacity(2 * items.len() / LEAF_SIZE + 1);
         if !items.is_empty() {
             let n = items.len();
-            build_rec(&mut nodes, &mut items, 0, n, &boxes, &centers);
+            build_rec(&mut nodes, &mut items, 0, n, &boxes, &diags, &centers);
         }
         Bvh {
             nodes,
             items,
             boxes,
+            diags,
         }
+    }
+
+    /// Whether the bounds of items `i` and `j` overlap (box and diagonals).
+    #[inline]
+    fn items_overlap(&self, i: u32, j: u32) -> bool {
+        self.boxes[i as usize].overlaps(&self.boxes[j as usize])
+            && (self.diags.is_empty() || self.diags[i as usize].overlaps(&self.diags[j as usize]))
+    }
+
+    /// Whether the bounds of nodes `a` and `b` overlap (box and diagonals).
+    #[inline]
+    fn nodes_overlap(&self, a: u32, b: u32) -> bool {
+        let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        na.bbox.overlaps(&nb.bbox) && na.diag.overlaps(&nb.diag)
+    }
+
+    /// Whether the bounds of item `i` and node `n` overlap (box and diagonals).
+    #[inline]
+    fn item_node_overlap(&self, i: u32, n: &Node) -> bool {
+        self.boxes[i as usize].overlaps(&n.bbox)
+            && (self.diags.is_empty() || self.diags[i as usize].overlaps(&n.diag))
     }
 
     /// Whether the hierarchy is empty.
@@ -127,11 +247,7 @@ impl Bvh {
 
     /// The node pairs (of the traversal of `(a, b)`) down to `depth` more levels.
     fn split_pairs(&self, a: u32, b: u32, depth: u32, tasks: &mut Vec<(u32, u32)>) {
-        if a != b
-            && !self.nodes[a as usize]
-                .bbox
-                .overlaps(&self.nodes[b as usize].bbox)
-        {
+        if a != b && !self.nodes_overlap(a, b) {
             return;
         }
         if depth == 0 {
@@ -166,7 +282,7 @@ impl Bvh {
     /// when `a == b` (each unordered pair once), else one item of each.
     fn walk_pair(&self, a: u32, b: u32, f: &mut impl FnMut(u32, u32)) {
         let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
-        if a != b && !na.bbox.overlaps(&nb.bbox) {
+        if a != b && !self.nodes_overlap(a, b) {
             return;
         }
         let items = |n: &Node| &self.items[n.start as usize..(n.start + n.count) as usize];
@@ -175,7 +291,7 @@ impl Bvh {
                 let it = items(na);
                 for (k, &i) in it.iter().enumerate() {
                     for &j in &it[k + 1..] {
-                        if self.boxes[i as usize].overlaps(&self.boxes[j as usize]) {
+                        if self.items_overlap(i, j) {
                             f(i, j);
                         }
                     }
@@ -183,12 +299,11 @@ impl Bvh {
             }
             (None, None) => {
                 for &i in items(na) {
-                    let bi = &self.boxes[i as usize];
-                    if !bi.overlaps(&nb.bbox) {
+                    if !self.item_node_overlap(i, nb) {
                         continue;
                     }
                     for &j in items(nb) {
-                        if bi.overlaps(&self.boxes[j as usize]) {
+                        if self.items_overlap(i, j) {
                             f(i, j);
                         }
                     }
@@ -266,12 +381,20 @@ fn build_rec(
     offset: usize,
     len: usize,
     boxes: &[Aabb],
+    diags: &[Diag],
     centers: &[[f64; 3]],
 ) -> u32 {
     let slice = &mut items[offset..offset + len];
     let bbox = slice
         .iter()
         .fold(Aabb::EMPTY, |b, &i| b.union(boxes[i as usize]));
+    let diag = if diags.is_empty() {
+        Diag::ALL
+    } else {
+        slice
+            .iter()
+            .fold(Diag::EMPTY, |d, &i| d.union(diags[i as usize]))
+    };
     let me = nodes.len() as u32;
     nodes.push(Node {
         bbox,
@@ -280,13 +403,14 @@ fn build_rec(
         left: 0,
         right: 0,
         size: len as u32,
+        diag,
     });
     if len <= LEAF_SIZE {
         return me;
     }
     let cb = slice.iter().fold(Aabb::EMPTY, |b, &i| {
         let c = centers[i as usize];
-        b.with_point(crate::predicates::Point3::new(c[0], c[1], c[2]))
+        b.with_point(Point3::new(c[0], c[1], c[2]))
     });
     let ext = [0, 1, 2].map(|k| cb.max[k] - cb.min[k]);
     let axis = if ext[0] >= ext[1] && ext[0] >= ext[2] {
@@ -300,8 +424,8 @@ fn build_rec(
     slice.select_nth_unstable_by(mid, |&a, &b| {
         centers[a as usize][axis].total_cmp(&centers[b as usize][axis])
     });
-    let left = build_rec(nodes, items, offset, mid, boxes, centers);
-    let right = build_rec(nodes, items, offset + mid, len - mid, boxes, centers);
+    let left = build_rec(nodes, items, offset, mid, boxes, diags, centers);
+    let right = build_rec(nodes, items, offset + mid, len - mid, boxes, diags, centers);
     let node = &mut nodes[me as usize];
     node.count = 0;
     node.left = left;
@@ -342,6 +466,116 @@ mod tests {
                 assert!(want.len() > 100, "{}", want.len());
             }
         }
+    }
+
+    /// The diagonal bound holds the exact sums (rug rationals) for coordinates over a wide
+    /// range of magnitudes, where the f64 sums round (also onto an f32 value), and for sums
+    /// that overflow f32 and f64.
+    #[test]
+    fn diagonal_bounds_hold_the_exact_values() {
+        use rug::Rational;
+        let mut s = 4242u64;
+        let mut coord = || {
+            let m = (crate::mesh::xorshift64(&mut s) % 2_000_001) as f64 / 1e6 - 1.0;
+            let e = (crate::mesh::xorshift64(&mut s) % 80) as i32 - 40;
+            m * 2f64.powi(e) + 1.0 / 3.0
+        };
+        let mut points: Vec<Point3> = (0..3000)
+            .map(|_| Point3::new(coord(), coord(), coord()))
+            .collect();
+        points.push(Point3::new(f64::MAX, f64::MAX, -f64::MAX));
+        points.push(Point3::new(3.0e38, 3.0e38, 1e-300));
+        // Sums whose f64 rounding lands on an f32 value: only the f64 widening covers them.
+        let tiny = 2f64.powi(-60);
+        points.push(Point3::new(1.0, tiny, -tiny));
+        points.push(Point3::new(-tiny, 1.0, tiny));
+        points.push(Point3::new(tiny, -tiny, 1.0));
+        for tri in points.chunks(3) {
+            let d = Diag::of_points(tri);
+            for p in tri {
+                let [x, y, z] = [p.x, p.y, p.z].map(|v| Rational::from_f64(v).unwrap());
+                let exact = [
+                    x.clone() + &y,
+                    x.clone() - &y,
+                    x.clone() + &z,
+                    x.clone() - &z,
+                    y.clone() + &z,
+                    y - z,
+                ];
+                for (k, v) in exact.iter().enumerate() {
+                    if d.lo[k].is_finite() {
+                        assert!(
+                            Rational::from_f64(f64::from(d.lo[k])).unwrap() <= *v,
+                            "{p:?} {k}"
+                        );
+                    } else {
+                        assert_eq!(d.lo[k], f32::NEG_INFINITY);
+                    }
+                    if d.hi[k].is_finite() {
+                        assert!(
+                            Rational::from_f64(f64::from(d.hi[k])).unwrap() >= *v,
+                            "{p:?} {k}"
+                        );
+                    } else {
+                        assert_eq!(d.hi[k], f32::INFINITY);
+                    }
+                }
+            }
+        }
+        let nan = Diag::of_points(&[Point3::new(f64::NAN, 0.0, 0.0)]);
+        assert_eq!(nan, Diag::ALL);
+    }
+
+    /// With diagonal bounds the traversal reports exactly the pairs whose boxes and diagonal
+    /// bounds both overlap, and the diagonals do remove pairs of thin faces along a diagonal.
+    #[test]
+    fn self_overlaps_with_diagonals_match_brute_force() {
+        // Thin slanted faces side by side along the line x = y (a contour at 45°), one
+        // "slab" high, plus random ones.
+        let mut tris = Vec::new();
+        for i in 0..400 {
+            let t = i as f64 * 0.01;
+            let a = Point3::new(t, t, 0.0);
+            let b = Point3::new(t + 0.01, t + 0.01, 0.0);
+            let c = Point3::new(t + 0.005 + 0.03, t + 0.005 - 0.03, 0.05);
+            tris.push([a, b, c]);
+        }
+        let mut s = 99u64;
+        let mut rnd = || (crate::mesh::xorshift64(&mut s) % 1000) as f64 / 250.0;
+        for _ in 0..300 {
+            let p = Point3::new(rnd(), rnd(), rnd() / 10.0);
+            tris.push([
+                p,
+                Point3::new(p.x + rnd() / 20.0, p.y, p.z),
+                Point3::new(p.x, p.y + rnd() / 20.0, p.z + 0.01),
+            ]);
+        }
+        let boxes: Vec<Aabb> = tris
+            .iter()
+            .map(|t| Aabb::of_triangle(t[0], t[1], t[2]))
+            .collect();
+        let diags: Vec<Diag> = tris.iter().map(|t| Diag::of_points(t)).collect();
+        let include = |i: usize| i % 9 != 4;
+        let bvh = Bvh::build_with_diagonals(boxes.clone(), diags.clone(), include);
+        let mut got = bvh.par_self_overlaps(|i, j| Some((i, j)));
+        got.sort();
+        let (mut want, mut boxes_only) = (Vec::new(), 0);
+        for i in (0..tris.len()).filter(|&i| include(i)) {
+            for j in (i + 1..tris.len()).filter(|&j| include(j)) {
+                if boxes[i].overlaps(&boxes[j]) {
+                    boxes_only += 1;
+                    if diags[i].overlaps(&diags[j]) {
+                        want.push((i as u32, j as u32));
+                    }
+                }
+            }
+        }
+        assert_eq!(got, want);
+        assert!(
+            2 * want.len() < boxes_only,
+            "{} of {boxes_only}",
+            want.len()
+        );
     }
 
     #[test]

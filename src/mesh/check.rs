@@ -45,7 +45,7 @@
 //!   not as self-intersections; pairs involving a zero-area face are not tested for
 //!   intersection (the face is reported as zero-area).
 
-use super::bvh::Bvh;
+use super::bvh::{Bvh, Diag};
 use super::halfedge::{EdgeKind, HalfEdges, UnionFind};
 use super::tritri::{
     faces_apart_by_planes, faces_apart_in_projection, faces_intersect, is_degenerate,
@@ -597,7 +597,14 @@ fn self_intersections(mesh: &TriMesh, testable: &[bool]) -> Vec<[FaceId; 2]> {
             _ => Aabb::EMPTY,
         })
         .collect();
-    let bvh = Bvh::build(boxes, |f| testable[f]);
+    let diags: Vec<Diag> = (0..tris.len())
+        .into_par_iter()
+        .map(|f| match mesh.face_points(f) {
+            Some(p) if testable[f] => Diag::of_points(&p),
+            _ => Diag::EMPTY,
+        })
+        .collect();
+    let bvh = Bvh::build_with_diagonals(boxes, diags, |f| testable[f]);
     // Most candidate pairs of a fine mesh (long thin faces between contour levels have large
     // boxes) are cleared by the planes' certified float filters before any exact test.
     let planes: Vec<PlaneFilter> = (0..tris.len())
