@@ -12,7 +12,7 @@ use delone::predicates::Point2;
 use delone::psm::conditions::{DEFAULT_MAX_ROUNDS, satisfy_conditions};
 use delone::psm::jvd::Jvd;
 use delone::psm::similarity::{DEFAULT_THRESHOLD, LevelShape, forest_parents, mapping_groups};
-use delone::psm::skeleton::{InternalPointPolicy, classify, skeletons, slab_internal_points};
+use delone::psm::skeleton::{classify, skeletons, slab_internal_points_bridging};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -287,16 +287,15 @@ fn prepare(stack: &ContourStack, l: usize) -> Expected {
     }
 }
 
-/// Levels `lower` and `lower + 1` with the slab's internal points.
+/// Levels `lower` and `lower + 1` with the slab's internal points, as the PSM inserts them.
 fn prepare_slab(stack: &ContourStack, lower: usize) -> (Expected, Expected) {
     let (mut lo, mut up) = (prepare(stack, lower), prepare(stack, lower + 1));
-    let ip = slab_internal_points(
+    let ip = slab_internal_points_bridging(
         &mut lo.tree,
         &mut lo.contours,
         &mut up.tree,
         &mut up.contours,
         DEFAULT_MAX_ROUNDS,
-        InternalPointPolicy::NonEncroaching,
     )
     .unwrap();
     for (e, s) in [(&mut lo, &ip.lower), (&mut up, &ip.upper)] {

@@ -198,11 +198,13 @@ fn too_many_uncappable_regions_fall_back_without_the_2dss() {
 }
 
 /// After redone attempts, `seconds` still accounts for the whole call: the thrown-away
-/// attempts have their own figure and `total` covers them and the kept attempt's stages.
+/// attempts have their own figure and `total` covers them and the kept attempt's stages (up
+/// to the rounding of the sums: the stages are differences of the same clock readings whose
+/// span is `total`, so the two sides can be equal but for the last bits).
 fn assert_redone_attempts_are_timed(s: &delone::psm::stats::Seconds) {
     let stages = s.refine + s.jvd_and_elimination + s.assembly + s.check;
     assert!(s.earlier_attempts > 0.0, "{s:?}");
-    assert!(stages + s.earlier_attempts <= s.total, "{s:?}");
+    assert!(stages + s.earlier_attempts <= s.total * (1.0 + 1e-12), "{s:?}");
 }
 
 /// The 2DSS threshold must lie in (0, 0.5); anything else is refused by name before any work.
@@ -939,4 +941,114 @@ fn rough_pole_is_built_with_the_band_rule() {
     assert!(f1 < f0, "{f0} -> {f1}");
     assert_genus(&r, &[0]);
     assert_cross_section_stats(&two, &r);
+}
+
+/// The `w` × `h` rectangle with its corner at (`x`, `y`), turned by `angle` about the origin.
+fn turned_square(x: f64, y: f64, w: f64, h: f64, angle: f64) -> Vec<delone::predicates::Point2> {
+    let (c, s) = (angle.cos(), angle.sin());
+    [(x, y), (x + w, y), (x + w, y + h), (x, y + h)]
+        .into_iter()
+        .map(|(px, py)| delone::predicates::Point2::new(c * px - s * py, s * px + c * py))
+        .collect()
+}
+
+/// Branchings whose contours are far apart for their size: two unit squares two apart under
+/// one 1 × 3 rectangle covering both, three under one, a 3 × 3 grid of squares under one
+/// square, the legs of a U. The saddle points are the EVS vertices between the squares, which
+/// lie inside the diametral circles of the rectangle's long sides (encroaching internal
+/// points); with the non-encroaching ones only, a leg was capped on its own (2, 3, 9 and 2
+/// shells). Axis-aligned (co-circular squares, vertices repeated between the levels) and
+/// turned by 0.3 rad.
+#[test]
+fn far_apart_branches_join_in_one_shell() {
+    for angle in [0.0, 0.3] {
+        let sq = |x: f64, y: f64, w: f64, h: f64| turned_square(x, y, w, h, angle);
+        let two = [
+            slicer::level(0.0, vec![sq(0.0, 0.0, 1.0, 1.0), sq(0.0, 2.0, 1.0, 1.0)]),
+            slicer::level(1.0, vec![sq(0.0, 0.0, 1.0, 3.0)]),
+        ];
+        let three = [
+            slicer::level(
+                0.0,
+                vec![
+                    sq(0.0, 0.0, 1.0, 1.0),
+                    sq(0.0, 2.0, 1.0, 1.0),
+                    sq(0.0, 4.0, 1.0, 1.0),
+                ],
+            ),
+            slicer::level(1.0, vec![sq(0.0, 0.0, 1.0, 5.0)]),
+        ];
+        let grid = [
+            slicer::level(
+                0.0,
+                (0..9)
+                    .map(|k| sq(2.0 * (k % 3) as f64, 2.0 * (k / 3) as f64, 1.0, 1.0))
+                    .collect(),
+            ),
+            slicer::level(1.0, vec![sq(0.0, 0.0, 5.0, 5.0)]),
+        ];
+        let legs = vec![sq(0.0, 0.0, 1.0, 1.0), sq(0.0, 2.0, 1.0, 1.0)];
+        let u = [
+            slicer::level(0.0, legs.clone()),
+            slicer::level(1.0, legs),
+            slicer::level(2.0, vec![sq(0.0, 0.0, 1.0, 3.0)]),
+        ];
+        for (name, levels) in [
+            ("two", &two[..]),
+            ("three", &three[..]),
+            ("grid", &grid[..]),
+            ("U", &u[..]),
+        ] {
+            let stack = ContourStack {
+                levels: levels.to_vec(),
+            };
+            // Turned, the squares' gaps get edges on the lower plane outside the contours
+            // (forced repairs there): counted in the statistics, which must be true.
+            let r = if angle == 0.0 {
+                run(&stack)
+            } else {
+                let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{name}: {e}"));
+                assert_cross_section_stats(&stack, &r);
+                r
+            };
+            assert_eq!(
+                r.stats.shells.len(),
+                1,
+                "{name} at {angle}: {:?}",
+                r.stats.shells
+            );
+            assert_genus(&r, &[0]);
+            assert!(
+                r.stats.internal_points_encroaching > 0,
+                "{name} at {angle}: {:?}",
+                r.stats.internal_points
+            );
+            // Every leg reaches the top: with a leg capped on its own the volume fell 11 % to
+            // 34 % below the contours' trapezoid estimate; a branching's saddle lies above it.
+            let m = &r.stats.measures;
+            assert!(
+                m.volume >= 0.98 * m.volume_trapezoid,
+                "{name} at {angle}: {m:?}"
+            );
+        }
+    }
+}
+
+/// A middle level with a square hole holding a square of material (nesting depth 2) between
+/// two full squares: the hole closes above and below into a ring-shaped cavity around the
+/// inner square, which is joined to the material above and below. Shells: the outside (genus
+/// 0) and the cavity (genus 1). With the non-encroaching internal points only, a vertex of the
+/// hole was lost and the reconstruction refused.
+#[test]
+fn ring_cavity_around_a_nested_square() {
+    let sq = |a: f64, b: f64| turned_square(a, a, b - a, b - a, 0.0);
+    let stack = ContourStack {
+        levels: vec![
+            slicer::level(0.0, vec![sq(0.0, 9.0)]),
+            slicer::level(1.0, vec![sq(0.0, 9.0), sq(1.0, 8.0), sq(2.0, 7.0)]),
+            slicer::level(2.0, vec![sq(0.0, 9.0)]),
+        ],
+    };
+    let r = run(&stack);
+    assert_genus(&r, &[0, 1]);
 }

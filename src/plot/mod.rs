@@ -43,8 +43,8 @@ use crate::psm::conditions::{AddedBy, ConditionError, DEFAULT_MAX_ROUNDS, satisf
 use crate::psm::jvd::{Jvd, JvdError};
 use crate::psm::similarity::{DEFAULT_THRESHOLD, Similarity, SimilarityError, of_slab};
 use crate::psm::skeleton::{
-    Classification, InternalPointPolicy, SkeletonError, VoronoiSkeletons, classify, skeletons,
-    slab_internal_points,
+    Classification, SkeletonError, VoronoiSkeletons, classify, skeletons,
+    slab_internal_points_bridging,
 };
 use thiserror::Error;
 
@@ -250,13 +250,13 @@ pub fn level_plot(
         } else {
             (&mut oth, &mut drawn)
         };
-        let ip = slab_internal_points(
+        // As the PSM inserts them (branching saddles may encroach).
+        let ip = slab_internal_points_bridging(
             &mut lower.tree,
             &mut lower.contours,
             &mut upper.tree,
             &mut upper.contours,
             DEFAULT_MAX_ROUNDS,
-            InternalPointPolicy::NonEncroaching,
         )
         .map_err(|source| PlotError::Skeleton { level: s, source })?;
         for (lv, st) in [(lower, &ip.lower), (upper, &ip.upper)] {

@@ -77,6 +77,11 @@ pub struct LevelCounts {
     pub condition01: usize,
     pub condition2: usize,
     pub internal: usize,
+    /// Of the internal points, the encroaching (bridging) candidates inserted.
+    pub encroaching: usize,
+    /// Whether the conditions could not be re-established with every candidate, so that only
+    /// the non-encroaching ones were inserted.
+    pub all_refused: bool,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -250,16 +255,52 @@ impl LevelBuilder {
         Ok(())
     }
 
-    /// Algorithm 6 (`skeleton::add_internal_points`): the candidates strictly inside this
-    /// level's material are inserted, then the conditions again.
-    pub fn add_internal_points(&mut self, candidates: &[Point2]) -> Result<(), LevelError> {
-        let st = skeleton::add_internal_points(
-            &mut self.tree,
-            &mut self.contours,
-            candidates,
-            DEFAULT_MAX_ROUNDS,
-        )
-        .map_err(skel_err(self.z))?;
+    /// Algorithm 6 (`skeleton::add_internal_points_with`): the candidates strictly inside this
+    /// level's material are inserted, then the conditions again — those of `candidates` where
+    /// they do not encroach a contour edge, those of `bridging` (EVS vertices between two
+    /// contours of the adjacent level: branching saddles, `skeleton::evs_points_split`) even
+    /// where they do when `encroaching`
+    /// (`skeleton::add_internal_points_bridging`). Where the conditions cannot be
+    /// re-established with those (a split point that does not round to a new vertex), the
+    /// level as it was gets the non-encroaching ones of both lists only
+    /// (`counts.all_refused`).
+    pub fn add_internal_points(
+        &mut self,
+        candidates: &[Point2],
+        bridging: &[Point2],
+        encroaching: bool,
+    ) -> Result<(), LevelError> {
+        let mut st = None;
+        if encroaching && !bridging.is_empty() {
+            let (mut tree, mut contours) = (self.tree.clone(), self.contours.clone());
+            match skeleton::add_internal_points_bridging(
+                &mut tree,
+                &mut contours,
+                candidates,
+                bridging,
+                DEFAULT_MAX_ROUNDS,
+            ) {
+                Ok(s) => {
+                    (self.tree, self.contours) = (tree, contours);
+                    self.counts.encroaching += s.encroaching_inserted;
+                    st = Some(s);
+                }
+                Err(_) => self.counts.all_refused = true,
+            }
+        }
+        let st = match st {
+            Some(s) => s,
+            None => {
+                let all: Vec<Point2> = candidates.iter().chain(bridging).copied().collect();
+                skeleton::add_internal_points(
+                    &mut self.tree,
+                    &mut self.contours,
+                    &all,
+                    DEFAULT_MAX_ROUNDS,
+                )
+                .map_err(skel_err(self.z))?
+            }
+        };
         self.counts.internal += st.inserted.len();
         self.counts.condition01 += st.conditions.condition01_points;
         self.counts.condition2 += st.conditions.condition2_points;
@@ -267,10 +308,11 @@ impl LevelBuilder {
         Ok(())
     }
 
-    /// The EVS vertices (`skeleton::evs_points`).
-    pub fn evs_vertices(&self) -> Result<Vec<Point2>, LevelError> {
+    /// The EVS vertices, within one contour and between contours
+    /// (`skeleton::evs_points_split`).
+    pub fn evs_vertices(&self) -> Result<(Vec<Point2>, Vec<Point2>), LevelError> {
         let cls = skeleton::classify(&self.tree, &self.contours).map_err(skel_err(self.z))?;
-        Ok(skeleton::evs_points(&self.tree, &cls))
+        Ok(skeleton::evs_points_split(&self.tree, &cls, &self.contours))
     }
 
     /// The refined level as it stands.

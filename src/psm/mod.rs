@@ -132,6 +132,15 @@ pub struct PsmOptions {
     /// that fall inside its material. `false`: none, as in the fallback of
     /// [`reconstruct_with`].
     pub internal_points: bool,
+    /// With the internal points, also the branching candidates that encroach a contour edge
+    /// (lie inside the diametral circle of one): EVS vertices between two contours of a
+    /// neighbour level with more contours than this one (`skeleton::evs_points_split`,
+    /// `skeleton::add_internal_points_bridging`), level by level where the conditions can be
+    /// re-established with them. They are the saddle points of branchings whose contours lie
+    /// far apart for their size; the contour edges they encroach are split by condition 2.
+    /// `false`: the non-encroaching candidates only, as in the first fallback of
+    /// [`reconstruct_with`].
+    pub encroaching_internal_points: bool,
     /// Rule 2c of `elimination`: a T12 filling part of a concavity (its JVD vertex outside
     /// both its contour edges, inside the convex hull of one of their contours) is eliminated.
     /// `false`: the thesis's rules alone, as in the fallbacks of [`reconstruct_with`] (a
@@ -159,6 +168,7 @@ impl Default for PsmOptions {
         PsmOptions {
             overlap_threshold: Some(similarity::DEFAULT_THRESHOLD),
             internal_points: true,
+            encroaching_internal_points: true,
             concavity_rule: true,
             band_rule: BandRule::Fallback,
         }
@@ -192,11 +202,14 @@ pub fn reconstruct(
 /// `stats.mapping_groups.fallback`; if that fails too, its error names both. The CLI prints
 /// both lists.
 ///
-/// Last, if the result still fails its checks (or loses a contour vertex) and the levels got
-/// internal points, the stack is reconstructed once more, as above, without them
-/// ([`PsmOptions::internal_points`]); the first failure is kept in
+/// Then, if the result still fails its checks (or loses a contour vertex) and encroaching
+/// internal points were inserted ([`PsmOptions::encroaching_internal_points`]), the stack is
+/// reconstructed once more, as above, with the non-encroaching ones only; the first failure is
+/// kept in `stats.encroaching_fallback` (a CLI note). Last, if that fails too and the levels
+/// got internal points, the stack is reconstructed once more without them
+/// ([`PsmOptions::internal_points`]); the failures are kept in
 /// `stats.internal_points_fallback` (the CLI prints a note), and if that fails too its error
-/// names both. Why: an internal point is an EVS vertex, and a densely sampled contour whose
+/// names them all. Why: an internal point is an EVS vertex, and a densely sampled contour whose
 /// coordinates are rounded (an RT structure set at 0.001 mm, 2,000 points a contour) has
 /// thousands of flat notches whose EVS vertices lie far out from the contour; inserted into the
 /// neighbouring levels and lifted, they leave places no repair makes manifold (the RT probe's
@@ -368,6 +381,7 @@ fn reconstruct_rules(
     let st = &r.stats;
     if redone
         || st.internal_points_fallback.is_some()
+        || st.encroaching_fallback.is_some()
         || st.concavity_rule_fallback.is_some()
         || st.mapping_groups.fallback.is_some()
         || !st.mapping_groups.joined.is_empty()
@@ -454,20 +468,38 @@ fn reconstruct_fallbacks(
     no_cones: &[u32],
     fallbacks: bool,
 ) -> Result<Reconstruction, PsmError> {
-    let mut internal = 0;
-    let e = match reconstruct_2dss(stack, progress, options, offset, no_cones, &mut internal) {
+    let mut internal = InternalCount::default();
+    let mut e = match reconstruct_2dss(stack, progress, options, offset, no_cones, &mut internal) {
         Ok(r) => return Ok(r),
         Err(e) => e,
     };
-    if !(fallbacks
+    let refused = |e: &PsmError| matches!(e, PsmError::Check(_) | PsmError::LostVertex { .. });
+    if fallbacks
         && options.internal_points
-        && internal > 0
-        && matches!(e, PsmError::Check(_) | PsmError::LostVertex { .. }))
+        && options.encroaching_internal_points
+        && internal.encroaching > 0
+        && refused(&e)
     {
+        let fewer = PsmOptions {
+            encroaching_internal_points: false,
+            ..*options
+        };
+        match after_fallback(
+            reconstruct_2dss(stack, progress, &fewer, offset, no_cones, &mut internal),
+            e,
+            "with the encroaching internal points too",
+            |s, why| s.encroaching_fallback = Some(why),
+        ) {
+            Ok(r) => return Ok(r),
+            Err(e2) => e = e2,
+        }
+    }
+    if !(fallbacks && options.internal_points && internal.points > 0 && refused(&e)) {
         return Err(e);
     }
     let without = PsmOptions {
         internal_points: false,
+        encroaching_internal_points: false,
         ..*options
     };
     after_fallback(
@@ -583,17 +615,19 @@ fn reconstruct_2dss(
     options: &PsmOptions,
     offset: usize,
     no_cones: &[u32],
-    internal: &mut usize,
+    internal: &mut InternalCount,
 ) -> Result<Reconstruction, PsmError> {
     let mut unmapped = 0;
     // Contours of `stack` (its own level indices) exempt from rule 0.
     let mut joined: Vec<[usize; 2]> = Vec::new();
-    let once =
-        |opts: &PsmOptions, joined: &[[usize; 2]], unmapped: &mut usize, internal: &mut usize| {
-            reconstruct_once(
-                stack, progress, opts, joined, offset, no_cones, unmapped, internal,
-            )
-        };
+    let once = |opts: &PsmOptions,
+                joined: &[[usize; 2]],
+                unmapped: &mut usize,
+                internal: &mut InternalCount| {
+        reconstruct_once(
+            stack, progress, opts, joined, offset, no_cones, unmapped, internal,
+        )
+    };
     let e = loop {
         match once(options, &joined, &mut unmapped, internal) {
             Ok(mut r) => {
@@ -628,6 +662,13 @@ fn reconstruct_2dss(
     )
 }
 
+/// The internal points of an attempt (`reconstruct_once`), and of them the encroaching ones.
+#[derive(Clone, Copy, Debug, Default)]
+struct InternalCount {
+    points: usize,
+    encroaching: usize,
+}
+
 /// How many contours [`reconstruct_with`] exempts from the 2DSS rule one by one before it
 /// reconstructs without the 2DSS.
 pub const MAX_JOINED: usize = 4;
@@ -646,7 +687,7 @@ fn reconstruct_once(
     level_offset: usize,
     no_cones: &[u32],
     unmapped: &mut usize,
-    internal: &mut usize,
+    internal: &mut InternalCount,
 ) -> Result<Reconstruction, PsmError> {
     let t0 = Instant::now();
     let mut prepared = stack.clone();
@@ -705,11 +746,15 @@ fn reconstruct_once(
         .collect::<Result<_, PsmError>>()?;
     report(Stage::Refine, nl, 3 * nl);
     // 2. EVS vertices; 3. internal points from both neighbours, conditions again.
-    let evs: Vec<Vec<crate::predicates::Point2>> = builders
+    type Evs = (
+        Vec<crate::predicates::Point2>,
+        Vec<crate::predicates::Point2>,
+    );
+    let evs: Vec<Evs> = builders
         .par_iter()
         .map(|b| {
             if b.contours.is_empty() {
-                Ok(Vec::new())
+                Ok(Evs::default())
             } else {
                 b.evs_vertices()
             }
@@ -723,24 +768,39 @@ fn reconstruct_once(
             if b.contours.is_empty() {
                 return Ok(());
             }
-            let mut cand = Vec::new();
-            if i > 0 {
-                cand.extend_from_slice(&evs[i - 1]);
-            }
-            if i + 1 < evs.len() {
-                cand.extend_from_slice(&evs[i + 1]);
+            // The EVS vertices of each neighbour; those between two of its contours may encroach
+            // where it has more contours than this level (a branching: their saddle points).
+            let (mut cand, mut bridging) = (Vec::new(), Vec::new());
+            for j in [i.wrapping_sub(1), i + 1] {
+                if let Some((one, two)) = evs.get(j) {
+                    cand.extend_from_slice(one);
+                    if stack.levels[j].contours.len() > stack.levels[i].contours.len() {
+                        bridging.extend_from_slice(two);
+                    } else {
+                        cand.extend_from_slice(two);
+                    }
+                }
             }
             if options.internal_points {
-                b.add_internal_points(&cand)?;
+                b.add_internal_points(&cand, &bridging, options.encroaching_internal_points)?;
             }
             Ok(())
         })?;
-    for b in &builders {
+    for (i, b) in builders.iter().enumerate() {
         stats.points_condition01 += b.counts.condition01;
         stats.points_condition2 += b.counts.condition2;
         stats.internal_points += b.counts.internal;
+        stats.internal_points_encroaching += b.counts.encroaching;
+        if b.counts.all_refused {
+            stats
+                .internal_points_non_encroaching_levels
+                .push(i + level_offset);
+        }
     }
-    *internal = stats.internal_points;
+    *internal = InternalCount {
+        points: stats.internal_points,
+        encroaching: stats.internal_points_encroaching,
+    };
     let levels: Vec<RefinedLevel> = builders
         .par_iter()
         .map(|b| b.snapshot())

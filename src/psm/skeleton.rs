@@ -325,6 +325,46 @@ pub fn evs_points(tree: &DeloneTree, classification: &Classification) -> Vec<Poi
     pts
 }
 
+/// [`evs_points`] in two lists: the circumcenters of external triangles whose vertices lie on
+/// one contour of `contours` (a concavity of that contour), and of those with vertices on two
+/// or more (a gap between contours: where the adjacent level has one contour there, a
+/// branching's saddle). A point of both kinds is in the second list only; a vertex on no
+/// contour counts as a contour of its own.
+pub fn evs_points_split(
+    tree: &DeloneTree,
+    classification: &Classification,
+    contours: &[Vec<VertexId>],
+) -> (Vec<Point2>, Vec<Point2>) {
+    let mut of = vec![usize::MAX; tree.num_vertices()];
+    for (c, vs) in contours.iter().enumerate() {
+        for v in vs {
+            if let Some(x) = of.get_mut(v.idx()) {
+                *x = c;
+            }
+        }
+    }
+    let contour = |v: VertexId| match of.get(v.idx()) {
+        Some(&c) if c != usize::MAX => c,
+        _ => usize::MAX - 1 - v.idx(),
+    };
+    let (mut one, mut two) = (Vec::new(), Vec::new());
+    for t in classification.external() {
+        let [a, b, c] = tree.triangle(t);
+        let p = circumcenter(tree.point(a), tree.point(b), tree.point(c));
+        if contour(a) == contour(b) && contour(b) == contour(c) {
+            one.push(p);
+        } else {
+            two.push(p);
+        }
+    }
+    for l in [&mut one, &mut two] {
+        l.sort_by(|p, q| lex_cmp2(*p, *q));
+        l.dedup_by(|p, q| lex_cmp2(*p, *q).is_eq());
+    }
+    one.retain(|p| two.binary_search_by(|q| lex_cmp2(*q, *p)).is_err());
+    (one, two)
+}
+
 /// Where a point lies with respect to a classified level's solid, decided exactly.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PointSide {
@@ -390,8 +430,12 @@ pub struct InternalPointsStats {
     /// Candidates with an inadmissible coordinate (skipped).
     pub inadmissible: usize,
     /// Candidates inside the solid but strictly inside the diametral circle of a contour edge
-    /// (skipped under [`InternalPointPolicy::NonEncroaching`]).
+    /// (skipped under [`InternalPointPolicy::NonEncroaching`], inserted under
+    /// [`InternalPointPolicy::All`]; counted before duplicates are removed).
     pub encroaching: usize,
+    /// Of those, the ones inserted (all under [`InternalPointPolicy::All`], the bridging ones
+    /// with [`add_internal_points_bridging`]).
+    pub encroaching_inserted: usize,
     /// The conditions re-established after the insertion.
     pub conditions: ConditionStats,
 }
@@ -403,15 +447,25 @@ pub enum InternalPointPolicy {
     /// does not lie strictly inside the diametral circle of a contour edge (decided exactly
     /// with [`crate::predicates::dot_sign`]). Such a point breaks neither condition 0/1
     /// nor condition 2 (a contour edge with an empty diametral circle stays a Delone edge with
-    /// no obtuse angle in front), so the contours are not refined again and a level shared by
-    /// two slabs keeps one contour refinement. The default: with [`Self::All`], an EVS vertex
-    /// of the adjacent level that falls within rounding distance of a contour vertex (common
-    /// when adjacent levels share grid coordinates, as in RT structure sets) makes condition 2
-    /// ask for a projection that is not representable (seen on "Lt Lung").
+    /// no obtuse angle in front), so the contours are not refined again. The fallback of the
+    /// PSM (`psm::level::LevelBuilder::add_internal_points`) where the encroaching bridging
+    /// candidates fail: with [`Self::All`] an EVS vertex of the adjacent level within rounding
+    /// distance of a contour vertex (common when adjacent levels share grid coordinates, as in
+    /// RT structure sets) made condition 2 ask for a projection that is not representable
+    /// (seen on "Lt Lung").
     #[default]
     NonEncroaching,
     /// The thesis's Algorithm 6: every candidate strictly inside the solid; the conditions
-    /// re-established afterwards may then split contour edges.
+    /// re-established afterwards may then split contour edges. The PSM takes a middle way
+    /// ([`add_internal_points_bridging`]): the encroaching candidates it inserts are the EVS
+    /// vertices between two contours of a neighbour level that has more contours — the saddle
+    /// points of branchings whose contours are far apart for their size (two squares side by
+    /// side under one rectangle that covers both: the EVS vertex between the squares lies
+    /// inside the diametral circle of the rectangle's long sides; without it the branching
+    /// came out as two shells, one leg capped on its own). With every candidate, a contour
+    /// that shifts between levels of equal contour counts (the pelvis, 4 → 4) or a knot cut
+    /// across got encroaching points near its edges that cost a contour edge on the surface
+    /// or added a handle.
     All,
 }
 
@@ -495,6 +549,35 @@ pub fn add_internal_points_with(
     max_rounds: usize,
     policy: InternalPointPolicy,
 ) -> Result<InternalPointsStats, SkeletonError> {
+    let all = policy == InternalPointPolicy::All;
+    add_candidates(tree, contours, candidates, &|_| all, max_rounds)
+}
+
+/// Algorithm 6 with the non-encroaching `candidates` and every one of `bridging`, encroaching
+/// or not: the EVS vertices of the adjacent level between two of its contours
+/// ([`evs_points_split`]), the saddle points of its branchings. See
+/// [`add_internal_points_with`].
+pub fn add_internal_points_bridging(
+    tree: &mut DeloneTree,
+    contours: &mut [Vec<VertexId>],
+    candidates: &[Point2],
+    bridging: &[Point2],
+    max_rounds: usize,
+) -> Result<InternalPointsStats, SkeletonError> {
+    let n = candidates.len();
+    let both: Vec<Point2> = candidates.iter().chain(bridging).copied().collect();
+    add_candidates(tree, contours, &both, &|i| i >= n, max_rounds)
+}
+
+/// The candidates strictly inside the solid that do not encroach a contour edge, or that do
+/// and `may_encroach(i)` allows, are inserted; then the conditions again.
+fn add_candidates(
+    tree: &mut DeloneTree,
+    contours: &mut [Vec<VertexId>],
+    candidates: &[Point2],
+    may_encroach: &dyn Fn(usize) -> bool,
+    max_rounds: usize,
+) -> Result<InternalPointsStats, SkeletonError> {
     let cls = classify(tree, contours)?;
     let mut stats = InternalPointsStats {
         candidates: candidates.len(),
@@ -514,10 +597,12 @@ pub fn add_internal_points_with(
         hint = h;
         match side_of_location(tree, &cls, loc) {
             PointSide::Inside => {
-                if policy == InternalPointPolicy::NonEncroaching
-                    && encroaches(tree, &cls, p, &containing_triangles(tree, loc))
-                {
+                if encroaches(tree, &cls, p, &containing_triangles(tree, loc)) {
                     stats.encroaching += 1;
+                    if may_encroach(i as usize) {
+                        stats.encroaching_inserted += 1;
+                        inside.push(p);
+                    }
                 } else {
                     inside.push(p);
                 }
@@ -588,5 +673,44 @@ pub fn slab_internal_points(
         add_internal_points_with(lower_tree, lower_contours, &from_upper, max_rounds, policy)?;
     let upper =
         add_internal_points_with(upper_tree, upper_contours, &from_lower, max_rounds, policy)?;
+    Ok(SlabInternalPoints { lower, upper })
+}
+
+/// [`slab_internal_points`] as the PSM inserts them (`psm::level::LevelBuilder`): each level
+/// gets the other's non-encroaching EVS vertices, and also the encroaching ones between two of
+/// the other's contours when the other level has more contours
+/// ([`add_internal_points_bridging`]); a level whose conditions cannot be re-established with
+/// those gets the non-encroaching ones only (its `encroaching_inserted` is then 0).
+pub fn slab_internal_points_bridging(
+    lower_tree: &mut DeloneTree,
+    lower_contours: &mut [Vec<VertexId>],
+    upper_tree: &mut DeloneTree,
+    upper_contours: &mut [Vec<VertexId>],
+    max_rounds: usize,
+) -> Result<SlabInternalPoints, SkeletonError> {
+    let lower_cls = classify(lower_tree, lower_contours)?;
+    let upper_cls = classify(upper_tree, upper_contours)?;
+    let from_lower = evs_points_split(lower_tree, &lower_cls, lower_contours);
+    let from_upper = evs_points_split(upper_tree, &upper_cls, upper_contours);
+    let one_level = |tree: &mut DeloneTree,
+                     contours: &mut [Vec<VertexId>],
+                     (one, two): &(Vec<Point2>, Vec<Point2>),
+                     more: bool|
+     -> Result<InternalPointsStats, SkeletonError> {
+        if more && !two.is_empty() {
+            let (mut t, mut c) = (tree.clone(), contours.to_vec());
+            if let Ok(st) = add_internal_points_bridging(&mut t, &mut c, one, two, max_rounds) {
+                *tree = t;
+                contours.clone_from_slice(&c);
+                return Ok(st);
+            }
+        }
+        let all: Vec<Point2> = one.iter().chain(two).copied().collect();
+        add_internal_points(tree, contours, &all, max_rounds)
+    };
+    let more_above = upper_contours.len() > lower_contours.len();
+    let more_below = lower_contours.len() > upper_contours.len();
+    let lower = one_level(lower_tree, lower_contours, &from_upper, more_above)?;
+    let upper = one_level(upper_tree, upper_contours, &from_lower, more_below)?;
     Ok(SlabInternalPoints { lower, upper })
 }

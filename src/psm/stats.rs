@@ -192,8 +192,19 @@ pub struct Stats {
     pub points_condition2: usize,
     /// Internal points (EVS vertices of a neighbour level, §5.3).
     pub internal_points: usize,
+    /// Of the internal points, those that encroach a contour edge (inside its diametral
+    /// circle): branching saddles, EVS vertices between two contours of a neighbour level with
+    /// more contours (`PsmOptions::encroaching_internal_points`), counted as candidates.
+    pub internal_points_encroaching: usize,
+    /// Levels on which the conditions could not be re-established with the encroaching
+    /// internal points, which got the non-encroaching ones only.
+    pub internal_points_non_encroaching_levels: Vec<usize>,
+    /// Set when the reconstruction with the encroaching internal points failed its checks and
+    /// was redone with the non-encroaching ones only (`psm::reconstruct_with`): the first
+    /// failure.
+    pub encroaching_fallback: Option<String>,
     /// Set when the reconstruction with internal points failed its checks and was redone
-    /// without them (`psm::reconstruct_with`): the first failure.
+    /// without them (`psm::reconstruct_with`): the first failure (or failures).
     pub internal_points_fallback: Option<String>,
     /// Set when the reconstruction with rule 2c of `elimination` (T12 in concavities) failed
     /// its checks and was redone without it (`psm::reconstruct_with`): the first failure.
@@ -250,6 +261,12 @@ impl Stats {
         self.points_condition01 += o.points_condition01;
         self.points_condition2 += o.points_condition2;
         self.internal_points += o.internal_points;
+        self.internal_points_encroaching += o.internal_points_encroaching;
+        self.internal_points_non_encroaching_levels
+            .extend_from_slice(&o.internal_points_non_encroaching_levels);
+        if self.encroaching_fallback.is_none() {
+            self.encroaching_fallback = o.encroaching_fallback.clone();
+        }
         if self.internal_points_fallback.is_none() {
             self.internal_points_fallback = o.internal_points_fallback.clone();
         }
