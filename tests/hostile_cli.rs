@@ -286,8 +286,12 @@ fn cli_catalogue_text_inputs() {
         ("minf.slc", second("1", "0 0\n-inf 0\n0 4"), ":12"),
         ("big.slc", second("1", "0 0\n1e308 0\n0 4"), ":12"),
         ("sub.slc", second("1", "0 0\n5e-324 0\n0 4"), ":12"),
-        // A NaN level z is reported by level (the second once sorted), without a line.
-        ("nanz.slc", second("nan", "0 0\n4 0\n0 4"), ": level 1"),
+        // A NaN level z is refused at its line (before sorting, which put it last).
+        (
+            "nanz.slc",
+            second("nan", "0 0\n4 0\n0 4"),
+            ":9: coordinate NaN",
+        ),
         ("two.slc", "S 1\nv 2 z 0\n{\n0 0\n4 0\n}\n".into(), ":"),
         (
             "collinear.slc",
@@ -442,7 +446,7 @@ fn cli_two_slc1_slices_on_one_plane_are_not_merged() {
     );
     let line = fails(&["reconstruct".as_ref(), p.as_os_str(), "-q".as_ref()]);
     assert!(
-        line.contains("same_plane.slc") && line.contains("z = 0 after z = 0"),
+        line.contains("same_plane.slc") && line.contains("two levels on the plane z = 0"),
         "{line}"
     );
     let out = p.with_file_name("same_plane_ism.ply");

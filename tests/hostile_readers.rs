@@ -248,10 +248,9 @@ fn slc_subnormal() {
 #[test]
 fn slc_nan_level_z() {
     let e = slc_err(&second("nan", &["0 0", "4 0", "0 4"]));
-    let (level, d) = defect(&e);
-    assert!(matches!(d, ContourDefect::NonFinite { .. }), "{e}");
-    // NaN sorts after every number: the second level.
-    assert_eq!(level, 1);
+    // Refused where it is written (before the levels are sorted, which put NaN last).
+    assert!(matches!(e.kind, ReadErrorKind::NonFinite { .. }), "{e}");
+    assert_eq!(e.line, Some(9), "{e}");
 }
 
 // ---- SLC / CNT: contour geometry ---------------------------------------------------------
@@ -479,8 +478,8 @@ fn slc1_zero_normal() {
 #[test]
 fn slc1_nan_plane_origin() {
     let e = slc_err("SLC 1\nS 1\nv 3\no nan 0 0\nn 0 0 1\n{\n0 0 0\n4 0 0\n0 4 0\n}\n");
-    let (_, d) = defect(&e);
-    assert_eq!(d, &ContourDefect::DegeneratePlane);
+    assert!(matches!(e.kind, ReadErrorKind::NonFinite { .. }), "{e}");
+    assert_eq!(e.line, Some(4), "{e}");
 }
 
 #[test]

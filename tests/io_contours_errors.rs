@@ -134,15 +134,64 @@ fn empty_level() {
 fn duplicate_level_z() {
     let e = slc(&with_second_slice("v 3 z 0\n{\n5 5\n6 5\n5 6\n}\n")).unwrap_err();
     assert!(matches!(defect(&e), ContourDefect::LevelOrder { .. }));
+    // Said as what it is, not as an order problem.
+    let text = e.to_string();
+    assert!(text.contains("two levels on the plane z = 0"), "{text}");
 }
 
 #[test]
 fn levels_out_of_order_are_sorted() {
     let ok =
         slc("SLC 0\nS 2\nv 3 z 5\n{\n0 0\n1 0\n0 1\n}\nv 3 z 1\n{\n0 0\n1 0\n0 1\n}\n").unwrap();
+    // Reported, not silent: the level numbers of later messages are the sorted ones.
+    let notes: Vec<String> = ok.repairs.iter().map(|r| r.to_string()).collect();
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.contains("not in z order in the file (slice 1, z = 1")),
+        "{notes:?}"
+    );
     let st = ok.stack.unwrap();
     assert_eq!((st.levels[0].z, st.levels[1].z), (1.0, 5.0));
     assert_eq!(st.levels[0].contours[0].source.contour_index, 1);
+    let sorted = slc(&with_second_slice("v 3 z 1\n{\n0 0\n1 0\n0 1\n}\n")).unwrap();
+    assert!(sorted.repairs.is_empty(), "{:?}", sorted.repairs);
+}
+
+/// A slice's z that is NaN or infinite is refused where it is written (not later, as a vertex
+/// of whichever level it sorted to); likewise an SLC 1 plane's origin or normal.
+#[test]
+fn non_finite_slice_z_at_its_line() {
+    for z in ["NaN", "inf", "-inf"] {
+        let e = slc(&with_second_slice(&format!(
+            "v 3 z {z}\n{{\n0 0\n1 0\n0 1\n}}\n"
+        )))
+        .unwrap_err();
+        assert!(
+            matches!(e.kind, ReadErrorKind::NonFinite { .. }),
+            "{z}: {:?}",
+            e.kind
+        );
+        assert_eq!(e.line, Some(10), "{z}: {e}");
+    }
+    let e = slc("SLC 1\nS 1\nv 3 o 0 0 0 n 0 nan 1\n{\n0 0 0\n1 0 0\n0 1 0\n}\n").unwrap_err();
+    assert!(
+        matches!(e.kind, ReadErrorKind::NonFinite { .. }),
+        "{:?}",
+        e.kind
+    );
+    assert_eq!(e.line, Some(3), "{e}");
+}
+
+/// A file cut short: the count that no longer fits says the file may be truncated.
+#[test]
+fn truncated_file_says_so() {
+    let full = with_second_slice("v 4 z 1\n{\n0 0\n1 0\n1 1\n0 1\n}\n");
+    let cut = &full[..full.len() - 12];
+    let e = slc(cut).unwrap_err();
+    let text = e.to_string();
+    assert!(text.contains("truncated"), "{text}");
+    assert_eq!(e.line, Some(10), "{text}");
 }
 
 #[test]

@@ -163,6 +163,24 @@ fn slice_along_x_and_y_reconstructs_in_the_mesh_frame() {
             err.contains(&format!("the plane {axis} = 100 misses the mesh")),
             "{err}"
         );
+        // A plane through a vertex: the error names the axis chosen, not the turned frame's z.
+        let v = knot.vertices[0];
+        let at = [v.x, v.y, v.z][k];
+        let (code, _, err) = delone(&[
+            "slice",
+            p.to_str().unwrap(),
+            "--axis",
+            axis,
+            &format!("--z={at:?}"),
+            "-o",
+            dir.join("through.slc").to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{axis}: {err}");
+        assert!(
+            err.contains(&format!("plane {axis} = {at:?} passes through vertex"))
+                && err.contains(&format!("vertex {axis} values")),
+            "{err}"
+        );
         let (code, _, err) = delone(&[
             "reconstruct",
             slc.to_str().unwrap(),

@@ -601,3 +601,74 @@ fn method_auto_falls_back_to_the_ism_where_the_psm_fails() {
     assert!(!err.contains("implicit"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--method auto` also takes to the ISM contours on planes that are not parallel (the PSM
+/// refuses them, naming both other methods) and valid contours that the PSM's conditions
+/// cannot refine in f64 (an annulus 7e-12 wide; `tests/data/slc/README.md`). A level alone
+/// between planes the object does not meet stays refused: no method has a solid to build
+/// there.
+#[test]
+fn method_auto_takes_other_planes_and_unrefinable_levels_to_the_ism() {
+    let dir = temp_dir("auto_planes");
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let bermano = data.join("contour/Bermano.contour");
+    let torus = data.join("slc/torus_two_planes_1e-12_apart.slc");
+    for (input, note) in [
+        (&bermano, "not on parallel planes"),
+        (
+            &torus,
+            "the polyhedral method could not build a checked mesh",
+        ),
+    ] {
+        let input = input.to_str().unwrap();
+        let (code, _, err) = run(&dir, &["reconstruct", input, "-o", "psm.ply", "-q"]);
+        assert_eq!(code, Some(2), "{err}");
+        assert!(err.contains("--method auto"), "{err}");
+        assert!(!dir.join("psm.ply").exists());
+        let err = run_ok(
+            &dir,
+            &[
+                "reconstruct",
+                input,
+                "--method",
+                "auto",
+                "-o",
+                "auto.ply",
+                "-q",
+                "--stats",
+                "auto.json",
+            ],
+        );
+        assert!(
+            err.contains(note) && err.contains("implicit method"),
+            "{err}"
+        );
+        let stats: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("auto.json")).unwrap()).unwrap();
+        assert_eq!(stats["method"], "ism", "{stats}");
+        let report = check(&read_mesh(dir.join("auto.ply")).unwrap());
+        assert!(report.is_ok(), "{input}: {report:?}");
+        std::fs::remove_file(dir.join("auto.ply")).unwrap();
+    }
+    std::fs::write(
+        dir.join("alone.slc"),
+        "SLC 0\nS 3\nv 4 z 0\n{\n0 0\n1 0\n1 1\n0 1\n}\nv 0 z 1\nv 4 z 2\n{\n0 0\n1 0\n1 1\n0 1\n}\n",
+    )
+    .unwrap();
+    let (code, _, err) = run(
+        &dir,
+        &[
+            "reconstruct",
+            "alone.slc",
+            "--method",
+            "auto",
+            "-o",
+            "a.ply",
+            "-q",
+        ],
+    );
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("nothing to join"), "{err}");
+    assert!(!err.contains("implicit method instead"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -74,8 +74,9 @@ pub enum Method {
     Psm,
     /// Implicit surface method (contours on any planes).
     Ism,
-    /// The PSM; where it cannot build a checked mesh from valid contours, the ISM, said in a
-    /// note (its surface passes near the contours, not exactly through them).
+    /// The PSM; where it cannot build a checked mesh from valid contours, or the contours are
+    /// not on parallel planes, the ISM, said in a note (its surface passes near the contours,
+    /// not exactly through them).
     Auto,
 }
 

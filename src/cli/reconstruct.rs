@@ -32,9 +32,11 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     by_method(args)
 }
 
-/// One reconstruction by `args.method`. `auto`: the PSM, and the ISM only where the PSM's
-/// result failed its checks ([`super::reconstruct_psm::PsmCannotBuild`]); errors of the input
-/// (files, contours) are not retried, since the ISM reads the same contours.
+/// One reconstruction by `args.method`. `auto`: the PSM, and the ISM where the PSM cannot
+/// build a checked mesh from valid contours ([`super::reconstruct_psm::PsmCannotBuild`]) or
+/// the contours are not on parallel planes ([`super::reconstruct_psm::PsmNotApplicable`]);
+/// errors of the input (files, contours) are not retried, since the ISM reads the same
+/// contours.
 fn by_method(args: ReconstructArgs) -> CliResult {
     match args.method {
         Method::Psm => super::reconstruct_psm::run(args),
@@ -53,6 +55,18 @@ fn by_method(args: ReconstructArgs) -> CliResult {
                      ({first}; --method psm gives the whole error): reconstructing with the \
                      implicit method instead (--method auto); its surface passes near the \
                      contours, not exactly through them"
+                );
+                super::reconstruct_ism::run(args)
+            }
+            Err(e)
+                if e.downcast_ref::<super::reconstruct_psm::PsmNotApplicable>()
+                    .is_some() =>
+            {
+                crate::errln!(
+                    "delone: note: the contours are not on parallel planes, which the \
+                     polyhedral method needs: reconstructing with the implicit method \
+                     (--method auto); its surface passes near the contours, not exactly through \
+                     them"
                 );
                 super::reconstruct_ism::run(args)
             }

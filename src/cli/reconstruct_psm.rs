@@ -42,6 +42,19 @@ impl std::fmt::Display for PsmCannotBuild {
 
 impl std::error::Error for PsmCannotBuild {}
 
+/// The input is not for the PSM: contours on planes that are not parallel. `--method auto`
+/// hands it to the ISM.
+#[derive(Debug)]
+pub struct PsmNotApplicable(pub String);
+
+impl std::fmt::Display for PsmNotApplicable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for PsmNotApplicable {}
+
 pub fn run(args: ReconstructArgs) -> CliResult {
     let options = ReadOptions {
         roi: args.roi.clone(),
@@ -72,9 +85,17 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         (Some(p), None) => p.display().to_string(),
         (None, _) => format!("the bundled sample {SAMPLE_NAME}.slc"),
     };
-    let stack = input.stack_or_err().map_err(|e| match e.file {
-        Some(_) => e.to_string(),
-        None => format!("{place}: {e}"),
+    let stack = input.stack_or_err().map_err(|e| {
+        let text = match e.file {
+            Some(_) => e.to_string(),
+            None => format!("{place}: {e}"),
+        };
+        // No stack and no refusal of one: the planes are not parallel (not an input defect).
+        if input.stack_refusal.is_none() {
+            Box::new(PsmNotApplicable(text)) as Box<dyn std::error::Error + Send + Sync>
+        } else {
+            text.into()
+        }
     })?;
     let out = args
         .output
@@ -113,7 +134,13 @@ pub fn run(args: ReconstructArgs) -> CliResult {
     let mut r = result.map_err(|e| match e {
         // A mesh that no fallback made right: name the other method, which does not build on
         // the levels' Voronoi diagrams (README, known limits).
-        crate::psm::PsmError::Check(_) | crate::psm::PsmError::LostVertex { .. } => {
+        // Also conditions that cannot be re-established in f64 (a split point that rounds
+        // onto a vertex): valid contours the PSM cannot refine. Not a level alone between
+        // planes the object does not meet: no method has a solid to build there (the ISM would
+        // join across the empty planes).
+        crate::psm::PsmError::Check(_)
+        | crate::psm::PsmError::LostVertex { .. }
+        | crate::psm::PsmError::Level(crate::psm::level::LevelError::Conditions { .. }) => {
             Box::new(PsmCannotBuild(format!(
                 "{place}: {e} (the implicit method, --method ism or --method auto, does not \
                  build on the contours' Voronoi diagrams and may reconstruct this input)"
@@ -196,6 +223,13 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         crate::errln!(
             "delone: note: reconstructed without rule 2c (T12 tetrahedra filling concavities \
              are kept, as the thesis keeps them; volumes there may be too large): with it the \
+             reconstruction failed ({why})"
+        );
+    }
+    if let Some(why) = &r.stats.encroaching_fallback {
+        crate::errln!(
+            "delone: note: reconstructed with the non-encroaching internal points only (those \
+             outside every contour edge's diametral circle): with all of them the \
              reconstruction failed ({why})"
         );
     }

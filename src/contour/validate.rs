@@ -214,6 +214,11 @@ impl fmt::Display for ContourDefect {
             }
             OffPlane { vertex } => write!(f, "vertex {vertex} is off its level's plane"),
             EmptyLevel => write!(f, "level without contours"),
+            LevelOrder { previous, z } if previous == z => write!(
+                f,
+                "two levels on the plane z = {z} (a slice given twice, or two slices with the \
+                 same z; the contours of one plane belong in one slice)"
+            ),
             LevelOrder { previous, z } => {
                 write!(
                     f,
@@ -357,6 +362,10 @@ pub enum Repair {
         gap: f64,
         median_spacing: f64,
     },
+    /// The file lists its slices out of z order (`slice`, 0-based in the file, has `z` below
+    /// the slice before it): the levels are sorted by z, which changes no contour; level
+    /// indices in later messages are the sorted ones.
+    LevelsSorted { slice: usize, z: f64 },
 }
 
 /// Adjacent levels closer than this fraction of the median spacing are reported
@@ -492,6 +501,12 @@ impl fmt::Display for Repair {
                     source.contour_index
                 )
             }
+            Repair::LevelsSorted { slice, z } => write!(
+                f,
+                "the slices are not in z order in the file (slice {slice}, z = {z}, comes after \
+                 a higher one): the levels were sorted by z, and level numbers in later messages \
+                 are the sorted ones"
+            ),
             Repair::CloseLevels {
                 level,
                 z,

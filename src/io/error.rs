@@ -173,7 +173,11 @@ impl fmt::Display for ReadErrorKind {
                 found,
             } => write!(f, "{what}: declared {declared}, found {found}"),
             CountTooLarge { what, count, limit } => {
-                write!(f, "{what}: count {count} exceeds the limit {limit}")
+                write!(
+                    f,
+                    "{what}: count {count} exceeds the limit {limit}: the rest of the file holds \
+                     at most {limit} (is it truncated, or the count wrong?)"
+                )
             }
             NonFinite { value } => write!(f, "coordinate {value} is not finite"),
             OutOfRange { value } => write!(

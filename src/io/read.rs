@@ -118,7 +118,9 @@ impl ContourInput {
             (Some(s), _) => Ok(s),
             (None, Some(e)) => Err(e.clone()),
             (None, None) => Err(ReadError::new(ReadErrorKind::Unsupported(
-                "the contours are not on parallel planes (use the ISM)".into(),
+                "the contours are not on parallel planes, which the PSM needs (--method ism or \
+                 --method auto reconstruct them with the implicit method)"
+                    .into(),
             ))),
         }
     }
@@ -178,6 +180,12 @@ pub(crate) fn finish(
     let (sections, section_forests, stack, stack_forests, conversion, stack_refusal);
     match input.raw {
         Raw::Stack(mut st) => {
+            if let Some(i) = (1..st.levels.len()).find(|&i| st.levels[i].z < st.levels[i - 1].z) {
+                repairs.push(Repair::LevelsSorted {
+                    slice: i,
+                    z: st.levels[i].z,
+                });
+            }
             st.levels.sort_by(|a, b| a.z.total_cmp(&b.z));
             let (forests, r) = st.prepare(&vopts).map_err(loc)?;
             repairs.extend(r);
@@ -249,6 +257,7 @@ pub(crate) fn finish(
             | Repair::SplitKeyhole { source, .. } => (source, None),
             Repair::Rotated { .. }
             | Repair::LevelWithoutContours { .. }
+            | Repair::LevelsSorted { .. }
             | Repair::CloseLevels { .. } => continue,
         };
         if source.file.is_none() {

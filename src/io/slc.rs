@@ -68,15 +68,27 @@ pub(crate) fn parse(text: &str) -> Result<RawInput, ReadError> {
         };
         if mode == 0 {
             t.keyword("z")?;
-            z = t.number("slice z")?.0;
+            let (value, zl) = t.number("slice z")?;
+            if !value.is_finite() {
+                return Err(ReadError::new(ReadErrorKind::NonFinite { value }).at_line(zl as usize));
+            }
+            z = value;
         } else {
             let mut seen_o = false;
             let mut seen_n = false;
             while !(seen_o && seen_n) {
                 let (k, kl) = t.next("\"o\" or \"n\"")?;
-                let x = t.number("x")?.0;
-                let y = t.number("y")?.0;
-                let zz = t.number("z")?.0;
+                let mut xyz = [0.0; 3];
+                for (c, what) in xyz.iter_mut().zip(["x", "y", "z"]) {
+                    let (value, l) = t.number(what)?;
+                    if !value.is_finite() {
+                        return Err(
+                            ReadError::new(ReadErrorKind::NonFinite { value }).at_line(l as usize)
+                        );
+                    }
+                    *c = value;
+                }
+                let [x, y, zz] = xyz;
                 if k.eq_ignore_ascii_case("o") && !seen_o {
                     plane.origin = Point3::new(x, y, zz);
                     seen_o = true;
