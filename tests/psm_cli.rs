@@ -528,6 +528,45 @@ fn all_rois_writes_one_mesh_per_roi_and_names_the_one_that_fails() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `input` (in `dir`) is refused by the PSM with an error naming `--method auto`, nothing
+/// written; with `--method auto` the ISM writes `auto.ply`, which passes the check, with a
+/// note containing `note` (stderr kept in `auto.err`) and `"method": "ism"` in the stats.
+fn psm_refuses_and_auto_takes_the_ism(
+    dir: &std::path::Path,
+    input: &str,
+    note: &str,
+) -> delone::mesh::MeshReport {
+    let (code, _, err) = run(dir, &["reconstruct", input, "-o", "psm.ply", "-q"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--method auto"), "{err}");
+    assert!(!dir.join("psm.ply").exists());
+    let err = run_ok(
+        dir,
+        &[
+            "reconstruct",
+            input,
+            "--method",
+            "auto",
+            "-o",
+            "auto.ply",
+            "-q",
+            "--stats",
+            "auto.json",
+        ],
+    );
+    assert!(
+        err.contains(note) && err.contains("implicit method"),
+        "{err}"
+    );
+    std::fs::write(dir.join("auto.err"), &err).unwrap();
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("auto.json")).unwrap()).unwrap();
+    assert_eq!(stats["method"], "ism", "{stats}");
+    let report = check(&read_mesh(dir.join("auto.ply")).unwrap());
+    assert!(report.is_ok(), "{input}: {report:?}");
+    report
+}
+
 /// `--method auto`: the shared knot cut by 7 planes y = const (so few that the PSM's repairs
 /// cannot make its slabs manifold; README, known limits) is refused by the PSM, whose error
 /// names `--method auto`; with `--method auto` the ISM builds it, said in a note that gives the
@@ -550,35 +589,16 @@ fn method_auto_falls_back_to_the_ism_where_the_psm_fails() {
             "k7.slc",
         ],
     );
-    let (code, _, err) = run(&dir, &["reconstruct", "k7.slc", "-o", "psm.ply", "-q"]);
-    assert_eq!(code, Some(2), "{err}");
-    assert!(err.contains("--method auto"), "{err}");
-    assert!(!dir.join("psm.ply").exists());
-    let err = run_ok(
+    let report = psm_refuses_and_auto_takes_the_ism(
         &dir,
-        &[
-            "reconstruct",
-            "k7.slc",
-            "--method",
-            "auto",
-            "-o",
-            "auto.ply",
-            "-q",
-            "--stats",
-            "auto.json",
-        ],
+        "k7.slc",
+        "the polyhedral method could not build a checked mesh",
     );
+    let err = std::fs::read_to_string(dir.join("auto.err")).unwrap();
     assert!(
-        err.contains("the polyhedral method could not build a checked mesh")
-            && err.contains("reconstructing with the implicit method instead"),
+        err.contains("reconstructing with the implicit method instead"),
         "{err}"
     );
-    let stats: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("auto.json")).unwrap()).unwrap();
-    assert_eq!(stats["method"], "ism", "{stats}");
-    let mesh = read_mesh(dir.join("auto.ply")).unwrap();
-    let report = check(&mesh);
-    assert!(report.is_ok(), "{report:?}");
     let genus: u32 = report
         .components
         .iter()
@@ -620,34 +640,7 @@ fn method_auto_takes_other_planes_and_unrefinable_levels_to_the_ism() {
             "the polyhedral method could not build a checked mesh",
         ),
     ] {
-        let input = input.to_str().unwrap();
-        let (code, _, err) = run(&dir, &["reconstruct", input, "-o", "psm.ply", "-q"]);
-        assert_eq!(code, Some(2), "{err}");
-        assert!(err.contains("--method auto"), "{err}");
-        assert!(!dir.join("psm.ply").exists());
-        let err = run_ok(
-            &dir,
-            &[
-                "reconstruct",
-                input,
-                "--method",
-                "auto",
-                "-o",
-                "auto.ply",
-                "-q",
-                "--stats",
-                "auto.json",
-            ],
-        );
-        assert!(
-            err.contains(note) && err.contains("implicit method"),
-            "{err}"
-        );
-        let stats: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(dir.join("auto.json")).unwrap()).unwrap();
-        assert_eq!(stats["method"], "ism", "{stats}");
-        let report = check(&read_mesh(dir.join("auto.ply")).unwrap());
-        assert!(report.is_ok(), "{input}: {report:?}");
+        psm_refuses_and_auto_takes_the_ism(&dir, input.to_str().unwrap(), note);
         std::fs::remove_file(dir.join("auto.ply")).unwrap();
     }
     std::fs::write(

@@ -204,7 +204,10 @@ fn too_many_uncappable_regions_fall_back_without_the_2dss() {
 fn assert_redone_attempts_are_timed(s: &delone::psm::stats::Seconds) {
     let stages = s.refine + s.jvd_and_elimination + s.assembly + s.check;
     assert!(s.earlier_attempts > 0.0, "{s:?}");
-    assert!(stages + s.earlier_attempts <= s.total * (1.0 + 1e-12), "{s:?}");
+    assert!(
+        stages + s.earlier_attempts <= s.total * (1.0 + 1e-12),
+        "{s:?}"
+    );
 }
 
 /// The 2DSS threshold must lie in (0, 0.5); anything else is refused by name before any work.
