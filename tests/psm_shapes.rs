@@ -1055,3 +1055,63 @@ fn ring_cavity_around_a_nested_square() {
     let r = run(&stack);
     assert_genus(&r, &[0, 1]);
 }
+
+/// Prisms (the same contour on every level) of polygons with notches: an arrow (one reflex
+/// vertex whose notch chord is a hull edge), a three-pointed star, an L turned by an
+/// irrational angle; 2 and 3 levels. The volume is the area times the height, exactly as
+/// rounding allows. T12 tetrahedra across a notch (a contour edge on each side of it) passed
+/// rule 2c, whose bisector crossing lies beyond the notch's chord, outside the hull, and
+/// filled part of the notch without a word (in session 17's sweep: this arrow 2.2 instead of
+/// 1.8, a three-pointed star +22 %, a turned L +5.5 %); their centroid, outside both levels'
+/// material and inside both hulls, now removes them.
+#[test]
+fn prisms_of_notched_polygons_have_their_volume() {
+    use delone::predicates::Point2;
+    let (c, s) = (0.7f64.cos(), 0.7f64.sin());
+    let turn = |p: &[(f64, f64)]| -> Vec<Point2> {
+        p.iter()
+            .map(|&(x, y)| Point2::new(c * x - s * y, s * x + c * y))
+            .collect()
+    };
+    let plain =
+        |p: &[(f64, f64)]| -> Vec<Point2> { p.iter().map(|&(x, y)| Point2::new(x, y)).collect() };
+    let star: Vec<Point2> = (0..6)
+        .map(|k| {
+            let a = std::f64::consts::PI * k as f64 / 3.0;
+            let r = if k % 2 == 0 { 1.0 } else { 0.3 };
+            Point2::new(r * a.cos(), r * a.sin())
+        })
+        .collect();
+    let arrow = plain(&[(0.0, 0.0), (3.0, 0.0), (3.0, 1.0), (1.5, 0.2), (0.0, 1.0)]);
+    let l = turn(&[
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (2.0, 0.5),
+        (0.5, 0.5),
+        (0.5, 2.0),
+        (0.0, 2.0),
+    ]);
+    let area = |p: &[Point2]| -> f64 {
+        let n = p.len();
+        0.5 * (0..n)
+            .map(|i| p[i].x * p[(i + 1) % n].y - p[(i + 1) % n].x * p[i].y)
+            .sum::<f64>()
+    };
+    for (name, poly) in [("arrow", arrow), ("star", star), ("L", l)] {
+        for levels in [2usize, 3] {
+            let stack = ContourStack {
+                levels: (0..levels)
+                    .map(|k| slicer::level(k as f64, vec![poly.clone()]))
+                    .collect(),
+            };
+            let r = run(&stack);
+            assert_genus(&r, &[0]);
+            let want = area(&poly).abs() * (levels - 1) as f64;
+            let got = r.stats.measures.volume;
+            assert!(
+                (got - want).abs() <= 1e-9 * want,
+                "{name}, {levels} levels: volume {got}, area × height {want}"
+            );
+        }
+    }
+}

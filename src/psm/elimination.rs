@@ -48,7 +48,15 @@
 //!    there the bisectors of the T12's edges are nearly parallel and cross far outside both
 //!    contours, and the T12 belongs to the tube (without it, sheared circles lost 0.5–12 % of
 //!    their volume). A crossing on an edge's line, parallel bisectors, or a `v` that does not
-//!    round to a finite point keep the T12 (rule 2 alone decides).
+//!    round to a finite point keep the T12 (rule 2 alone decides) — unless the second test
+//!    holds: `v` outside both edges as above, and the T12's centroid projected (the mean of
+//!    its four vertices, rounded once) strictly outside the material of both levels (exact
+//!    visibility walks, `RefinedLevel::strictly_outside_from`) and inside the convex hulls of
+//!    both edges' contours. That is a T12 in a concavity both levels share, whose bisectors
+//!    cross beyond the concavity's chord: a prism over a notched polygon (an arrow, a star,
+//!    an L turned off the axes) had part of each notch filled, +5 % to +22 % of its volume,
+//!    with every check passing. The walls of a slanted tube keep their centroids inside one
+//!    level's material (or outside the hulls where the tube moves by more than its width).
 //!
 //!    **2b. Detached T12** (ours; the thesis leaves these as non-manifold situations, §11.2.2):
 //!    around a contour edge of either level the slab's tetrahedra form a fan, from the Ti on
@@ -490,7 +498,8 @@ fn inside_convex(hull: &[Point2], v: Point2) -> bool {
 /// Rule 2c (module docs): the edges `e1` (lower level) and `e2` (upper level) of a T12 are
 /// both contour edges, the crossing point `v` of their perpendicular bisectors lies strictly
 /// to the right of both as each contour runs (outside the material), and `v` rounded to f64
-/// lies inside the convex hull of one of the two contours.
+/// lies inside the convex hull of one of the two contours, or the T12's projected centroid
+/// lies strictly outside both levels' material and inside both contours' hulls.
 fn in_concavity(
     lo: &RefinedLevel,
     hi: &RefinedLevel,
@@ -515,11 +524,30 @@ fn in_concavity(
     {
         return false;
     }
-    let Some(v) = bisector_crossing(a, b, c, d) else {
-        return false;
-    };
     let [h1, h2] = hulls;
-    h1.contains(x1, v) || h2.contains(x2, v)
+    if let Some(v) = bisector_crossing(a, b, c, d)
+        && (h1.contains(x1, v) || h2.contains(x2, v))
+    {
+        return true;
+    }
+    // The T12's centroid, projected (the mean of its four vertices, rounded once), strictly
+    // outside both levels' material and inside both contours' hulls: the T12 lies in a
+    // concavity the two levels share (a notch of a prism, whose bisectors cross beyond the
+    // notch's chord and so outside the hull).
+    let m = Point2::new(
+        0.25 * ((a.x + b.x) + (c.x + d.x)),
+        0.25 * ((a.y + b.y) + (c.y + d.y)),
+    );
+    // Strictly right of both directed edges first (exact, cheap): a wall of a tube has its
+    // centroid between its two edges, left of one of them.
+    m.x.is_finite()
+        && m.y.is_finite()
+        && orient2d(a, b, m) == Sign::Negative
+        && orient2d(c, d, m) == Sign::Negative
+        && h1.contains(x1, m)
+        && h2.contains(x2, m)
+        && lo.strictly_outside_from(m, e1[0], e1[1])
+        && hi.strictly_outside_from(m, e2[0], e2[1])
 }
 
 /// The crossing point of the perpendicular bisectors of `ab` and `cd`, constructed in f64 and

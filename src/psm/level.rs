@@ -387,6 +387,15 @@ impl LevelBuilder {
     }
 }
 
+/// Where a point lies against a level's material ([`RefinedLevel::side_from`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum MaterialSide {
+    Inside,
+    Outside,
+    /// On a contour edge or vertex.
+    Boundary,
+}
+
 /// Circumcenter in f64 (a construction; `None` for a degenerate triangle).
 pub fn circumcenter(a: Point2, b: Point2, c: Point2) -> Option<Point2> {
     let bx = b.x - a.x;
@@ -421,13 +430,25 @@ impl RefinedLevel {
     /// triangulation, or (as a guard) a walk longer than the triangle count, is not strictly
     /// inside.
     pub fn strictly_inside_from(&self, m: Point2, a: u32, b: u32) -> bool {
+        self.side_from(m, a, b) == Some(MaterialSide::Inside)
+    }
+
+    /// Whether `m` lies strictly outside this level's material (in an external triangle, not
+    /// on a contour edge or vertex, or beyond the triangulation's hull): the walk of
+    /// [`Self::strictly_inside_from`].
+    pub fn strictly_outside_from(&self, m: Point2, a: u32, b: u32) -> bool {
+        self.side_from(m, a, b) == Some(MaterialSide::Outside)
+    }
+
+    /// The side of the material `m` lies on, by a visibility walk from the triangle on the
+    /// Delone edge `(a, b)`; `None` when the edge is not a Delone edge or the walk does not
+    /// end (a guard).
+    fn side_from(&self, m: Point2, a: u32, b: u32) -> Option<MaterialSide> {
         let start = self
             .edge_tri
             .get(&(a, b))
             .or_else(|| self.edge_tri.get(&(b, a)));
-        let Some(&start) = start else {
-            return false;
-        };
+        let &start = start?;
         let mut t = start;
         for _ in 0..=self.triangles.len() {
             let tri = self.triangles[t as usize];
@@ -449,12 +470,14 @@ impl RefinedLevel {
             }
             match next {
                 // Beyond a hull edge: outside the triangulation.
-                Some(None) => return false,
+                Some(None) => return Some(MaterialSide::Outside),
                 Some(Some(u)) => t = u,
-                None => return self.internal[t as usize] && !on_boundary,
+                None if on_boundary => return Some(MaterialSide::Boundary),
+                None if self.internal[t as usize] => return Some(MaterialSide::Inside),
+                None => return Some(MaterialSide::Outside),
             }
         }
-        false
+        None
     }
 
     /// Whether `a b` is a contour edge, in either direction.
