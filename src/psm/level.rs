@@ -52,6 +52,9 @@ pub struct RefinedLevel {
     pub internal: Vec<bool>,
     /// Directed edge → the triangle having it counter-clockwise.
     pub edge_tri: HashMap<(u32, u32), u32>,
+    /// Per triangle, entry `k`: the triangle across its edge `(t[k], t[k + 1])`, [`NO_TRIANGLE`]
+    /// on the hull (the walks of [`RefinedLevel::strictly_inside_from`] step by it).
+    pub tri_nbr: Vec<[u32; 3]>,
     /// Directed contour edges (material on the left).
     pub contour_edges: HashSet<(u32, u32)>,
     /// Per vertex: the index of its contour in the level (input order), [`NO_CONTOUR`] for an
@@ -61,6 +64,9 @@ pub struct RefinedLevel {
 
 /// [`RefinedLevel::vertex_contour`] of a vertex on no contour.
 pub const NO_CONTOUR: u32 = u32::MAX;
+
+/// [`RefinedLevel::tri_nbr`] beyond the hull.
+pub const NO_TRIANGLE: u32 = u32::MAX;
 
 /// Why a level could not be refined.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -326,6 +332,7 @@ impl LevelBuilder {
                 triangles: Vec::new(),
                 internal: Vec::new(),
                 edge_tri: HashMap::default(),
+                tri_nbr: Vec::new(),
                 contour_edges: HashSet::default(),
                 vertex_contour: Vec::new(),
             });
@@ -344,6 +351,17 @@ impl LevelBuilder {
                 edge_tri.insert((tri[i], tri[(i + 1) % 3]), t as u32);
             }
         }
+        let tri_nbr: Vec<[u32; 3]> = triangles
+            .iter()
+            .map(|tri| {
+                [0, 1, 2].map(|i| {
+                    edge_tri
+                        .get(&(tri[(i + 1) % 3], tri[i]))
+                        .copied()
+                        .unwrap_or(NO_TRIANGLE)
+                })
+            })
+            .collect();
         let contours: Vec<Vec<u32>> = self
             .contours
             .iter()
@@ -381,6 +399,7 @@ impl LevelBuilder {
             triangles,
             internal,
             edge_tri,
+            tri_nbr,
             contour_edges,
             vertex_contour,
         })
@@ -459,7 +478,8 @@ impl RefinedLevel {
                 let (pp, pq) = (self.points[p as usize], self.points[q as usize]);
                 match orient2d(pp, pq, m) {
                     Sign::Negative => {
-                        next = Some(self.edge_tri.get(&(q, p)).copied());
+                        let n = self.tri_nbr[t as usize][k];
+                        next = Some((n != NO_TRIANGLE).then_some(n));
                         break;
                     }
                     Sign::Zero if m == pp || m == pq || self.is_contour_edge(p, q) => {
