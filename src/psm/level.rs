@@ -265,10 +265,9 @@ impl LevelBuilder {
     /// level's material are inserted, then the conditions again — those of `candidates` where
     /// they do not encroach a contour edge, those of `bridging` (EVS vertices between two
     /// contours of the adjacent level: branching saddles, `skeleton::evs_points_split`) even
-    /// where they do when `encroaching`
-    /// (`skeleton::add_internal_points_bridging`). Where the conditions cannot be
-    /// re-established with those (a split point that does not round to a new vertex), the
-    /// level as it was gets the non-encroaching ones of both lists only
+    /// where they do when `encroaching` (`skeleton::add_internal_points_branching`). Where the
+    /// conditions cannot be re-established with those (a split point that does not round to a
+    /// new vertex), the level as it was gets the non-encroaching ones of both lists only
     /// (`counts.all_refused`).
     pub fn add_internal_points(
         &mut self,
@@ -276,37 +275,17 @@ impl LevelBuilder {
         bridging: &[Point2],
         encroaching: bool,
     ) -> Result<(), LevelError> {
-        let mut st = None;
-        if encroaching && !bridging.is_empty() {
-            let (mut tree, mut contours) = (self.tree.clone(), self.contours.clone());
-            match skeleton::add_internal_points_bridging(
-                &mut tree,
-                &mut contours,
-                candidates,
-                bridging,
-                DEFAULT_MAX_ROUNDS,
-            ) {
-                Ok(s) => {
-                    (self.tree, self.contours) = (tree, contours);
-                    self.counts.encroaching += s.encroaching_inserted;
-                    st = Some(s);
-                }
-                Err(_) => self.counts.all_refused = true,
-            }
-        }
-        let st = match st {
-            Some(s) => s,
-            None => {
-                let all: Vec<Point2> = candidates.iter().chain(bridging).copied().collect();
-                skeleton::add_internal_points(
-                    &mut self.tree,
-                    &mut self.contours,
-                    &all,
-                    DEFAULT_MAX_ROUNDS,
-                )
-                .map_err(skel_err(self.z))?
-            }
-        };
+        let (st, refused) = skeleton::add_internal_points_branching(
+            &mut self.tree,
+            &mut self.contours,
+            candidates,
+            bridging,
+            encroaching,
+            DEFAULT_MAX_ROUNDS,
+        )
+        .map_err(skel_err(self.z))?;
+        self.counts.all_refused |= refused;
+        self.counts.encroaching += st.encroaching_inserted;
         self.counts.internal += st.inserted.len();
         self.counts.condition01 += st.conditions.condition01_points;
         self.counts.condition2 += st.conditions.condition2_points;

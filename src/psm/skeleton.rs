@@ -676,11 +676,43 @@ pub fn slab_internal_points(
     Ok(SlabInternalPoints { lower, upper })
 }
 
-/// [`slab_internal_points`] as the PSM inserts them (`psm::level::LevelBuilder`): each level
-/// gets the other's non-encroaching EVS vertices, and also the encroaching ones between two of
-/// the other's contours when the other level has more contours
-/// ([`add_internal_points_bridging`]); a level whose conditions cannot be re-established with
-/// those gets the non-encroaching ones only (its `encroaching_inserted` is then 0).
+/// The PSM's insertion of one level's internal points (`psm::level::LevelBuilder`): the
+/// non-encroaching ones of `candidates` and, with `encroaching`, every one of `bridging`
+/// ([`add_internal_points_bridging`]); where the conditions cannot be re-established with those,
+/// the level as it was gets the non-encroaching ones of both lists only. The flag says whether
+/// that fallback was taken.
+pub fn add_internal_points_branching(
+    tree: &mut DeloneTree,
+    contours: &mut [Vec<VertexId>],
+    candidates: &[Point2],
+    bridging: &[Point2],
+    encroaching: bool,
+    max_rounds: usize,
+) -> Result<(InternalPointsStats, bool), SkeletonError> {
+    let mut refused = false;
+    if encroaching && !bridging.is_empty() {
+        let (mut t, mut c) = (tree.clone(), contours.to_vec());
+        match add_internal_points_bridging(&mut t, &mut c, candidates, bridging, max_rounds) {
+            Ok(st) => {
+                *tree = t;
+                contours.clone_from_slice(&c);
+                return Ok((st, false));
+            }
+            Err(_) => refused = true,
+        }
+    }
+    let all: Vec<Point2> = candidates.iter().chain(bridging).copied().collect();
+    Ok((
+        add_internal_points(tree, contours, &all, max_rounds)?,
+        refused,
+    ))
+}
+
+/// [`slab_internal_points`] as the PSM inserts them ([`add_internal_points_branching`]): each
+/// level gets the other's non-encroaching EVS vertices, and also the encroaching ones between
+/// two of the other's contours when the other level has more contours; a level whose
+/// conditions cannot be re-established with those gets the non-encroaching ones only (its
+/// `encroaching_inserted` is then 0).
 pub fn slab_internal_points_bridging(
     lower_tree: &mut DeloneTree,
     lower_contours: &mut [Vec<VertexId>],
@@ -690,27 +722,25 @@ pub fn slab_internal_points_bridging(
 ) -> Result<SlabInternalPoints, SkeletonError> {
     let lower_cls = classify(lower_tree, lower_contours)?;
     let upper_cls = classify(upper_tree, upper_contours)?;
-    let from_lower = evs_points_split(lower_tree, &lower_cls, lower_contours);
-    let from_upper = evs_points_split(upper_tree, &upper_cls, upper_contours);
-    let one_level = |tree: &mut DeloneTree,
-                     contours: &mut [Vec<VertexId>],
-                     (one, two): &(Vec<Point2>, Vec<Point2>),
-                     more: bool|
-     -> Result<InternalPointsStats, SkeletonError> {
-        if more && !two.is_empty() {
-            let (mut t, mut c) = (tree.clone(), contours.to_vec());
-            if let Ok(st) = add_internal_points_bridging(&mut t, &mut c, one, two, max_rounds) {
-                *tree = t;
-                contours.clone_from_slice(&c);
-                return Ok(st);
-            }
-        }
-        let all: Vec<Point2> = one.iter().chain(two).copied().collect();
-        add_internal_points(tree, contours, &all, max_rounds)
-    };
+    let (one_l, two_l) = evs_points_split(lower_tree, &lower_cls, lower_contours);
+    let (one_u, two_u) = evs_points_split(upper_tree, &upper_cls, upper_contours);
     let more_above = upper_contours.len() > lower_contours.len();
     let more_below = lower_contours.len() > upper_contours.len();
-    let lower = one_level(lower_tree, lower_contours, &from_upper, more_above)?;
-    let upper = one_level(upper_tree, upper_contours, &from_lower, more_below)?;
+    let (lower, _) = add_internal_points_branching(
+        lower_tree,
+        lower_contours,
+        &one_u,
+        &two_u,
+        more_above,
+        max_rounds,
+    )?;
+    let (upper, _) = add_internal_points_branching(
+        upper_tree,
+        upper_contours,
+        &one_l,
+        &two_l,
+        more_below,
+        max_rounds,
+    )?;
     Ok(SlabInternalPoints { lower, upper })
 }
