@@ -590,20 +590,13 @@ fn corner_of(tris: &[[u32; 3]], f: usize, v: u32) -> Option<u32> {
 /// All pairs of testable faces that meet beyond their shared element (sorted).
 fn self_intersections(mesh: &TriMesh, testable: &[bool]) -> Vec<[FaceId; 2]> {
     let tris = &mesh.triangles;
-    let boxes: Vec<Aabb> = (0..tris.len())
+    let (boxes, diags): (Vec<Aabb>, Vec<Diag>) = (0..tris.len())
         .into_par_iter()
         .map(|f| match mesh.face_points(f) {
-            Some([a, b, c]) if testable[f] => Aabb::of_triangle(a, b, c),
-            _ => Aabb::EMPTY,
+            Some(p @ [a, b, c]) if testable[f] => (Aabb::of_triangle(a, b, c), Diag::of_points(&p)),
+            _ => (Aabb::EMPTY, Diag::EMPTY),
         })
-        .collect();
-    let diags: Vec<Diag> = (0..tris.len())
-        .into_par_iter()
-        .map(|f| match mesh.face_points(f) {
-            Some(p) if testable[f] => Diag::of_points(&p),
-            _ => Diag::EMPTY,
-        })
-        .collect();
+        .unzip();
     let bvh = Bvh::build_with_diagonals(boxes, diags, |f| testable[f]);
     // Most candidate pairs of a fine mesh (long thin faces between contour levels have large
     // boxes) are cleared by the planes' certified float filters before any exact test.

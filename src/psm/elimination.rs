@@ -252,20 +252,25 @@ pub fn eliminate(
                 c.external_t2 += 1;
                 Fate::External
             }
-            TetKind::T12
-                if !(lo.edge_solid(t.e1[0], t.e1[1]) && hi.edge_solid(t.e2[0], t.e2[1])) =>
-            {
-                if band_rule && in_band(lo, hi, t.e1, t.e2, &mut positions) {
-                    c.t12_band += 1;
-                    Fate::Kept
+            TetKind::T12 => {
+                let solid = [
+                    lo.edge_solid(t.e1[0], t.e1[1]),
+                    hi.edge_solid(t.e2[0], t.e2[1]),
+                ];
+                if solid != [true, true] {
+                    if band_rule && in_band(lo, hi, t.e1, t.e2, solid, &mut positions) {
+                        c.t12_band += 1;
+                        Fate::Kept
+                    } else {
+                        c.t12_not_solid += 1;
+                        Fate::NotSolid
+                    }
+                } else if concavity_rule && in_concavity(lo, hi, t.e1, t.e2, &mut hulls) {
+                    c.t12_outside += 1;
+                    Fate::Outside
                 } else {
-                    c.t12_not_solid += 1;
-                    Fate::NotSolid
+                    Fate::Kept
                 }
-            }
-            TetKind::T12 if concavity_rule && in_concavity(lo, hi, t.e1, t.e2, &mut hulls) => {
-                c.t12_outside += 1;
-                Fate::Outside
             }
             _ => Fate::Kept,
         };
@@ -332,9 +337,9 @@ pub fn eliminate(
 }
 
 /// Rule 2d: a T12 with one solid Delone edge and one that is not (on its level's external
-/// skeleton) whose non-solid edge's midpoint (rounded once) lies strictly inside the material
-/// of the other level: the band between a contour and a larger one around it, above the
-/// notches of the smaller one.
+/// skeleton; `solid`: whether `e1`, `e2` are) whose non-solid edge's midpoint (rounded once)
+/// lies strictly inside the material of the other level: the band between a contour and a
+/// larger one around it, above the notches of the smaller one.
 /// The non-solid edge must close a notch: its ends on one contour, at most [`NOTCH_SPAN`]
 /// contour edges apart (a concave bay of a smooth contour, which the rule must not bridge, is
 /// wider).
@@ -343,9 +348,9 @@ fn in_band(
     hi: &RefinedLevel,
     e1: [u32; 2],
     e2: [u32; 2],
+    [s1, s2]: [bool; 2],
     positions: &mut [LoopPositions; 2],
 ) -> bool {
-    let (s1, s2) = (lo.edge_solid(e1[0], e1[1]), hi.edge_solid(e2[0], e2[1]));
     let mid = |l: &RefinedLevel, e: [u32; 2]| {
         let (a, b) = (l.points[e[0] as usize], l.points[e[1] as usize]);
         Point2::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y))
