@@ -55,15 +55,8 @@ pub fn run(args: SliceArgs) -> CliResult {
     let mut slices = Vec::with_capacity(planes.len());
     for &z in &planes {
         // The mesh is turned so that the axis is z: the error names the axis the user chose.
-        let loops = slice_z(&mesh, z).map_err(|e| {
-            let a = &args.axis;
-            let text = e
-                .to_string()
-                .replace("plane z = ", &format!("plane {a} = "))
-                .replace("vertex z values", &format!("vertex {a} values"))
-                .replace("non-finite z", &format!("non-finite {a}"));
-            format!("{}: {text}", args.mesh.display())
-        })?;
+        let loops = slice_z(&mesh, z)
+            .map_err(|e| format!("{}: {}", args.mesh.display(), e.along(&args.axis)))?;
         // SLC 0 keeps a plane that misses the mesh as a level without contours; SLC 1 has no
         // empty sections (the reader refuses them): say which plane, rather than the reader.
         if loops.is_empty() && axis != 2 {

@@ -27,18 +27,41 @@ use std::io::{self, Write};
 /// Why a plane cannot be sliced.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SliceError {
-    #[error(
-        "plane z = {z:?} passes through vertex {vertex} (choose planes avoiding vertex z values)"
-    )]
     VertexOnPlane { z: f64, vertex: u32 },
-    #[error("plane z = {z:?}: a vertex has a non-finite z or the plane is not finite")]
     NotFinite { z: f64 },
-    #[error("face {face} has a vertex index out of range")]
     BadFace { face: usize },
-    #[error("plane z = {z:?}: the section does not close (the mesh has a boundary there)")]
     OpenSection { z: f64 },
-    #[error("plane z = {z:?}: the section branches (non-manifold edges there)")]
     NonManifoldSection { z: f64 },
+}
+
+impl SliceError {
+    /// The message with the planes named along `axis` (`"x"`, `"y"`, `"z"`): the slicer cuts
+    /// a mesh turned so that the chosen axis is z, and its errors name the axis the user chose.
+    pub fn along(&self, axis: &str) -> String {
+        let a = axis;
+        match self {
+            SliceError::VertexOnPlane { z, vertex } => format!(
+                "plane {a} = {z:?} passes through vertex {vertex} (choose planes avoiding vertex \
+                 {a} values)"
+            ),
+            SliceError::NotFinite { z } => format!(
+                "plane {a} = {z:?}: a vertex has a non-finite {a} or the plane is not finite"
+            ),
+            SliceError::BadFace { face } => format!("face {face} has a vertex index out of range"),
+            SliceError::OpenSection { z } => format!(
+                "plane {a} = {z:?}: the section does not close (the mesh has a boundary there)"
+            ),
+            SliceError::NonManifoldSection { z } => {
+                format!("plane {a} = {z:?}: the section branches (non-manifold edges there)")
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for SliceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.along("z"))
+    }
 }
 
 /// The section of `mesh` by the plane `z`: closed polylines (first point not repeated).
