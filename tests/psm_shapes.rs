@@ -1115,3 +1115,64 @@ fn prisms_of_notched_polygons_have_their_volume() {
         }
     }
 }
+
+/// A Y-branching onto a capped level: one rectangle over (under) two regular 16-gons, whose
+/// gap puts a row of internal points, a few ulps apart in pairs (the rounded Voronoi vertices
+/// of the nearly symmetric polygons), on the rectangle's level, the first or last of the
+/// stack. The saddle's crack reaches them from the slab; moving them off the level would dent
+/// the cap, so copies of them are raised into the slab instead (`raised_points`) and the
+/// saddle is built without repairs. Before, the repairs could not take those slivers off the
+/// level: the two-level stack had the saddle on the rectangle's plane (9 edges there outside
+/// the contours, 8 forced places) and the closed pants (rectangle, 16-gons, rectangle) lost
+/// their handle (genus 0). Axis-aligned and turned by 0.4 rad; the pants also with two levels
+/// of 16-gons.
+#[test]
+fn branching_saddles_reaching_a_capped_level_need_no_repairs() {
+    for angle in [0.0, 0.4] {
+        let (c, s) = (f64::cos(angle), f64::sin(angle));
+        let turn = |pts: Vec<delone::predicates::Point2>| -> Vec<delone::predicates::Point2> {
+            pts.into_iter()
+                .map(|p| delone::predicates::Point2::new(c * p.x - s * p.y, s * p.x + c * p.y))
+                .collect()
+        };
+        let rect = || turn(turned_square(-0.8, -0.8, 3.1, 1.6, 0.0));
+        let legs = || {
+            vec![
+                turn(slicer::circle(0.0, 0.0, 0.5, 16, 0.0)),
+                turn(slicer::circle(1.5, 0.0, 0.5, 16, 0.0)),
+            ]
+        };
+        let y = [slicer::level(0.0, vec![rect()]), slicer::level(1.0, legs())];
+        let y_down = [slicer::level(0.0, legs()), slicer::level(1.0, vec![rect()])];
+        let pants = [
+            slicer::level(0.0, vec![rect()]),
+            slicer::level(1.0, legs()),
+            slicer::level(2.0, vec![rect()]),
+        ];
+        let long_pants = [
+            slicer::level(0.0, vec![rect()]),
+            slicer::level(1.0, legs()),
+            slicer::level(2.0, legs()),
+            slicer::level(3.0, vec![rect()]),
+        ];
+        for (name, levels, genus) in [
+            ("Y", &y[..], 0),
+            ("Y upside down", &y_down[..], 0),
+            ("pants", &pants[..], 1),
+            ("long pants", &long_pants[..], 1),
+        ] {
+            let stack = ContourStack {
+                levels: levels.to_vec(),
+            };
+            let r = run(&stack);
+            assert_genus(&r, &[genus]);
+            let rp = &r.stats.repairs;
+            assert!(rp.raised_points > 0, "{name} at {angle}: {rp:?}");
+            assert_eq!(
+                (rp.forced_places, rp.t12_bridges),
+                (0, 0),
+                "{name} at {angle}: {rp:?}"
+            );
+        }
+    }
+}

@@ -104,6 +104,26 @@
 //!   level is entirely eliminated (a flat saddle): it goes into that side, the flat saddle
 //!   becomes a roof.
 //!
+//! On a *capped* level (the first or last of a run of levels: no tetrahedron on the other side
+//! of the point) moving the point would dent the cap, and the other side has nothing to cover
+//! the level: there the first case of a *branching saddle* (an internal point from the EVS
+//! between two contours of the neighbouring level, `RefinedLevel::saddles`) is done before
+//! the repairs, by *raising* instead (`Complex::raise_internal_points`, counted in
+//! `raised_points`). The point stays on its
+//! level; a copy straight above (below) it takes its place in every tetrahedron of the slab,
+//! and the space between the level triangles at the point and the raised copy is filled by
+//! tetrahedra on those triangles (per triangle the prism to the raised copies, split by vertex
+//! ids so that neighbouring prisms agree), each with the state of the slab's tetrahedron on
+//! that triangle. The cap and the cross-section stay as they were; the crack ends at the copy.
+//! This is a branching's saddle next to the first or last level (a rectangle over two circles):
+//! its crack reaches that level along the whole row of internal points between the circles,
+//! which the repairs (one Steiner cone per edge or vertex, at low heights among points a few
+//! ulps apart) left non-manifold or closed by force, with the saddle on the level and, for a
+//! 1 → 2 → 1 stack of three levels, the handle lost. Other internal points are not raised:
+//! the cracks of a noisy contour's notches, raised at its cap, became hundreds of forced
+//! places and 42 handles on the first two levels of the noisy torso pole
+//! (`psm_shapes::rough_pole_is_built_with_the_band_rule`), which the repairs alone close.
+//!
 //! The point moves to the mid-plane, or ½, ¼, … (down to 2⁻¹⁰) of the way, the first position
 //! at which every tetrahedron of its star stays positively oriented (exact `orient3d` on the
 //! moved, once-rounded coordinates), which keeps the complex conforming and the surface
@@ -193,6 +213,9 @@ pub struct RepairCounts {
     pub unresolved: usize,
     pub lifted_points: usize,
     pub lifting_refused: usize,
+    /// Internal points raised before the repairs (`Complex::raise_internal_points`): each
+    /// stays on its level, a copy above (below) it takes its place in the slab of its crack.
+    pub raised_points: usize,
     /// Isolated contours (a region that kept no tetrahedron on either side) closed by a
     /// pyramid to a Steiner apex inside the adjacent slab.
     pub island_caps: usize,
@@ -218,6 +241,7 @@ impl RepairCounts {
         self.unresolved += o.unresolved;
         self.lifted_points += o.lifted_points;
         self.lifting_refused += o.lifting_refused;
+        self.raised_points += o.raised_points;
         self.island_caps += o.island_caps;
         self.island_caps_refused += o.island_caps_refused;
     }
@@ -230,6 +254,9 @@ pub struct Complex {
     pub vertex_level: Vec<u32>,
     /// Whether each vertex is an internal point (candidate for lifting).
     pub vertex_internal: Vec<bool>,
+    /// The internal points that are branching saddles (`RefinedLevel::saddles`), sorted ids:
+    /// the ones `raise_internal_points` may raise.
+    pub saddles: Vec<u32>,
     pub level_z: Vec<f64>,
     pub tets: Vec<CTet>,
     /// Face adjacency: entry `j` of `nb[i]` is the tetrahedron across the face opposite
@@ -1659,11 +1686,28 @@ impl Complex {
         }
     }
 
-    /// Lifting of internal points (module docs).
+    /// Lifting of internal points (module docs): what `raise_internal_points` left, moved.
     pub fn lift_internal_points(&mut self, counts: &mut RepairCounts) {
-        // Stars of the internal points only (one pass, no global face map): the boundary faces
-        // at p are the faces through p of the kept tetrahedra of its star that no other kept
-        // tetrahedron of the star shares.
+        let vt = self.internal_stars();
+        for (g, target, _) in self.lift_groups(&vt) {
+            // The group together, else each member alone.
+            let moved = if self.lift_group(&g, target, &vt) {
+                g.len()
+            } else if g.len() > 1 {
+                g.iter()
+                    .filter(|&&p| self.lift_group(&[p], target, &vt))
+                    .count()
+            } else {
+                0
+            };
+            counts.lifted_points += moved;
+            counts.lifting_refused += g.len() - moved;
+        }
+    }
+
+    /// The stars of the internal points (the tetrahedra through each; empty for the other
+    /// vertices), in one pass, no global face map.
+    fn internal_stars(&self) -> Vec<Vec<u32>> {
         use rayon::prelude::*;
         let pairs: Vec<(u32, u32)> = self
             .tets
@@ -1679,9 +1723,17 @@ impl Complex {
         for (x, i) in pairs {
             vt[x as usize].push(i);
         }
+        vt
+    }
+
+    /// The internal points to take off their level (module docs, Lifting), in groups that move
+    /// together, sorted: each with its target height (a slab's mid-plane) and whether it is a
+    /// *crack* (the eliminated tetrahedra of its stars lie on one side of the level only)
+    /// rather than a flat saddle. `vt`: `internal_stars`.
+    fn lift_groups(&self, vt: &[Vec<u32>]) -> Vec<(Vec<u32>, f64, bool)> {
         let nlev = self.level_z.len() as u32;
-        // The points to move: id -> (target height, candidate index).
-        let mut cand: HashMap<u32, (f64, usize)> = HashMap::default();
+        // The points to move: id -> (target height, candidate index, crack).
+        let mut cand: HashMap<u32, (f64, usize, bool)> = HashMap::default();
         for (p, star) in vt.iter().enumerate() {
             if !self.vertex_internal[p] || star.is_empty() {
                 continue;
@@ -1703,6 +1755,9 @@ impl Complex {
                 continue;
             }
             let lvl = self.vertex_level[p];
+            if lvl >= nlev {
+                continue;
+            }
             let z = self.level_z[lvl as usize];
             let flat = bnd_p
                 .iter()
@@ -1721,32 +1776,33 @@ impl Complex {
             // of the other level reaching the point, or the floor of a cavity): the crack ends
             // before the level, which the other side covers. Else a flat saddle goes to the
             // side that is entirely eliminated.
-            let into_up = match (above_empty, below_empty) {
-                (true, false) => Some(true),
-                (false, true) => Some(false),
+            let (into_up, crack) = match (above_empty, below_empty) {
+                (true, false) => (Some(true), true),
+                (false, true) => (Some(false), true),
                 _ if flat => match (above_kept, below_kept) {
-                    (false, true) => Some(true),
-                    (true, false) => Some(false),
-                    _ => None,
+                    (false, true) => (Some(true), false),
+                    (true, false) => (Some(false), false),
+                    _ => (None, false),
                 },
-                _ => None,
+                _ => (None, false),
             };
             let target = match into_up {
                 Some(true) if up => 0.5 * (z + self.level_z[lvl as usize + 1]),
                 Some(false) if down => 0.5 * (z + self.level_z[lvl as usize - 1]),
                 _ => continue,
             };
-            cand.insert(p as u32, (target, cand.len()));
+            cand.insert(p as u32, (target, cand.len(), crack));
         }
         // Candidates joined by an edge on their level that go the same way move together: the
         // circumcentres of (nearly) co-circular triangles, a hair apart, would otherwise each
         // flip the slivers between them.
         let mut parent: Vec<usize> = (0..cand.len()).collect();
-        for (&p, &(target, i)) in &cand {
+        for (&p, &(target, i, crack)) in &cand {
             for &t in &vt[p as usize] {
                 for &x in &self.tets[t as usize].v {
-                    if let Some(&(tx, j)) = cand.get(&x)
+                    if let Some(&(tx, j, cx)) = cand.get(&x)
                         && tx == target
+                        && cx == crack
                         && self.vertex_level[x as usize] == self.vertex_level[p as usize]
                     {
                         let (ri, rj) = (find(&mut parent, i), find(&mut parent, j));
@@ -1756,28 +1812,208 @@ impl Complex {
             }
         }
         let mut groups: HashMap<usize, Vec<u32>> = HashMap::default();
-        for (&p, &(_, i)) in &cand {
+        for (&p, &(_, i, _)) in &cand {
             groups.entry(find(&mut parent, i)).or_default().push(p);
         }
-        let mut groups: Vec<Vec<u32>> = groups.into_values().collect();
-        for g in &mut groups {
-            g.sort_unstable();
+        let mut groups: Vec<(Vec<u32>, f64, bool)> = groups
+            .into_values()
+            .map(|mut g| {
+                g.sort_unstable();
+                let (t, _, c) = cand[&g[0]];
+                (g, t, c)
+            })
+            .collect();
+        groups.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        groups
+    }
+
+    /// Raising of internal points (module docs, Lifting), before the repairs: the branching
+    /// saddles (`saddles`) among the cracks of `lift_groups` on a capped level (the first or
+    /// last of a run of levels: no tetrahedron on the other side of the points). Each point `p` stays on its level and
+    /// a copy `q` straight above (below) it, at the mid-plane or ½, ¼, … (down to 2⁻¹⁰) of the
+    /// way, takes its place in the slab of the crack; the space between the level and the
+    /// raised copies is filled by tetrahedra on the level triangles at the points
+    /// (`raise_group`), each with the state of the slab's tetrahedron on that triangle. The
+    /// level's triangles and cross-section do not change, and the crack now ends at the
+    /// copies: on a capped level (a branching's saddle reaching the first or last level) the
+    /// cap stays flat, which moving the point would dent.
+    pub fn raise_internal_points(&mut self, counts: &mut RepairCounts) {
+        if self.saddles.is_empty() {
+            return;
         }
-        groups.sort_unstable();
-        for g in groups {
-            // The group together, else each member alone.
-            let moved = if self.lift_group(&g, cand[&g[0]].0, &vt) {
+        let stars = self.internal_stars();
+        // Cracks on a capped level: every tetrahedron at the points is in the crack's slab.
+        let capped = |g: &[u32], target: f64| {
+            let lvl = self.vertex_level[g[0] as usize];
+            let slab = if target > self.level_z[lvl as usize] {
+                lvl
+            } else {
+                lvl.wrapping_sub(1)
+            };
+            g.iter().all(|&p| {
+                stars[p as usize]
+                    .iter()
+                    .all(|&t| self.tets[t as usize].slab == slab)
+            })
+        };
+        let saddle = |p: &u32| self.saddles.binary_search(p).is_ok();
+        let groups: Vec<(Vec<u32>, f64, bool)> = self
+            .lift_groups(&stars)
+            .into_iter()
+            .filter(|(g, target, crack)| *crack && capped(g, *target))
+            .map(|(g, t, c)| (g.into_iter().filter(saddle).collect::<Vec<u32>>(), t, c))
+            .filter(|(g, ..)| !g.is_empty())
+            .collect();
+        if groups.is_empty() {
+            return;
+        }
+        // The stars of every vertex of the tetrahedra through the points (what `replace_tets`
+        // updates and searches for face neighbours).
+        let mut near = vec![false; self.positions.len()];
+        for (g, ..) in &groups {
+            for &p in g {
+                for &t in &stars[p as usize] {
+                    for &x in &self.tets[t as usize].v {
+                        near[x as usize] = true;
+                    }
+                }
+            }
+        }
+        drop(stars);
+        let mut vt: Vec<Vec<u32>> = vec![Vec::new(); self.positions.len()];
+        for (i, t) in self.tets.iter().enumerate() {
+            for &x in &t.v {
+                if near[x as usize] {
+                    vt[x as usize].push(i as u32);
+                }
+            }
+        }
+        for (g, target, _) in groups {
+            let raised = if self.raise_group(&g, target, &mut vt) {
                 g.len()
             } else if g.len() > 1 {
                 g.iter()
-                    .filter(|&&p| self.lift_group(&[p], cand[&p].0, &vt))
+                    .filter(|&&p| self.raise_group(&[p], target, &mut vt))
                     .count()
             } else {
                 0
             };
-            counts.lifted_points += moved;
-            counts.lifting_refused += g.len() - moved;
+            counts.raised_points += raised;
         }
+    }
+
+    /// Raises the points `g` (one level's) towards `target` (see `raise_internal_points`):
+    /// `false`, and nothing changed, when no height gives positively oriented tetrahedra.
+    fn raise_group(&mut self, g: &[u32], target: f64, vt: &mut Vec<Vec<u32>>) -> bool {
+        let lvl = self.vertex_level[g[0] as usize];
+        let z = self.level_z[lvl as usize];
+        let slab = if target > z { lvl } else { lvl - 1 };
+        let mut star: Vec<u32> = g
+            .iter()
+            .flat_map(|&p| vt[p as usize].iter().copied())
+            .filter(|&t| self.tets[t as usize].slab == slab)
+            .collect();
+        star.sort_unstable();
+        star.dedup();
+        // The level triangles at the points: the bases (on this level) of the star's Ti.
+        let on_level = |x: u32| self.vertex_level[x as usize] == lvl;
+        let bases: Vec<([u32; 3], u32)> = star
+            .iter()
+            .filter_map(|&t| {
+                let tt = &self.tets[t as usize];
+                (tt.kind != TetKind::T12)
+                    .then(|| {
+                        tet_faces(tt.v)
+                            .into_iter()
+                            .find(|f| f.iter().all(|&x| on_level(x)))
+                    })
+                    .flatten()
+                    .map(|f| (f, t))
+            })
+            .collect();
+        let positive = |p: [Point3; 4]| orient3d(p[0], p[1], p[2], p[3]);
+        for frac in (0..11).map(|k| 0.5f64.powi(k)) {
+            let nz = z + frac * (target - z);
+            if nz == z {
+                break;
+            }
+            let copy = |x: u32| g.binary_search(&x).ok();
+            let pos = |x: u32, lifted: bool| {
+                let p = self.positions[x as usize];
+                if lifted { Point3::new(p.x, p.y, nz) } else { p }
+            };
+            // The star with the points replaced by their copies.
+            let ok_star = star.iter().all(|&t| {
+                let v = self.tets[t as usize].v;
+                positive(v.map(|x| pos(x, copy(x).is_some()))) == Sign::Positive
+            });
+            if !ok_star {
+                continue;
+            }
+            // The fillers: per base triangle, the prism between it and its raised copy, split
+            // by the vertex ids (the diagonal of each vertical quad from the lower end of its
+            // smaller vertex to the upper end of the larger one, so that neighbouring prisms
+            // agree); tetrahedra with a vertex twice (a vertex not raised) dropped.
+            // (vertex, raised) pairs; a vertex not in `g` is never raised.
+            let mut fillers: Vec<([(u32, bool); 4], u32)> = Vec::new();
+            for &(f, owner) in &bases {
+                let mut s = f;
+                s.sort_unstable();
+                let [a, b, c] = s;
+                let up = |x: u32| (x, copy(x).is_some());
+                let low = |x: u32| (x, false);
+                for tet in [
+                    [low(a), low(b), low(c), up(c)],
+                    [low(a), low(b), up(b), up(c)],
+                    [low(a), up(a), up(b), up(c)],
+                ] {
+                    let distinct = (0..4).all(|i| (i + 1..4).all(|j| tet[i] != tet[j]));
+                    if distinct {
+                        fillers.push((tet, owner));
+                    }
+                }
+            }
+            let mut new_fill: Vec<([(u32, bool); 4], u32)> = Vec::with_capacity(fillers.len());
+            let mut ok = true;
+            for (mut tet, owner) in fillers {
+                match positive(tet.map(|(x, l)| pos(x, l))) {
+                    Sign::Positive => {}
+                    Sign::Negative => tet.swap(0, 1),
+                    Sign::Zero => {
+                        ok = false;
+                        break;
+                    }
+                }
+                new_fill.push((tet, owner));
+            }
+            if !ok {
+                continue;
+            }
+            // Apply: the copies, the star renumbered, the fillers.
+            let raised: Vec<Point3> = g.iter().map(|&p| pos(p, true)).collect();
+            let ids: Vec<u32> = raised
+                .into_iter()
+                .map(|q| self.push_steiner(q, vt))
+                .collect();
+            let id = |(x, l): (u32, bool)| if l { ids[copy(x).unwrap_or(0)] } else { x };
+            let mut new: Vec<CTet> = star
+                .iter()
+                .map(|&t| {
+                    let old = self.tets[t as usize];
+                    CTet {
+                        v: old.v.map(|x| id((x, copy(x).is_some()))),
+                        ..old
+                    }
+                })
+                .collect();
+            new.extend(new_fill.iter().map(|&(tet, owner)| CTet {
+                v: tet.map(id),
+                ..self.tets[owner as usize]
+            }));
+            self.replace_tets(&star, &new, vt);
+            return true;
+        }
+        false
     }
 
     /// Moves the points `g` (one level's, stars in `vt`) vertically to `target`, or ½, ¼, … (down

@@ -60,6 +60,10 @@ pub struct RefinedLevel {
     /// Per vertex: the index of its contour in the level (input order), [`NO_CONTOUR`] for an
     /// internal point.
     pub vertex_contour: Vec<u32>,
+    /// The internal points that are branching saddles: EVS vertices between two contours of a
+    /// neighbouring level with more contours than this one (the `bridging` candidates of
+    /// [`LevelBuilder::add_internal_points`]), sorted ids.
+    pub saddles: Vec<u32>,
 }
 
 /// [`RefinedLevel::vertex_contour`] of a vertex on no contour.
@@ -181,6 +185,8 @@ pub struct LevelBuilder {
     /// Number of input contour vertices (ids `0..n_input` after the bulk load).
     n_input: usize,
     internal_ids: HashSet<u32>,
+    /// Of `internal_ids`, the bridging candidates inserted (`RefinedLevel::saddles`).
+    saddle_ids: HashSet<u32>,
     pub counts: LevelCounts,
     /// Where each contour came from (file, line, index in the file), for errors.
     sources: Vec<SourceRef>,
@@ -246,6 +252,7 @@ impl LevelBuilder {
             contours,
             n_input: pts.len(),
             internal_ids: HashSet::default(),
+            saddle_ids: HashSet::default(),
             counts: LevelCounts::default(),
             sources: level.contours.iter().map(|c| c.source.clone()).collect(),
         })
@@ -290,6 +297,14 @@ impl LevelBuilder {
         self.counts.condition01 += st.conditions.condition01_points;
         self.counts.condition2 += st.conditions.condition2_points;
         self.internal_ids.extend(st.inserted.iter().map(|v| v.0));
+        let mut br = bridging.to_vec();
+        br.sort_by(|p, q| crate::predicates::lex_cmp2(*p, *q));
+        self.saddle_ids
+            .extend(st.inserted.iter().map(|v| v.0).filter(|&v| {
+                let p = self.tree.point(crate::delone_tree::VertexId(v));
+                br.binary_search_by(|q| crate::predicates::lex_cmp2(*q, p))
+                    .is_ok()
+            }));
         Ok(())
     }
 
@@ -314,6 +329,7 @@ impl LevelBuilder {
                 tri_nbr: Vec::new(),
                 contour_edges: HashSet::default(),
                 vertex_contour: Vec::new(),
+                saddles: Vec::new(),
             });
         }
         let cls = skeleton::classify(&self.tree, &self.contours).map_err(skel_err(self.z))?;
@@ -381,6 +397,11 @@ impl LevelBuilder {
             tri_nbr,
             contour_edges,
             vertex_contour,
+            saddles: {
+                let mut v: Vec<u32> = self.saddle_ids.iter().copied().collect();
+                v.sort_unstable();
+                v
+            },
         })
     }
 }

@@ -878,6 +878,14 @@ fn reconstruct_once(
             vertex_internal.push(*k == VertexKind::Internal);
         }
     }
+    let saddles: Vec<u32> = levels
+        .iter()
+        .enumerate()
+        .flat_map(|(li, l)| {
+            let o = offset[li];
+            l.saddles.iter().map(move |&v| o + v)
+        })
+        .collect();
     let total: usize = slabs.iter().map(|s| s.1.len()).sum();
     for (_, _, _, jc, ec, mg) in &slabs {
         stats.mapping_groups.groups += mg.groups;
@@ -985,6 +993,7 @@ fn reconstruct_once(
         positions,
         vertex_level,
         vertex_internal,
+        saddles,
         level_z: levels.iter().map(|l| l.z).collect(),
         tets: ctets,
         nb,
@@ -1006,6 +1015,7 @@ fn reconstruct_once(
         })
         .collect();
     cx.cap_islands(&internal, &mut rc);
+    cx.raise_internal_points(&mut rc);
     cx.repair(&mut rc);
     cx.lift_internal_points(&mut rc);
     debug_assert!(
