@@ -1005,15 +1005,7 @@ fn far_apart_branches_join_in_one_shell() {
             let stack = ContourStack {
                 levels: levels.to_vec(),
             };
-            // Turned, the squares' gaps get edges on the lower plane outside the contours
-            // (forced repairs there): counted in the statistics, which must be true.
-            let r = if angle == 0.0 {
-                run(&stack)
-            } else {
-                let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{name}: {e}"));
-                assert_cross_section_stats(&stack, &r);
-                r
-            };
+            let r = run(&stack);
             assert_eq!(
                 r.stats.shells.len(),
                 1,
