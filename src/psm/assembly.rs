@@ -1907,7 +1907,11 @@ impl Complex {
     fn raise_group(&mut self, g: &[u32], target: f64, vt: &mut Vec<Vec<u32>>) -> bool {
         let lvl = self.vertex_level[g[0] as usize];
         let z = self.level_z[lvl as usize];
-        let slab = if target > z { lvl } else { lvl - 1 };
+        let slab = if target > z {
+            lvl
+        } else {
+            lvl.saturating_sub(1)
+        };
         let mut star: Vec<u32> = g
             .iter()
             .flat_map(|&p| vt[p as usize].iter().copied())
