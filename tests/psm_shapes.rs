@@ -1168,3 +1168,53 @@ fn branching_saddles_reaching_a_capped_level_need_no_repairs() {
         }
     }
 }
+
+/// A hole that ends at a capped level: a disc of radius 2 and, on the next level, the same disc
+/// with a hole of radius 0.6 (a blind hole); and the hole between two discs (a closed bubble).
+/// Regular 32-gons: the Voronoi vertices inside the hole all lie at its centre and round to a
+/// cluster of points a few ulps apart. The disc's level gets one of them as the hole's floor
+/// (the rest are shadowed by it: `skeleton::add_candidates`), raised into the slab before the
+/// repairs. Before, the whole cluster went in, and the bubble came out as one shell of genus 1
+/// after 42 forced places (the cavity punched through to the disc's plane), the blind hole with
+/// edges on that plane outside the contours. Axis-aligned and turned by 0.4 rad.
+#[test]
+fn hole_floors_on_a_capped_level_need_no_repairs() {
+    for phase in [0.0, 0.4] {
+        let disc = || slicer::circle(0.0, 0.0, 2.0, 32, phase);
+        let hole = || {
+            let mut h = slicer::circle(0.0, 0.0, 0.6, 32, phase);
+            h.reverse();
+            h
+        };
+        let blind = [
+            slicer::level(0.0, vec![disc()]),
+            slicer::level(1.0, vec![disc(), hole()]),
+        ];
+        let bubble = [
+            slicer::level(0.0, vec![disc()]),
+            slicer::level(1.0, vec![disc(), hole()]),
+            slicer::level(2.0, vec![disc()]),
+        ];
+        for (name, levels, shells) in [("blind", &blind[..], 1), ("bubble", &bubble[..], 2)] {
+            let stack = ContourStack {
+                levels: levels.to_vec(),
+            };
+            let r = run(&stack);
+            assert_eq!(
+                r.stats.shells.len(),
+                shells,
+                "{name} at {phase}: {:?}",
+                r.stats.shells
+            );
+            assert_genus(&r, &vec![0; shells]);
+            let rp = &r.stats.repairs;
+            assert!(rp.raised_points > 0, "{name} at {phase}: {rp:?}");
+            assert_eq!(rp.forced_places, 0, "{name} at {phase}: {rp:?}");
+            if shells == 2 {
+                // The cavity: a shell of negative volume inside the disc's.
+                let v: Vec<f64> = r.stats.shells.iter().map(|s| s.volume).collect();
+                assert!(v.iter().any(|&x| x < 0.0), "{name} at {phase}: {v:?}");
+            }
+        }
+    }
+}

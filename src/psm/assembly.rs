@@ -106,10 +106,11 @@
 //!
 //! On a *capped* level (the first or last of a run of levels: no tetrahedron on the other side
 //! of the point) moving the point would dent the cap, and the other side has nothing to cover
-//! the level: there the first case of a *branching saddle* (an internal point from the EVS
-//! between two contours of the neighbouring level, `RefinedLevel::saddles`) is done before
-//! the repairs, by *raising* instead (`Complex::raise_internal_points`, counted in
-//! `raised_points`). The point stays on its
+//! the level: there the first case of a *branching saddle* or a *hole floor* (an internal
+//! point from the EVS between two contours of the neighbouring level, or inside a hole of a
+//! neighbouring level with more holes: `RefinedLevel::saddles`) is done before the repairs, by
+//! *raising* instead (`Complex::raise_internal_points`, counted in `raised_points`). The point
+//! stays on its
 //! level; a copy straight above (below) it takes its place in every tetrahedron of the slab,
 //! and the space between the level triangles at the point and the raised copy is filled by
 //! tetrahedra on those triangles (per triangle the prism to the raised copies, split by vertex
@@ -119,7 +120,10 @@
 //! its crack reaches that level along the whole row of internal points between the circles,
 //! which the repairs (one Steiner cone per edge or vertex, at low heights among points a few
 //! ulps apart) left non-manifold or closed by force, with the saddle on the level and, for a
-//! 1 → 2 → 1 stack of three levels, the handle lost. Other internal points are not raised:
+//! 1 → 2 → 1 stack of three levels, the handle lost; and a blind hole or a closed bubble
+//! ending at such a level (its floor: one point where a regular polygon's Voronoi vertices
+//! cluster, the others shadowed, `skeleton::add_candidates`), whose dent the repairs punched
+//! through to the level. Other internal points are not raised:
 //! the cracks of a noisy contour's notches, raised at its cap, became hundreds of forced
 //! places and 42 handles on the first two levels of the noisy torso pole
 //! (`psm_shapes::rough_pole_is_built_with_the_band_rule`), which the repairs alone close.
@@ -254,8 +258,8 @@ pub struct Complex {
     pub vertex_level: Vec<u32>,
     /// Whether each vertex is an internal point (candidate for lifting).
     pub vertex_internal: Vec<bool>,
-    /// The internal points that are branching saddles (`RefinedLevel::saddles`), sorted ids:
-    /// the ones `raise_internal_points` may raise.
+    /// The internal points that are branching saddles or hole floors (`RefinedLevel::saddles`),
+    /// sorted ids: the ones `raise_internal_points` may raise.
     pub saddles: Vec<u32>,
     pub level_z: Vec<f64>,
     pub tets: Vec<CTet>,
@@ -1828,7 +1832,7 @@ impl Complex {
     }
 
     /// Raising of internal points (module docs, Lifting), before the repairs: the branching
-    /// saddles (`saddles`) among the cracks of `lift_groups` on a capped level (the first or
+    /// saddles and hole floors (`saddles`) among the cracks of `lift_groups` on a capped level (the first or
     /// last of a run of levels: no tetrahedron on the other side of the points). Each point `p` stays on its level and
     /// a copy `q` straight above (below) it, at the mid-plane or ½, ¼, … (down to 2⁻¹⁰) of the
     /// way, takes its place in the slab of the crack; the space between the level and the

@@ -37,6 +37,19 @@ pub enum VertexKind {
     Internal,
 }
 
+/// A level's EVS vertices as candidates for its neighbours ([`LevelBuilder::evs_vertices`]).
+#[derive(Clone, Debug, Default)]
+pub struct EvsVertices {
+    /// Of external triangles on one contour (`skeleton::evs_points_split`).
+    pub one: Vec<Point2>,
+    /// Of external triangles on two or more contours (between contours).
+    pub two: Vec<Point2>,
+    /// Of `one`, those inside a hole (`skeleton::evs_points_in_holes`).
+    pub holes: Vec<Point2>,
+    /// The level's holes (inner walls).
+    pub hole_count: usize,
+}
+
 /// One level after the common refinement.
 #[derive(Clone, Debug)]
 pub struct RefinedLevel {
@@ -60,9 +73,10 @@ pub struct RefinedLevel {
     /// Per vertex: the index of its contour in the level (input order), [`NO_CONTOUR`] for an
     /// internal point.
     pub vertex_contour: Vec<u32>,
-    /// The internal points that are branching saddles: EVS vertices between two contours of a
-    /// neighbouring level with more contours than this one (the `bridging` candidates of
-    /// [`LevelBuilder::add_internal_points`]), sorted ids.
+    /// The internal points that are branching saddles or the floors of holes that end here:
+    /// EVS vertices between two contours of a neighbouring level with more contours than this
+    /// one, or inside one of its holes where it has more holes (the `bridging` and `holes`
+    /// candidates of [`LevelBuilder::add_internal_points`]), sorted ids.
     pub saddles: Vec<u32>,
 }
 
@@ -275,18 +289,25 @@ impl LevelBuilder {
     /// where they do when `encroaching` (`skeleton::add_internal_points_branching`). Where the
     /// conditions cannot be re-established with those (a split point that does not round to a
     /// new vertex), the level as it was gets the non-encroaching ones of both lists only
-    /// (`counts.all_refused`).
+    /// (`counts.all_refused`). `holes` (a subset of `candidates`): EVS vertices inside holes of
+    /// an adjacent level with more holes than this one, the floors of holes that end here (the
+    /// PSM passes them on a capped level only). One of them is skipped where another already
+    /// inserted is its nearest vertex (`skeleton::add_internal_points_branching`, shadow); the
+    /// inserted ones of `bridging` and `holes` are this level's [`RefinedLevel::saddles`].
     pub fn add_internal_points(
         &mut self,
         candidates: &[Point2],
         bridging: &[Point2],
+        holes: &[Point2],
         encroaching: bool,
     ) -> Result<(), LevelError> {
+        let shadow: Vec<Point2> = holes.to_vec();
         let (st, refused) = skeleton::add_internal_points_branching(
             &mut self.tree,
             &mut self.contours,
             candidates,
             bridging,
+            &shadow,
             encroaching,
             DEFAULT_MAX_ROUNDS,
         )
@@ -297,22 +318,38 @@ impl LevelBuilder {
         self.counts.condition01 += st.conditions.condition01_points;
         self.counts.condition2 += st.conditions.condition2_points;
         self.internal_ids.extend(st.inserted.iter().map(|v| v.0));
-        let mut br = bridging.to_vec();
-        br.sort_by(|p, q| crate::predicates::lex_cmp2(*p, *q));
-        self.saddle_ids
-            .extend(st.inserted.iter().map(|v| v.0).filter(|&v| {
-                let p = self.tree.point(crate::delone_tree::VertexId(v));
-                br.binary_search_by(|q| crate::predicates::lex_cmp2(*q, p))
-                    .is_ok()
-            }));
+        let raisable: Vec<Point2> = bridging.iter().chain(holes).copied().collect();
+        self.mark_saddles(&raisable);
         Ok(())
     }
 
     /// The EVS vertices, within one contour and between contours
-    /// (`skeleton::evs_points_split`).
-    pub fn evs_vertices(&self) -> Result<(Vec<Point2>, Vec<Point2>), LevelError> {
+    /// (`skeleton::evs_points_split`), and of the first those inside a hole
+    /// (`skeleton::evs_points_in_holes`).
+    pub fn evs_vertices(&self) -> Result<EvsVertices, LevelError> {
         let cls = skeleton::classify(&self.tree, &self.contours).map_err(skel_err(self.z))?;
-        Ok(skeleton::evs_points_split(&self.tree, &cls, &self.contours))
+        let (one, two) = skeleton::evs_points_split(&self.tree, &cls, &self.contours);
+        let holes = skeleton::evs_points_in_holes(&self.tree, &cls, &self.contours);
+        let hole_count = skeleton::hole_count(&self.tree, &self.contours);
+        Ok(EvsVertices {
+            one,
+            two,
+            holes,
+            hole_count,
+        })
+    }
+
+    /// Marks the internal points at `pts` (any order) as saddles (`RefinedLevel::saddles`).
+    fn mark_saddles(&mut self, pts: &[Point2]) {
+        let mut pts = pts.to_vec();
+        pts.sort_by(|p, q| crate::predicates::lex_cmp2(*p, *q));
+        let tree = &self.tree;
+        self.saddle_ids
+            .extend(self.internal_ids.iter().copied().filter(|&v| {
+                let p = tree.point(crate::delone_tree::VertexId(v));
+                pts.binary_search_by(|q| crate::predicates::lex_cmp2(*q, p))
+                    .is_ok()
+            }));
     }
 
     /// The refined level as it stands.

@@ -746,15 +746,11 @@ fn reconstruct_once(
         .collect::<Result<_, PsmError>>()?;
     report(Stage::Refine, nl, 3 * nl);
     // 2. EVS vertices; 3. internal points from both neighbours, conditions again.
-    type Evs = (
-        Vec<crate::predicates::Point2>,
-        Vec<crate::predicates::Point2>,
-    );
-    let evs: Vec<Evs> = builders
+    let evs: Vec<level::EvsVertices> = builders
         .par_iter()
         .map(|b| {
             if b.contours.is_empty() {
-                Ok(Evs::default())
+                Ok(level::EvsVertices::default())
             } else {
                 b.evs_vertices()
             }
@@ -770,19 +766,32 @@ fn reconstruct_once(
             }
             // The EVS vertices of each neighbour; those between two of its contours may encroach
             // where it has more contours than this level (a branching: their saddle points).
-            let (mut cand, mut bridging) = (Vec::new(), Vec::new());
+            let (mut cand, mut bridging, mut holes) = (Vec::new(), Vec::new(), Vec::new());
+            let empty = |j: usize| stack.levels.get(j).is_none_or(|l| l.contours.is_empty());
+            let capped = i == 0 || empty(i - 1) || empty(i + 1);
             for j in [i.wrapping_sub(1), i + 1] {
-                if let Some((one, two)) = evs.get(j) {
-                    cand.extend_from_slice(one);
+                if let Some(e) = evs.get(j) {
+                    cand.extend_from_slice(&e.one);
+                    // Holes that end here, on a capped level (the first or last of its run):
+                    // the neighbour has more of them (a hole that goes on, shifted, is a
+                    // slanted wall, not a floor).
+                    if capped && e.hole_count > evs[i].hole_count {
+                        holes.extend_from_slice(&e.holes);
+                    }
                     if stack.levels[j].contours.len() > stack.levels[i].contours.len() {
-                        bridging.extend_from_slice(two);
+                        bridging.extend_from_slice(&e.two);
                     } else {
-                        cand.extend_from_slice(two);
+                        cand.extend_from_slice(&e.two);
                     }
                 }
             }
             if options.internal_points {
-                b.add_internal_points(&cand, &bridging, options.encroaching_internal_points)?;
+                b.add_internal_points(
+                    &cand,
+                    &bridging,
+                    &holes,
+                    options.encroaching_internal_points,
+                )?;
             }
             Ok(())
         })?;

@@ -32,7 +32,9 @@
 
 use super::FastMap as HashMap;
 use crate::delone_tree::{DeloneError, DeloneTree, Location, TriangleId, VertexId};
-use crate::predicates::{Point2, Sign, check_point2, dot_sign, incircle, lex_cmp2};
+use crate::predicates::{
+    Point2, Sign, check_point2, dot_diff_sum_sign, dot_sign, incircle, lex_cmp2,
+};
 use crate::psm::conditions::{ConditionError, ConditionStats, Dd, satisfy_conditions};
 use thiserror::Error;
 
@@ -365,6 +367,53 @@ pub fn evs_points_split(
     (one, two)
 }
 
+/// The holes of a level: its clockwise contours (`contours` oriented with the material on the
+/// left; exact orientation).
+pub fn hole_count(tree: &DeloneTree, contours: &[Vec<VertexId>]) -> usize {
+    contours
+        .iter()
+        .filter(|vs| {
+            let pts: Vec<Point2> = vs.iter().map(|&v| tree.point(v)).collect();
+            pts.len() >= 3 && crate::psm::level::polygon_orientation(&pts) == Sign::Negative
+        })
+        .count()
+}
+
+/// The EVS vertices inside the holes of a classified level: circumcenters of external
+/// triangles whose vertices all lie on one inner wall (a clockwise contour of `contours`, which
+/// are oriented with the material on the left). Where the adjacent level has material there,
+/// they are the floor of a hole that ends (a blind hole, a bubble): see
+/// `psm::assembly::Complex::raise_internal_points`. Sorted, deduplicated.
+pub fn evs_points_in_holes(
+    tree: &DeloneTree,
+    classification: &Classification,
+    contours: &[Vec<VertexId>],
+) -> Vec<Point2> {
+    let mut hole = vec![u32::MAX; tree.num_vertices()];
+    for (c, vs) in contours.iter().enumerate() {
+        let pts: Vec<Point2> = vs.iter().map(|&v| tree.point(v)).collect();
+        if pts.len() >= 3 && crate::psm::level::polygon_orientation(&pts) == Sign::Negative {
+            for v in vs {
+                if let Some(x) = hole.get_mut(v.idx()) {
+                    *x = c as u32;
+                }
+            }
+        }
+    }
+    let mut pts: Vec<Point2> = classification
+        .external()
+        .filter_map(|t| {
+            let [a, b, c] = tree.triangle(t);
+            let h = hole[a.idx()];
+            (h != u32::MAX && hole[b.idx()] == h && hole[c.idx()] == h)
+                .then(|| circumcenter(tree.point(a), tree.point(b), tree.point(c)))
+        })
+        .collect();
+    pts.sort_by(|p, q| lex_cmp2(*p, *q));
+    pts.dedup_by(|p, q| lex_cmp2(*p, *q).is_eq());
+    pts
+}
+
 /// Where a point lies with respect to a classified level's solid, decided exactly.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PointSide {
@@ -436,6 +485,9 @@ pub struct InternalPointsStats {
     /// Of those, the ones inserted (all under [`InternalPointPolicy::All`], the bridging ones
     /// with [`add_internal_points_bridging`]).
     pub encroaching_inserted: usize,
+    /// Candidates of the `shadow` list whose nearest vertex (exact distances), when their turn
+    /// came, was a `shadow` candidate already inserted (skipped: see `add_candidates`).
+    pub shadowed: usize,
     /// The conditions re-established after the insertion.
     pub conditions: ConditionStats,
 }
@@ -550,32 +602,48 @@ pub fn add_internal_points_with(
     policy: InternalPointPolicy,
 ) -> Result<InternalPointsStats, SkeletonError> {
     let all = policy == InternalPointPolicy::All;
-    add_candidates(tree, contours, candidates, &|_| all, max_rounds)
+    add_candidates(tree, contours, candidates, &|_| all, &[], max_rounds)
 }
 
 /// Algorithm 6 with the non-encroaching `candidates` and every one of `bridging`, encroaching
 /// or not: the EVS vertices of the adjacent level between two of its contours
 /// ([`evs_points_split`]), the saddle points of its branchings. See
 /// [`add_internal_points_with`].
+/// `shadow` (sorted): candidates skipped where one of them already inserted is their nearest
+/// vertex (see `add_candidates`).
 pub fn add_internal_points_bridging(
     tree: &mut DeloneTree,
     contours: &mut [Vec<VertexId>],
     candidates: &[Point2],
     bridging: &[Point2],
+    shadow: &[Point2],
     max_rounds: usize,
 ) -> Result<InternalPointsStats, SkeletonError> {
     let n = candidates.len();
     let both: Vec<Point2> = candidates.iter().chain(bridging).copied().collect();
-    add_candidates(tree, contours, &both, &|i| i >= n, max_rounds)
+    add_candidates(tree, contours, &both, &|i| i >= n, shadow, max_rounds)
 }
 
 /// The candidates strictly inside the solid that do not encroach a contour edge, or that do
-/// and `may_encroach(i)` allows, are inserted; then the conditions again.
+/// and `may_encroach(i)` allows, are inserted (in lexicographic order); then the conditions
+/// again. A candidate in `shadow` (sorted; the PSM passes the hole floors of a capped level,
+/// `psm::level::LevelBuilder::add_internal_points`) whose nearest vertex, when its turn comes,
+/// is a `shadow` candidate already inserted is skipped (`shadowed`): the Voronoi vertices of a
+/// regular polygon's inside round to a cluster of points a few ulps apart that all stand for
+/// one (exactly they would be one), and the cluster leaves slivers that neither the raising
+/// nor the repairs move (a blind hole or a bubble in a 32-gon: a handle, or refused). The
+/// nearest vertex is exact (`nearest_vertex`), and the point found is already the apex of the
+/// slab's tetrahedron on the skipped vertex's triangle. Only those: shadowing every
+/// candidate dropped half of the internal points of smooth stacks (the bunny and knot slices,
+/// "BODY", "Lt Lung") and cost forced places and a handle on the knot; shadowing the branching
+/// saddles too cost a ring cavity its handle (a square nested four deep), and shadowing by
+/// any internal point, not only by floor points, as well.
 fn add_candidates(
     tree: &mut DeloneTree,
     contours: &mut [Vec<VertexId>],
     candidates: &[Point2],
     may_encroach: &dyn Fn(usize) -> bool,
+    shadow: &[Point2],
     max_rounds: usize,
 ) -> Result<InternalPointsStats, SkeletonError> {
     let cls = classify(tree, contours)?;
@@ -617,7 +685,20 @@ fn add_candidates(
     let before_dedup = inside.len();
     inside.dedup_by(|p, q| lex_cmp2(*p, *q).is_eq());
     stats.on_vertex += before_dedup - inside.len();
+    // The inserted candidates of `shadow`, by vertex id.
+    let mut is_internal: Vec<bool> = Vec::new();
     for p in inside {
+        let shadowing = shadow.binary_search_by(|q| lex_cmp2(*q, p)).is_ok();
+        if shadowing
+            && let Some(start) = location_vertex(tree, tree.locate(p))
+            && is_internal
+                .get(nearest_vertex(tree, p, start).idx())
+                .copied()
+                .unwrap_or(false)
+        {
+            stats.shadowed += 1;
+            continue;
+        }
         let n = tree.num_vertices();
         let v = tree.insert(p).map_err(|source| SkeletonError::Delone {
             x: p.x,
@@ -628,10 +709,44 @@ fn add_candidates(
             stats.on_vertex += 1;
         } else {
             stats.inserted.push(v);
+            if shadowing {
+                if is_internal.len() <= v.idx() {
+                    is_internal.resize(v.idx() + 1, false);
+                }
+                is_internal[v.idx()] = true;
+            }
         }
     }
     stats.conditions = satisfy_conditions(tree, contours, max_rounds)?;
     Ok(stats)
+}
+
+/// A vertex of the triangle, edge or vertex where a point was located (`None` outside).
+fn location_vertex(tree: &DeloneTree, loc: Location) -> Option<VertexId> {
+    match loc {
+        Location::OnVertex(v) | Location::OnEdge(v, _) => Some(v),
+        Location::InTriangle(t) => Some(tree.triangle(t)[0]),
+        Location::Empty | Location::OutsideHull => None,
+    }
+}
+
+/// The vertex of `tree` nearest to `q`, by a greedy walk from `start` over Delone edges to a
+/// strictly nearer neighbour (exact squared distances, [`dot_diff_sum_sign`]); in a Delone
+/// triangulation a vertex with no nearer neighbour is a nearest vertex. Ties: the first found.
+fn nearest_vertex(tree: &DeloneTree, q: Point2, start: VertexId) -> VertexId {
+    let mut v = start;
+    'walk: loop {
+        let pv = tree.point(v);
+        for w in tree.vertex_neighbors(v) {
+            let pw = tree.point(w);
+            // |q − v|² − |q − w|² > 0: w is nearer.
+            if dot_diff_sum_sign(&[(q, pv, q, pv), (pw, q, q, pw)]) == Sign::Positive {
+                v = w;
+                continue 'walk;
+            }
+        }
+        return v;
+    }
 }
 
 /// What [`slab_internal_points`] did on the two levels of a slab.
@@ -680,19 +795,25 @@ pub fn slab_internal_points(
 /// non-encroaching ones of `candidates` and, with `encroaching`, every one of `bridging`
 /// ([`add_internal_points_bridging`]); where the conditions cannot be re-established with those,
 /// the level as it was gets the non-encroaching ones of both lists only. The flag says whether
-/// that fallback was taken.
+/// that fallback was taken. Candidates of `shadow` are skipped where one of them already
+/// inserted is their nearest vertex (`add_candidates`).
 pub fn add_internal_points_branching(
     tree: &mut DeloneTree,
     contours: &mut [Vec<VertexId>],
     candidates: &[Point2],
     bridging: &[Point2],
+    shadow: &[Point2],
     encroaching: bool,
     max_rounds: usize,
 ) -> Result<(InternalPointsStats, bool), SkeletonError> {
+    let mut shadow = shadow.to_vec();
+    shadow.sort_by(|p, q| lex_cmp2(*p, *q));
     let mut refused = false;
     if encroaching && !bridging.is_empty() {
         let (mut t, mut c) = (tree.clone(), contours.to_vec());
-        match add_internal_points_bridging(&mut t, &mut c, candidates, bridging, max_rounds) {
+        match add_internal_points_bridging(
+            &mut t, &mut c, candidates, bridging, &shadow, max_rounds,
+        ) {
             Ok(st) => {
                 *tree = t;
                 contours.clone_from_slice(&c);
@@ -703,7 +824,7 @@ pub fn add_internal_points_branching(
     }
     let all: Vec<Point2> = candidates.iter().chain(bridging).copied().collect();
     Ok((
-        add_internal_points(tree, contours, &all, max_rounds)?,
+        add_candidates(tree, contours, &all, &|_| false, &shadow, max_rounds)?,
         refused,
     ))
 }
@@ -726,11 +847,27 @@ pub fn slab_internal_points_bridging(
     let (one_u, two_u) = evs_points_split(upper_tree, &upper_cls, upper_contours);
     let more_above = upper_contours.len() > lower_contours.len();
     let more_below = lower_contours.len() > upper_contours.len();
+    // The shadowed candidates, as in `psm::reconstruct` on a two-level stack (both levels
+    // capped): the other level's hole floors where it has more holes.
+    let (hl, hu) = (
+        hole_count(lower_tree, lower_contours),
+        hole_count(upper_tree, upper_contours),
+    );
+    let floors = |more: bool, tree: &DeloneTree, cls: &Classification, c: &[Vec<VertexId>]| {
+        if more {
+            evs_points_in_holes(tree, cls, c)
+        } else {
+            Vec::new()
+        }
+    };
+    let shadow_l = floors(hu > hl, upper_tree, &upper_cls, upper_contours);
+    let shadow_u = floors(hl > hu, lower_tree, &lower_cls, lower_contours);
     let (lower, _) = add_internal_points_branching(
         lower_tree,
         lower_contours,
         &one_u,
         &two_u,
+        &shadow_l,
         more_above,
         max_rounds,
     )?;
@@ -739,6 +876,7 @@ pub fn slab_internal_points_bridging(
         upper_contours,
         &one_l,
         &two_l,
+        &shadow_u,
         more_below,
         max_rounds,
     )?;
