@@ -10,8 +10,8 @@ use delone::psm::conditions::{
 };
 use delone::psm::skeleton::{
     InternalPointPolicy, PointSide, Side, SkeletonError, add_internal_points,
-    add_internal_points_with, circumcenter, classify, evs_points, point_side, skeletons,
-    slab_internal_points,
+    add_internal_points_branching, add_internal_points_with, circumcenter, classify, evs_points,
+    evs_points_in_holes, hole_count, nearest_vertex, point_side, skeletons, slab_internal_points,
 };
 use psm_level_common::*;
 use rand::{Rng, SeedableRng};
@@ -423,4 +423,96 @@ fn slab_internal_points_and_common_refinement() {
         }
     }
     assert!(differed > 0, "some case needed a synchronisation");
+}
+
+/// Regular polygon of `n` vertices, radius `r`, counter-clockwise.
+fn ngon(n: usize, r: f64) -> Vec<Point2> {
+    (0..n)
+        .map(|k| {
+            let a = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+            p(r * a.cos(), r * a.sin())
+        })
+        .collect()
+}
+
+/// The floor of a hole that ends (`evs_points_in_holes`): inside a regular 32-gon hole the EVS
+/// vertices are, exactly, nearly one point, and rounded a cluster; each lies strictly inside
+/// the hole (exact oracle). A level without holes has none, and a hole's count is exact.
+/// Offered to the disc below as shadowed candidates, one of the cluster is inserted and every
+/// other one is skipped; without shadowing all of them go in (the slivers the PSM's raising
+/// could not move).
+#[test]
+fn hole_floor_candidates_are_one_point_per_cluster() {
+    let disc = ngon(32, 2.0);
+    let hole = reversed(ngon(32, 0.6));
+    let (tj, idj) = refined_level(&[disc.clone(), hole.clone()]);
+    assert_eq!(hole_count(&tj, &idj), 1);
+    let clsj = classify(&tj, &idj).expect("classified");
+    let floors = evs_points_in_holes(&tj, &clsj, &idj);
+    assert!(floors.len() > 1, "a cluster, not one point: {floors:?}");
+    for f in &floors {
+        assert_eq!(pip_exact(&hole, &rp(*f)), Pip::Inside, "{f:?}");
+        assert!(f.x.abs() < 1e-12 && f.y.abs() < 1e-12, "{f:?}");
+    }
+    let (td, idd) = refined_level(&[disc.clone()]);
+    assert_eq!(hole_count(&td, &idd), 0);
+    let clsd = classify(&td, &idd).expect("classified");
+    assert!(evs_points_in_holes(&td, &clsd, &idd).is_empty());
+    let (mut a, mut ida) = (td.clone(), idd.clone());
+    let (shadowed, _) = add_internal_points_branching(
+        &mut a,
+        &mut ida,
+        &floors,
+        &[],
+        &floors,
+        false,
+        DEFAULT_MAX_ROUNDS,
+    )
+    .expect("inserted");
+    assert_eq!(shadowed.inserted.len(), 1, "{shadowed:?}");
+    assert_eq!(shadowed.shadowed, floors.len() - 1);
+    let (mut b, mut idb) = (td.clone(), idd.clone());
+    let (all, _) = add_internal_points_branching(
+        &mut b,
+        &mut idb,
+        &floors,
+        &[],
+        &[],
+        false,
+        DEFAULT_MAX_ROUNDS,
+    )
+    .expect("inserted");
+    assert_eq!(all.inserted.len(), floors.len());
+    assert_eq!(all.shadowed, 0);
+}
+
+/// `nearest_vertex` (the greedy walk of the shadowing) against the exact nearest vertex by
+/// rational squared distances over all vertices, from every start, on random points, on a
+/// grid (many ties: any vertex at the least distance is right) and on a regular polygon.
+#[test]
+fn nearest_vertex_is_an_exact_nearest_vertex() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(18);
+    let random: Vec<Point2> = (0..60)
+        .map(|_| p(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)))
+        .collect();
+    let grid: Vec<Point2> = (0..49).map(|k| p((k % 7) as f64, (k / 7) as f64)).collect();
+    for pts in [random, grid, ngon(40, 1.5)] {
+        let (tree, ids) = DeloneTree::from_points(&pts).expect("triangulated");
+        let d2 = |a: Point2, q: Point2| {
+            let (dx, dy) = (rat(a.x) - rat(q.x), rat(a.y) - rat(q.y));
+            dx.clone() * dx + dy.clone() * dy
+        };
+        for _ in 0..40 {
+            let q = p(rng.random_range(-1.5..7.5), rng.random_range(-1.5..7.5));
+            let best = ids
+                .iter()
+                .map(|&v| d2(tree.point(v), q))
+                .min()
+                .expect("points");
+            for &s in ids.iter().step_by(7) {
+                let v = nearest_vertex(&tree, q, s);
+                assert_eq!(d2(tree.point(v), q), best, "query {q:?} from {s:?}");
+            }
+        }
+    }
 }

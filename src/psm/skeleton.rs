@@ -733,7 +733,7 @@ fn location_vertex(tree: &DeloneTree, loc: Location) -> Option<VertexId> {
 /// The vertex of `tree` nearest to `q`, by a greedy walk from `start` over Delone edges to a
 /// strictly nearer neighbour (exact squared distances, [`dot_diff_sum_sign`]); in a Delone
 /// triangulation a vertex with no nearer neighbour is a nearest vertex. Ties: the first found.
-fn nearest_vertex(tree: &DeloneTree, q: Point2, start: VertexId) -> VertexId {
+pub fn nearest_vertex(tree: &DeloneTree, q: Point2, start: VertexId) -> VertexId {
     let mut v = start;
     'walk: loop {
         let pv = tree.point(v);
