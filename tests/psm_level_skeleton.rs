@@ -454,7 +454,7 @@ fn hole_floor_candidates_are_one_point_per_cluster() {
         assert_eq!(pip_exact(&hole, &rp(*f)), Pip::Inside, "{f:?}");
         assert!(f.x.abs() < 1e-12 && f.y.abs() < 1e-12, "{f:?}");
     }
-    let (td, idd) = refined_level(&[disc.clone()]);
+    let (td, idd) = refined_level(std::slice::from_ref(&disc));
     assert_eq!(hole_count(&td, &idd), 0);
     let clsd = classify(&td, &idd).expect("classified");
     assert!(evs_points_in_holes(&td, &clsd, &idd).is_empty());
