@@ -1218,3 +1218,25 @@ fn hole_floors_on_a_capped_level_need_no_repairs() {
         }
     }
 }
+
+/// Four L shapes in a 2 × 2 grid under one square, turned and jittered (the sweep generator's
+/// stacks of `tests/data/slc/README.md`): the saddle points between the L's are raised on the
+/// square's level, the top cap. Where the crack from the gaps had come through a whole cap
+/// triangle at a saddle point (its tetrahedron eliminated), the space under the cap stayed
+/// open after the raising and the result had a handle (genus 1, five internal points left on
+/// the cap); the prisms under the cap at a raised point are now kept (the triangle is inside
+/// the contour), so the crack ends at the raised copies.
+#[test]
+fn turned_grid_of_l_shapes_joins_without_a_handle() {
+    for name in [
+        "l_grid_turned_tight.slc",
+        "l_grid_turned_loose_jittered.slc",
+    ] {
+        let stack = test_slc(name);
+        let r = run(&stack);
+        assert_genus(&r, &[0]);
+        let rp = &r.stats.repairs;
+        assert!(rp.raised_points > 0, "{name}: {rp:?}");
+        assert_eq!(rp.forced_places, 0, "{name}: {rp:?}");
+    }
+}

@@ -114,8 +114,11 @@
 //! level; a copy straight above (below) it takes its place in every tetrahedron of the slab,
 //! and the space between the level triangles at the point and the raised copy is filled by
 //! tetrahedra on those triangles (per triangle the prism to the raised copies, split by vertex
-//! ids so that neighbouring prisms agree), each with the state of the slab's tetrahedron on
-//! that triangle. The cap and the cross-section stay as they were; the crack ends at the copy.
+//! ids so that neighbouring prisms agree), all kept: a level triangle at an internal point is
+//! inside the contours, and where the slab's tetrahedron on it was eliminated the crack had
+//! come through the cap there (a turned grid of L shapes under a square: a handle). The cap
+//! and the cross-section stay as they were, or get back what the crack took; the crack ends
+//! at the copy.
 //! This is a branching's saddle next to the first or last level (a rectangle over two circles):
 //! its crack reaches that level along the whole row of internal points between the circles,
 //! which the repairs (one Steiner cone per edge or vertex, at low heights among points a few
@@ -1837,9 +1840,9 @@ impl Complex {
     /// a copy `q` straight above (below) it, at the mid-plane or ½, ¼, … (down to 2⁻¹⁰) of the
     /// way, takes its place in the slab of the crack; the space between the level and the
     /// raised copies is filled by tetrahedra on the level triangles at the points
-    /// (`raise_group`), each with the state of the slab's tetrahedron on that triangle. The
-    /// level's triangles and cross-section do not change, and the crack now ends at the
-    /// copies: on a capped level (a branching's saddle reaching the first or last level) the
+    /// (`raise_group`), kept (module docs). The level's triangles do not change, its
+    /// cross-section keeps (or gets back) the material at the points, and the crack now ends
+    /// at the copies: on a capped level (a branching's saddle reaching the first or last level) the
     /// cap stays flat, which moving the point would dent.
     pub fn raise_internal_points(&mut self, counts: &mut RepairCounts) {
         if self.saddles.is_empty() {
@@ -2014,8 +2017,13 @@ impl Complex {
                     }
                 })
                 .collect();
+            // Kept: a level triangle at an internal point is inside the contours, and on a
+            // capped level nothing else covers it (its tetrahedron eliminated, the crack came
+            // through the cap there).
             new.extend(new_fill.iter().map(|&(tet, owner)| CTet {
                 v: tet.map(id),
+                kept: true,
+                fate: Fate::Kept,
                 ..self.tets[owner as usize]
             }));
             self.replace_tets(&star, &new, vt);
