@@ -1549,13 +1549,7 @@ impl Complex {
         vt: &mut Vec<Vec<u32>>,
     ) -> bool {
         let base: HashSet<[u32; 3]> = region.iter().map(|&f| sorted(f)).collect();
-        let mut star: Vec<u32> = verts
-            .iter()
-            .flat_map(|&w| vt[w as usize].iter().copied())
-            .filter(|&t| self.tets[t as usize].slab == slab)
-            .collect();
-        star.sort_unstable();
-        star.dedup();
+        let star = self.star_of(verts, Some(slab), vt);
         if star.is_empty() {
             return false;
         }
@@ -1691,6 +1685,19 @@ impl Complex {
                 self.nb.pop();
             }
         }
+    }
+
+    /// The tetrahedra through any of `verts` (their stars in `vt`), of slab `slab` only if
+    /// given, sorted, each once.
+    fn star_of(&self, verts: &[u32], slab: Option<u32>, vt: &[Vec<u32>]) -> Vec<u32> {
+        let mut star: Vec<u32> = verts
+            .iter()
+            .flat_map(|&w| vt[w as usize].iter().copied())
+            .filter(|&t| slab.is_none_or(|s| self.tets[t as usize].slab == s))
+            .collect();
+        star.sort_unstable();
+        star.dedup();
+        star
     }
 
     /// Lifting of internal points (module docs): what `raise_internal_points` left, moved.
@@ -1919,13 +1926,7 @@ impl Complex {
         } else {
             lvl.saturating_sub(1)
         };
-        let mut star: Vec<u32> = g
-            .iter()
-            .flat_map(|&p| vt[p as usize].iter().copied())
-            .filter(|&t| self.tets[t as usize].slab == slab)
-            .collect();
-        star.sort_unstable();
-        star.dedup();
+        let star = self.star_of(g, Some(slab), vt);
         // The level triangles at the points: the bases (on this level) of the star's Ti.
         let on_level = |x: u32| self.vertex_level[x as usize] == lvl;
         let bases: Vec<([u32; 3], u32)> = star
@@ -2038,12 +2039,7 @@ impl Complex {
     fn lift_group(&mut self, g: &[u32], target: f64, vt: &[Vec<u32>]) -> bool {
         let z = self.positions[g[0] as usize].z;
         let old: Vec<Point3> = g.iter().map(|&p| self.positions[p as usize]).collect();
-        let mut star: Vec<u32> = g
-            .iter()
-            .flat_map(|&p| vt[p as usize].iter().copied())
-            .collect();
-        star.sort_unstable();
-        star.dedup();
+        let star = self.star_of(g, None, vt);
         for frac in (0..11).map(|k| 0.5f64.powi(k)) {
             let nz = z + frac * (target - z);
             for (&p, o) in g.iter().zip(&old) {
