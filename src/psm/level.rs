@@ -301,13 +301,12 @@ impl LevelBuilder {
         holes: &[Point2],
         encroaching: bool,
     ) -> Result<(), LevelError> {
-        let shadow: Vec<Point2> = holes.to_vec();
         let (st, refused) = skeleton::add_internal_points_branching(
             &mut self.tree,
             &mut self.contours,
             candidates,
             bridging,
-            &shadow,
+            holes,
             encroaching,
             DEFAULT_MAX_ROUNDS,
         )
@@ -329,8 +328,12 @@ impl LevelBuilder {
     pub fn evs_vertices(&self) -> Result<EvsVertices, LevelError> {
         let cls = skeleton::classify(&self.tree, &self.contours).map_err(skel_err(self.z))?;
         let (one, two) = skeleton::evs_points_split(&self.tree, &cls, &self.contours);
-        let holes = skeleton::evs_points_in_holes(&self.tree, &cls, &self.contours);
         let hole_count = skeleton::hole_count(&self.tree, &self.contours);
+        let holes = if hole_count > 0 {
+            skeleton::evs_points_in_holes(&self.tree, &cls, &self.contours)
+        } else {
+            Vec::new()
+        };
         Ok(EvsVertices {
             one,
             two,

@@ -370,13 +370,13 @@ pub fn evs_points_split(
 /// The holes of a level: its clockwise contours (`contours` oriented with the material on the
 /// left; exact orientation).
 pub fn hole_count(tree: &DeloneTree, contours: &[Vec<VertexId>]) -> usize {
-    contours
-        .iter()
-        .filter(|vs| {
-            let pts: Vec<Point2> = vs.iter().map(|&v| tree.point(v)).collect();
-            pts.len() >= 3 && crate::psm::level::polygon_orientation(&pts) == Sign::Negative
-        })
-        .count()
+    contours.iter().filter(|vs| is_hole(tree, vs)).count()
+}
+
+/// Whether a contour of an oriented level (material on the left) is a hole: clockwise.
+fn is_hole(tree: &DeloneTree, contour: &[VertexId]) -> bool {
+    let pts: Vec<Point2> = contour.iter().map(|&v| tree.point(v)).collect();
+    pts.len() >= 3 && crate::psm::level::polygon_orientation(&pts) == Sign::Negative
 }
 
 /// The EVS vertices inside the holes of a classified level: circumcenters of external
@@ -391,8 +391,7 @@ pub fn evs_points_in_holes(
 ) -> Vec<Point2> {
     let mut hole = vec![u32::MAX; tree.num_vertices()];
     for (c, vs) in contours.iter().enumerate() {
-        let pts: Vec<Point2> = vs.iter().map(|&v| tree.point(v)).collect();
-        if pts.len() >= 3 && crate::psm::level::polygon_orientation(&pts) == Sign::Negative {
+        if is_hole(tree, vs) {
             for v in vs {
                 if let Some(x) = hole.get_mut(v.idx()) {
                     *x = c as u32;
@@ -686,12 +685,12 @@ fn add_candidates(
     inside.dedup_by(|p, q| lex_cmp2(*p, *q).is_eq());
     stats.on_vertex += before_dedup - inside.len();
     // The inserted candidates of `shadow`, by vertex id.
-    let mut is_internal: Vec<bool> = Vec::new();
+    let mut shadow_inserted: Vec<bool> = Vec::new();
     for p in inside {
         let shadowing = shadow.binary_search_by(|q| lex_cmp2(*q, p)).is_ok();
         if shadowing
             && let Some(start) = location_vertex(tree, tree.locate(p))
-            && is_internal
+            && shadow_inserted
                 .get(nearest_vertex(tree, p, start).idx())
                 .copied()
                 .unwrap_or(false)
@@ -710,10 +709,10 @@ fn add_candidates(
         } else {
             stats.inserted.push(v);
             if shadowing {
-                if is_internal.len() <= v.idx() {
-                    is_internal.resize(v.idx() + 1, false);
+                if shadow_inserted.len() <= v.idx() {
+                    shadow_inserted.resize(v.idx() + 1, false);
                 }
-                is_internal[v.idx()] = true;
+                shadow_inserted[v.idx()] = true;
             }
         }
     }
