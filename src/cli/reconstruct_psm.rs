@@ -31,29 +31,15 @@ pub const SAMPLE_NAME: &str = "knot1_60";
 
 /// The PSM could not build a mesh that passes its checks from contours that were valid (its
 /// fallbacks included): what `--method auto` hands to the ISM.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
 pub struct PsmCannotBuild(pub String);
-
-impl std::fmt::Display for PsmCannotBuild {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for PsmCannotBuild {}
 
 /// The input is not for the PSM: contours on planes that are not parallel. `--method auto`
 /// hands it to the ISM.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
 pub struct PsmNotApplicable(pub String);
-
-impl std::fmt::Display for PsmNotApplicable {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for PsmNotApplicable {}
 
 pub fn run(args: ReconstructArgs) -> CliResult {
     let options = ReadOptions {
