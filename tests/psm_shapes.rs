@@ -1240,3 +1240,70 @@ fn turned_grid_of_l_shapes_joins_without_a_handle() {
         assert_eq!(rp.forced_places, 0, "{name}: {rp:?}");
     }
 }
+
+/// Holes that move between levels (sweep cases `ho_n32_shift0.6_tube2__a1`,
+/// `ho_n32_jump_AB__a1` and `ho_n8_jump_ABA__r1i` of `scripts/topology_sweep`): a hole of
+/// radius 0.5 in a disc of radius 2 moved by 0.6 (a slanted tube through both levels: genus
+/// 1); holes of radius 0.4 at x = −1 and x = +1 on alternate levels, which overlap nowhere
+/// (two blind dents: genus 0; over three levels the middle one is a closed bubble: the
+/// octagons of the third case, turned and jittered, tests/data/slc/README.md). With every neighbour's hole
+/// EVS vertex as an internal point these came out with 43–70 forced places and a handle too
+/// many (or the tube closed); the redo without the EVS vertices of holes that go on, with
+/// those of holes that end as floors, is exact here.
+#[test]
+fn holes_that_shift_or_jump_keep_their_topology() {
+    let disc = || slicer::circle(0.0, 0.0, 2.0, 32, 0.0);
+    let holed = |z: f64, x: f64, r: f64| {
+        let mut h = slicer::circle(x, 0.0, r, 32, 0.0);
+        h.reverse();
+        slicer::level(z, vec![disc(), h])
+    };
+    // (name, levels, genus per shell, cavities, cross-sections exact)
+    let cases: [(&str, Vec<_>, &[i64], usize, bool); 3] = [
+        (
+            "shifted tube",
+            vec![holed(0.0, 0.0, 0.5), holed(1.0, 0.6, 0.5)],
+            &[1],
+            0,
+            true,
+        ),
+        (
+            "jump AB",
+            vec![holed(0.0, -1.0, 0.4), holed(1.0, 1.0, 0.4)],
+            &[0],
+            0,
+            true,
+        ),
+        (
+            "jump ABA",
+            test_slc("holes_jump_aba_turned.slc").levels,
+            &[0, 0],
+            1,
+            false,
+        ),
+    ];
+    for (name, levels, genus, cavities, exact) in cases {
+        let stack = ContourStack { levels };
+        // The turned bubble keeps 12 internal points on its middle level (the cross-section
+        // there departs from the input; a known limit, README): its topology is checked only.
+        let r = if exact {
+            run(&stack)
+        } else {
+            reconstruct(&stack, None).unwrap_or_else(|e| panic!("{name}: {e}"))
+        };
+        assert_eq!(
+            r.stats.shells.len(),
+            genus.len(),
+            "{name}: {:?}",
+            r.stats.shells
+        );
+        assert_genus(&r, genus);
+        let inside_out = r.stats.shells.iter().filter(|s| s.volume < 0.0).count();
+        assert_eq!(inside_out, cavities, "{name}: {:?}", r.stats.shells);
+        assert!(
+            r.stats.continuing_holes_redo.is_some(),
+            "{name}: the first attempt was kept: {:?}",
+            r.stats.repairs
+        );
+    }
+}

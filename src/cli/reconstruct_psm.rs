@@ -205,6 +205,14 @@ pub fn run(args: ReconstructArgs) -> CliResult {
              it, {with} with it (see --stats, \"band_rule_redo\")"
         );
     }
+    if let Some(why) = &r.stats.continuing_holes_redo {
+        crate::errln!(
+            "delone: note: redone without the internal points from holes that go on to the next \
+             level (a neighbour's hole overlapping a hole here; those of holes that end are \
+             floors on the first and last levels): with them, {why} (see --stats, \
+             \"continuing_holes_redo\")"
+        );
+    }
     if let Some(why) = &r.stats.concavity_rule_fallback {
         crate::errln!(
             "delone: note: reconstructed without rule 2c (T12 tetrahedra filling concavities \

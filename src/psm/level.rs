@@ -48,6 +48,52 @@ pub struct EvsVertices {
     pub holes: Vec<Point2>,
     /// The level's holes (inner walls).
     pub hole_count: usize,
+    /// `holes` with the hole each lies in (`skeleton::evs_points_by_hole`).
+    pub by_hole: Vec<(u32, Point2)>,
+    /// The holes themselves (`skeleton::hole_polygons`).
+    pub hole_polygons: Vec<(u32, Vec<Point2>)>,
+}
+
+impl EvsVertices {
+    /// The holes of this level that go on into a level whose holes are `other`: those whose
+    /// interior overlaps the interior of one of them ([`hole_overlaps`]).
+    pub fn holes_going_on(&self, other: &[(u32, Vec<Point2>)]) -> Vec<u32> {
+        self.hole_polygons
+            .iter()
+            .filter(|(h, poly)| {
+                let inner: Vec<Point2> = self
+                    .by_hole
+                    .iter()
+                    .filter(|(k, _)| k == h)
+                    .map(|&(_, p)| p)
+                    .collect();
+                other.iter().any(|(_, q)| hole_overlaps(poly, &inner, q))
+            })
+            .map(|&(h, _)| h)
+            .collect()
+    }
+}
+
+/// Exact: does the interior of the simple polygon `p` overlap that of `q`? `inner`: points
+/// strictly inside `p` (its EVS vertices), which decide for two polygons with the same
+/// vertices. Yes when a vertex or inner point of `p` lies strictly inside `q`, a vertex of `q`
+/// strictly inside `p`, or two edges cross properly; polygons that only touch do not overlap.
+pub fn hole_overlaps(p: &[Point2], inner: &[Point2], q: &[Point2]) -> bool {
+    let (bp, bq) = (bbox(p), bbox(q));
+    if bp[2] < bq[0] || bq[2] < bp[0] || bp[3] < bq[1] || bq[3] < bp[1] {
+        return false;
+    }
+    let inside = |x: &Point2, poly: &[Point2]| point_in_polygon(*x, poly) == Some(true);
+    if p.iter().chain(inner).any(|x| inside(x, q)) || q.iter().any(|x| inside(x, p)) {
+        return true;
+    }
+    (0..p.len()).any(|i| {
+        let (a, b) = (p[i], p[(i + 1) % p.len()]);
+        (0..q.len()).any(|j| {
+            crate::predicates::segment_intersection(a, b, q[j], q[(j + 1) % q.len()])
+                == crate::predicates::SegmentIntersection::Proper
+        })
+    })
 }
 
 /// One level after the common refinement.
@@ -329,16 +375,20 @@ impl LevelBuilder {
         let cls = skeleton::classify(&self.tree, &self.contours).map_err(skel_err(self.z))?;
         let (one, two) = skeleton::evs_points_split(&self.tree, &cls, &self.contours);
         let hole_count = skeleton::hole_count(&self.tree, &self.contours);
-        let holes = if hole_count > 0 {
-            skeleton::evs_points_in_holes(&self.tree, &cls, &self.contours)
+        let by_hole = if hole_count > 0 {
+            skeleton::evs_points_by_hole(&self.tree, &cls, &self.contours)
         } else {
             Vec::new()
         };
+        let mut holes: Vec<Point2> = by_hole.iter().map(|&(_, p)| p).collect();
+        holes.dedup_by(|p, q| crate::predicates::lex_cmp2(*p, *q).is_eq());
         Ok(EvsVertices {
             one,
             two,
             holes,
             hole_count,
+            by_hole,
+            hole_polygons: skeleton::hole_polygons(&self.tree, &self.contours),
         })
     }
 
@@ -566,6 +616,39 @@ impl RefinedLevel {
 mod tests {
     use super::*;
     use crate::contour::Contour;
+
+    /// `hole_overlaps` against the cases it must tell apart: the same square (no vertex strictly
+    /// inside the other: its inner point decides), squares sharing an edge only, apart,
+    /// one inside the other, and a cross of two rectangles (no vertex of either inside the
+    /// other, only crossing edges).
+    #[test]
+    fn hole_overlaps_decides_interior_overlap_exactly() {
+        let p = Point2::new;
+        let sq = |x: f64, y: f64, s: f64| vec![p(x, y), p(x + s, y), p(x + s, y + s), p(x, y + s)];
+        let a = sq(0.0, 0.0, 1.0);
+        let centre = [p(0.5, 0.5)];
+        assert!(hole_overlaps(&a, &centre, &a));
+        assert!(
+            !hole_overlaps(&a, &[], &a),
+            "no inner point, same vertices: undecided = no"
+        );
+        assert!(
+            !hole_overlaps(&a, &centre, &sq(1.0, 0.0, 1.0)),
+            "a shared edge"
+        );
+        assert!(!hole_overlaps(&a, &centre, &sq(3.0, 0.0, 1.0)));
+        assert!(hole_overlaps(&a, &centre, &sq(-1.0, -1.0, 3.0)));
+        assert!(hole_overlaps(&sq(-1.0, -1.0, 3.0), &[p(0.5, 0.5)], &a));
+        let wide = vec![p(-2.0, 0.0), p(2.0, 0.0), p(2.0, 1.0), p(-2.0, 1.0)];
+        let tall = vec![p(0.0, -2.0), p(1.0, -2.0), p(1.0, 2.0), p(0.0, 2.0)];
+        let (w, t) = (
+            vec![p(-2.0, 0.0), p(2.0, 0.0), p(2.0, 1.0), p(-2.0, 1.0)],
+            vec![p(0.25, -2.0), p(0.75, -2.0), p(0.75, 2.0), p(0.25, 2.0)],
+        );
+        assert!(hole_overlaps(&w, &[], &t), "crossing edges only");
+        assert!(hole_overlaps(&wide, &[], &tall));
+        assert!(!hole_overlaps(&w, &[], &sq(5.0, 5.0, 1.0)));
+    }
 
     /// A condition error names the input contour (index, file, line), not only the level's
     /// own contour number: the thin wedge's obtuse apex faces an edge whose split point is not

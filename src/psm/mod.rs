@@ -148,6 +148,13 @@ pub struct PsmOptions {
     pub concavity_rule: bool,
     /// Rule 2d of `elimination` (T12 in the band above a contour's notches).
     pub band_rule: BandRule,
+    /// The EVS vertices inside a neighbour level's holes are offered to a level as internal
+    /// points also where that hole goes on into the level (overlaps one of its holes,
+    /// `level::hole_overlaps`: a slanted wall, not a floor), and on a capped level they are
+    /// floors where the neighbour has more holes. `false`: not those of holes that go on, and
+    /// on a capped level those of holes that overlap none of its holes are floors, as in the
+    /// redo of [`reconstruct_with`].
+    pub continuing_hole_candidates: bool,
 }
 
 /// When rule 2d of `elimination` applies ([`PsmOptions::band_rule`]).
@@ -171,6 +178,7 @@ impl Default for PsmOptions {
             encroaching_internal_points: true,
             concavity_rule: true,
             band_rule: BandRule::Fallback,
+            continuing_hole_candidates: true,
         }
     }
 }
@@ -228,6 +236,18 @@ pub fn reconstruct(
 /// contour's notches) is, by default, a second attempt made on each part (`reconstruct_part`)
 /// when all of the above is refused or needed forced repairs at one contour vertex in a
 /// hundred or more (`stats.band_rule_fallback`, `stats.band_rule_redo`).
+///
+/// Holes that go on from one level to the next ([`PsmOptions::continuing_hole_candidates`]):
+/// by default every EVS vertex of a neighbour's hole inside a level's material is offered to it
+/// as an internal point (the floor of a hole that ends there). Where the hole goes on, shifted
+/// by more than its width, or jumps elsewhere, those points belong to a slanted wall, and the
+/// result had forced repairs or was refused (a tube shifted over two levels, a hole jumping
+/// A → B → A: sweep of `scripts/topology_sweep`). So a part refused, or with forced repairs,
+/// whose stack has holes on two adjacent levels is redone (everything above once more) without
+/// the EVS vertices of the neighbour's holes that overlap one of the level's holes
+/// (`level::hole_overlaps`, exact), those of the holes that overlap none becoming floors on a
+/// capped level; the redo is kept when the first attempt was refused, or when it has fewer
+/// forced places and no more shells (`stats.continuing_holes_redo`, a CLI note).
 pub fn reconstruct_with(
     stack: &ContourStack,
     progress: Option<Progress>,
@@ -261,6 +281,67 @@ pub fn reconstruct_with(
 /// and no more contour edges off the surface (`stats.band_rule_redo`: the forced places
 /// without and with the rule).
 fn reconstruct_part(
+    stack: &ContourStack,
+    progress: Option<Progress>,
+    options: &PsmOptions,
+    offset: usize,
+) -> Result<Reconstruction, PsmError> {
+    let t0 = Instant::now();
+    let first = reconstruct_part_band(stack, progress, options, offset);
+    if !options.continuing_hole_candidates || !options.internal_points || !holes_go_on(stack) {
+        return first;
+    }
+    let forced = |r: &Reconstruction| r.stats.repairs.forced_places;
+    match &first {
+        Ok(r) if forced(r) > 0 => {}
+        Err(PsmError::Check(_) | PsmError::LostVertex { .. }) => {}
+        _ => return first,
+    }
+    let off = PsmOptions {
+        continuing_hole_candidates: false,
+        ..*options
+    };
+    let alt = reconstruct_part_band(stack, progress, &off, offset);
+    let (mut kept, why) = match (first, alt) {
+        (Err(e), Ok(alt)) => (alt, format!("refused: {e}")),
+        (Ok(r), Ok(alt))
+            if forced(&alt) < forced(&r) && alt.stats.shells.len() <= r.stats.shells.len() =>
+        {
+            let why = format!(
+                "{} forced place(s), {} without them",
+                forced(&r),
+                forced(&alt)
+            );
+            (alt, why)
+        }
+        (Ok(mut r), _) => {
+            charge_earlier_attempts(&mut r.stats, t0);
+            return Ok(r);
+        }
+        (Err(e), Err(_)) => return Err(e),
+    };
+    kept.stats.continuing_holes_redo = Some(why);
+    charge_earlier_attempts(&mut kept.stats, t0);
+    Ok(kept)
+}
+
+/// Whether two adjacent levels of `stack` both have holes (contours at odd nesting depth), so
+/// that a hole may go on from one to the other.
+fn holes_go_on(stack: &ContourStack) -> bool {
+    let has_hole = |l: &crate::contour::Level| {
+        l.contours.len() > 1 && {
+            let polys: Vec<Vec<crate::predicates::Point2>> =
+                l.contours.iter().map(|c| c.points.clone()).collect();
+            level::nesting_depths(&polys).iter().any(|d| d % 2 == 1)
+        }
+    };
+    let holes: Vec<bool> = stack.levels.iter().map(has_hole).collect();
+    holes.windows(2).any(|w| w[0] && w[1])
+}
+
+/// [`reconstruct_part`] up to its redo without the continuing hole candidates: the attempts
+/// without and with rule 2d.
+fn reconstruct_part_band(
     stack: &ContourStack,
     progress: Option<Progress>,
     options: &PsmOptions,
@@ -757,6 +838,7 @@ fn reconstruct_once(
         })
         .collect::<Result<_, LevelError>>()?;
     report(Stage::Refine, 2 * nl, 3 * nl);
+    let continuing = std::sync::atomic::AtomicUsize::new(0);
     builders
         .par_iter_mut()
         .enumerate()
@@ -771,12 +853,41 @@ fn reconstruct_once(
             let capped = i == 0 || empty(i - 1) || empty(i + 1);
             for j in [i.wrapping_sub(1), i + 1] {
                 if let Some(e) = evs.get(j) {
-                    cand.extend_from_slice(&e.one);
+                    // Of its EVS vertices inside holes, those in holes that go on into this
+                    // level (overlap one of its holes): a slanted wall, not a floor.
+                    let going_on = if e.hole_polygons.is_empty() || evs[i].hole_polygons.is_empty()
+                    {
+                        Vec::new()
+                    } else {
+                        e.holes_going_on(&evs[i].hole_polygons)
+                    };
+                    let on: Vec<crate::predicates::Point2> = e
+                        .by_hole
+                        .iter()
+                        .filter(|(h, _)| going_on.contains(h))
+                        .map(|&(_, p)| p)
+                        .collect();
+                    continuing.fetch_add(on.len(), std::sync::atomic::Ordering::Relaxed);
+                    let is_on = |p: &crate::predicates::Point2| {
+                        on.binary_search_by(|q| crate::predicates::lex_cmp2(*q, *p))
+                            .is_ok()
+                    };
+                    if options.continuing_hole_candidates || on.is_empty() {
+                        cand.extend_from_slice(&e.one);
+                    } else {
+                        cand.extend(e.one.iter().filter(|p| !is_on(p)));
+                    }
                     // Holes that end here, on a capped level (the first or last of its run):
-                    // the neighbour has more of them (a hole that goes on, shifted, is a
-                    // slanted wall, not a floor).
-                    if capped && e.hole_count > evs[i].hole_count {
-                        holes.extend_from_slice(&e.holes);
+                    // the neighbour has more of them (by default), or (in the redo without
+                    // the continuing ones) those that overlap none of this level's.
+                    if capped {
+                        if options.continuing_hole_candidates {
+                            if e.hole_count > evs[i].hole_count {
+                                holes.extend_from_slice(&e.holes);
+                            }
+                        } else {
+                            holes.extend(e.holes.iter().filter(|p| !is_on(p)));
+                        }
                     }
                     if stack.levels[j].contours.len() > stack.levels[i].contours.len() {
                         bridging.extend_from_slice(&e.two);
@@ -795,6 +906,7 @@ fn reconstruct_once(
             }
             Ok(())
         })?;
+    stats.continuing_hole_candidates = continuing.into_inner();
     for (i, b) in builders.iter().enumerate() {
         stats.points_condition01 += b.counts.condition01;
         stats.points_condition2 += b.counts.condition2;

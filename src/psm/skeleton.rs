@@ -389,6 +389,21 @@ pub fn evs_points_in_holes(
     classification: &Classification,
     contours: &[Vec<VertexId>],
 ) -> Vec<Point2> {
+    let mut pts: Vec<Point2> = evs_points_by_hole(tree, classification, contours)
+        .into_iter()
+        .map(|(_, p)| p)
+        .collect();
+    pts.dedup_by(|p, q| lex_cmp2(*p, *q).is_eq());
+    pts
+}
+
+/// [`evs_points_in_holes`] with the index (in `contours`) of the hole each lies in; sorted by
+/// point, then hole.
+pub fn evs_points_by_hole(
+    tree: &DeloneTree,
+    classification: &Classification,
+    contours: &[Vec<VertexId>],
+) -> Vec<(u32, Point2)> {
     let mut hole = vec![u32::MAX; tree.num_vertices()];
     for (c, vs) in contours.iter().enumerate() {
         if is_hole(tree, vs) {
@@ -399,18 +414,29 @@ pub fn evs_points_in_holes(
             }
         }
     }
-    let mut pts: Vec<Point2> = classification
+    let mut pts: Vec<(u32, Point2)> = classification
         .external()
         .filter_map(|t| {
             let [a, b, c] = tree.triangle(t);
             let h = hole[a.idx()];
             (h != u32::MAX && hole[b.idx()] == h && hole[c.idx()] == h)
-                .then(|| circumcenter(tree.point(a), tree.point(b), tree.point(c)))
+                .then(|| (h, circumcenter(tree.point(a), tree.point(b), tree.point(c))))
         })
         .collect();
-    pts.sort_by(|p, q| lex_cmp2(*p, *q));
-    pts.dedup_by(|p, q| lex_cmp2(*p, *q).is_eq());
+    pts.sort_by(|p, q| lex_cmp2(p.1, q.1).then(p.0.cmp(&q.0)));
+    pts.dedup_by(|p, q| lex_cmp2(p.1, q.1).is_eq() && p.0 == q.0);
     pts
+}
+
+/// The holes (inner walls: clockwise contours) of an oriented level, with their indices in
+/// `contours`.
+pub fn hole_polygons(tree: &DeloneTree, contours: &[Vec<VertexId>]) -> Vec<(u32, Vec<Point2>)> {
+    contours
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| is_hole(tree, c))
+        .map(|(k, c)| (k as u32, c.iter().map(|&v| tree.point(v)).collect()))
+        .collect()
 }
 
 /// Where a point lies with respect to a classified level's solid, decided exactly.

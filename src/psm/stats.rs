@@ -219,6 +219,13 @@ pub struct Stats {
     /// Set when a result with forced repairs was redone with rule 2d and the redo kept
     /// (`psm::reconstruct_with`): the forced places without and with it.
     pub band_rule_redo: Option<[usize; 2]>,
+    /// EVS vertices inside a neighbour level's holes where the neighbour has no more holes
+    /// than the level (holes that go on), offered as internal points unless
+    /// `PsmOptions::continuing_hole_candidates` is off.
+    pub continuing_hole_candidates: usize,
+    /// Set when a result refused, or with forced repairs, was redone without those candidates
+    /// and the redo kept (`psm::reconstruct_with`): what the first attempt gave.
+    pub continuing_holes_redo: Option<String>,
     /// 2DSS (chapter 3) over all slabs: kept mapping groups, those with Φ on one side (a
     /// contour that ends or starts there), and groups dropped by the filters of §3.3.
     pub mapping_groups: MappingGroupCounts,
@@ -281,6 +288,10 @@ impl Stats {
         }
         if self.band_rule_redo.is_none() {
             self.band_rule_redo = o.band_rule_redo;
+        }
+        self.continuing_hole_candidates += o.continuing_hole_candidates;
+        if self.continuing_holes_redo.is_none() {
+            self.continuing_holes_redo = o.continuing_holes_redo.clone();
         }
         let (m, n) = (&mut self.mapping_groups, &o.mapping_groups);
         m.groups += n.groups;
