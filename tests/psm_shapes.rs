@@ -1242,14 +1242,16 @@ fn turned_grid_of_l_shapes_joins_without_a_handle() {
 }
 
 /// Holes that move between levels (sweep cases `ho_n32_shift0.6_tube2__a1`,
-/// `ho_n32_jump_AB__a1` and `ho_n8_jump_ABA__r1i` of `scripts/topology_sweep`): a hole of
-/// radius 0.5 in a disc of radius 2 moved by 0.6 (a slanted tube through both levels: genus
-/// 1); holes of radius 0.4 at x = −1 and x = +1 on alternate levels, which overlap nowhere
-/// (two blind dents: genus 0; over three levels the middle one is a closed bubble: the
-/// octagons of the third case, turned and jittered, tests/data/slc/README.md). With every neighbour's hole
-/// EVS vertex as an internal point these came out with 43–70 forced places and a handle too
-/// many (or the tube closed); the redo without the EVS vertices of holes that go on, with
-/// those of holes that end as floors, is exact here.
+/// `ho_n32_jump_AB__a1`, `ho_n32_jump_ABA__a1` and `ho_n8_jump_ABA__r1i` of
+/// `scripts/topology_sweep`): a hole of radius 0.5 in a disc of radius 2 moved by 0.6 (a
+/// slanted tube through both levels: genus 1); holes of radius 0.4 at x = −1 and x = +1 on
+/// alternate levels, which overlap nowhere (two blind dents: genus 0; over three levels the
+/// middle one is a closed bubble; the octagons of the last case are turned and jittered,
+/// tests/data/slc/README.md). With every neighbour's hole EVS vertex as an internal point
+/// these came out with 43–70 forced places and a handle too many, or were refused; the redo
+/// without the EVS vertices of holes that go on, with those of holes that end as floors (one
+/// point per cluster: the 32-gon's Voronoi vertices, a cluster of rounded points, could not
+/// all be lifted from the middle level), builds them.
 #[test]
 fn holes_that_shift_or_jump_keep_their_topology() {
     let disc = || slicer::circle(0.0, 0.0, 2.0, 32, 0.0);
@@ -1259,7 +1261,7 @@ fn holes_that_shift_or_jump_keep_their_topology() {
         slicer::level(z, vec![disc(), h])
     };
     // (name, levels, genus per shell, cavities, cross-sections exact)
-    let cases: [(&str, Vec<_>, &[i64], usize, bool); 3] = [
+    let cases: [(&str, Vec<_>, &[i64], usize, bool); 4] = [
         (
             "shifted tube",
             vec![holed(0.0, 0.0, 0.5), holed(1.0, 0.6, 0.5)],
@@ -1276,6 +1278,17 @@ fn holes_that_shift_or_jump_keep_their_topology() {
         ),
         (
             "jump ABA",
+            vec![
+                holed(0.0, -1.0, 0.4),
+                holed(1.0, 1.0, 0.4),
+                holed(2.0, -1.0, 0.4),
+            ],
+            &[0, 0],
+            1,
+            true,
+        ),
+        (
+            "jump ABA, turned octagons",
             test_slc("holes_jump_aba_turned.slc").levels,
             &[0, 0],
             1,

@@ -209,7 +209,7 @@ pub fn run(args: ReconstructArgs) -> CliResult {
         crate::errln!(
             "delone: note: redone without the internal points from holes that go on to the next \
              level (a neighbour's hole overlapping a hole here; those of holes that end are \
-             floors on the first and last levels): with them, {why} (see --stats, \
+             floors, one point per cluster): with them, {why} (see --stats, \
              \"continuing_holes_redo\")"
         );
     }

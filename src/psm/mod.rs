@@ -152,8 +152,9 @@ pub struct PsmOptions {
     /// points also where that hole goes on into the level (overlaps one of its holes,
     /// `level::hole_overlaps`: a slanted wall, not a floor), and on a capped level they are
     /// floors where the neighbour has more holes. `false`: not those of holes that go on, and
-    /// on a capped level those of holes that overlap none of its holes are floors, as in the
-    /// redo of [`reconstruct_with`].
+    /// those of holes that overlap none of the level's holes are floors (one point per cluster
+    /// of them, raised on a capped level, lifted elsewhere), as in the redo of
+    /// [`reconstruct_with`].
     pub continuing_hole_candidates: bool,
 }
 
@@ -245,8 +246,9 @@ pub fn reconstruct(
 /// A → B → A: sweep of `scripts/topology_sweep`). So a part refused, or with forced repairs,
 /// whose stack has holes on two adjacent levels is redone (everything above once more) without
 /// the EVS vertices of the neighbour's holes that overlap one of the level's holes
-/// (`level::hole_overlaps`, exact), those of the holes that overlap none becoming floors on a
-/// capped level; the redo is kept when the first attempt was refused, or when it has fewer
+/// (`level::hole_overlaps`, exact), those of the holes that overlap none becoming floors (one
+/// point per cluster: a regular polygon's Voronoi vertices are a cluster of rounded points,
+/// which the lifting cannot all move); the redo is kept when the first attempt was refused, or when it has fewer
 /// forced places and no more shells (`stats.continuing_holes_redo`, a CLI note).
 pub fn reconstruct_with(
     stack: &ContourStack,
@@ -877,17 +879,15 @@ fn reconstruct_once(
                     } else {
                         cand.extend(e.one.iter().filter(|p| !is_on(p)));
                     }
-                    // Holes that end here, on a capped level (the first or last of its run):
-                    // the neighbour has more of them (by default), or (in the redo without
-                    // the continuing ones) those that overlap none of this level's.
-                    if capped {
-                        if options.continuing_hole_candidates {
-                            if e.hole_count > evs[i].hole_count {
-                                holes.extend_from_slice(&e.holes);
-                            }
-                        } else {
-                            holes.extend(e.holes.iter().filter(|p| !is_on(p)));
+                    // Holes that end here: by default on a capped level (the first or last of
+                    // its run) where the neighbour has more of them; in the redo without the
+                    // continuing ones, on every level those that overlap none of its holes.
+                    if options.continuing_hole_candidates {
+                        if capped && e.hole_count > evs[i].hole_count {
+                            holes.extend_from_slice(&e.holes);
                         }
+                    } else {
+                        holes.extend(e.holes.iter().filter(|p| !is_on(p)));
                     }
                     if stack.levels[j].contours.len() > stack.levels[i].contours.len() {
                         bridging.extend_from_slice(&e.two);
