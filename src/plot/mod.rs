@@ -41,11 +41,9 @@ use crate::delone_tree::{DeloneError, DeloneTree, VertexId};
 use crate::predicates::Point2;
 use crate::psm::conditions::{AddedBy, ConditionError, DEFAULT_MAX_ROUNDS, satisfy_conditions};
 use crate::psm::jvd::{Jvd, JvdError};
+use crate::psm::level::slab_internal_points_bridging;
 use crate::psm::similarity::{DEFAULT_THRESHOLD, Similarity, SimilarityError, of_slab};
-use crate::psm::skeleton::{
-    Classification, SkeletonError, VoronoiSkeletons, classify, skeletons,
-    slab_internal_points_bridging,
-};
+use crate::psm::skeleton::{Classification, SkeletonError, VoronoiSkeletons, classify, skeletons};
 use thiserror::Error;
 
 /// Why a level could not be drawn.

@@ -96,6 +96,145 @@ pub fn hole_overlaps(p: &[Point2], inner: &[Point2], q: &[Point2]) -> bool {
     })
 }
 
+/// The EVS vertices of a classified level: within one contour and between contours
+/// (`skeleton::evs_points_split`), of the first those inside a hole
+/// (`skeleton::evs_points_by_hole`), and its holes.
+pub fn evs_vertices_of(
+    tree: &DeloneTree,
+    contours: &[Vec<VertexId>],
+) -> Result<EvsVertices, SkeletonError> {
+    let cls = skeleton::classify(tree, contours)?;
+    let (one, two) = skeleton::evs_points_split(tree, &cls, contours);
+    let hole_count = skeleton::hole_count(tree, contours);
+    let by_hole = if hole_count > 0 {
+        skeleton::evs_points_by_hole(tree, &cls, contours)
+    } else {
+        Vec::new()
+    };
+    let mut holes: Vec<Point2> = by_hole.iter().map(|&(_, p)| p).collect();
+    holes.dedup_by(|p, q| crate::predicates::lex_cmp2(*p, *q).is_eq());
+    Ok(EvsVertices {
+        one,
+        two,
+        holes,
+        hole_count,
+        by_hole,
+        hole_polygons: skeleton::hole_polygons(tree, contours),
+    })
+}
+
+/// A level's internal-point candidates from its neighbours' EVS vertices, as the PSM inserts
+/// them: the arguments of [`LevelBuilder::add_internal_points`].
+#[derive(Clone, Debug, Default)]
+pub struct Candidates {
+    /// Every neighbour's EVS vertices on one contour, and those between contours of a
+    /// neighbour with no more contours than this level; without
+    /// `continuing_hole_candidates`, not those inside a neighbour's hole that goes on into this
+    /// level.
+    pub candidates: Vec<Point2>,
+    /// The EVS vertices between two contours of a neighbour with more contours (branching
+    /// saddles; they may encroach a contour edge).
+    pub bridging: Vec<Point2>,
+    /// Of `candidates`, the floors of holes that end here (see [`Candidates::gather`]).
+    pub holes: Vec<Point2>,
+    /// The neighbours' EVS vertices inside holes that go on into this level (overlap one of
+    /// its holes, [`hole_overlaps`]), offered or not.
+    pub continuing: usize,
+}
+
+impl Candidates {
+    /// The candidates of a level whose EVS vertices are `own`, with `contours` contours, from
+    /// its `neighbours` (each with its contour count). `capped`: the first or last level of
+    /// its run. Hole floors: with `continuing_hole_candidates` (the default), on a capped level
+    /// every EVS vertex inside a neighbour's holes where it has more holes than this level;
+    /// without, on every level those inside a neighbour's holes that overlap none of this
+    /// level's, and the EVS vertices of the holes that do overlap one are not offered at all
+    /// (a hole that goes on, shifted: a slanted wall, not a floor).
+    pub fn gather(
+        own: &EvsVertices,
+        contours: usize,
+        neighbours: &[(&EvsVertices, usize)],
+        capped: bool,
+        continuing_hole_candidates: bool,
+    ) -> Candidates {
+        let mut c = Candidates::default();
+        for &(e, n) in neighbours {
+            let going_on = if e.hole_polygons.is_empty() || own.hole_polygons.is_empty() {
+                Vec::new()
+            } else {
+                e.holes_going_on(&own.hole_polygons)
+            };
+            // Sorted: `by_hole` is sorted by point.
+            let on: Vec<Point2> = e
+                .by_hole
+                .iter()
+                .filter(|(h, _)| going_on.contains(h))
+                .map(|&(_, p)| p)
+                .collect();
+            c.continuing += on.len();
+            let is_on = |p: &Point2| {
+                on.binary_search_by(|q| crate::predicates::lex_cmp2(*q, *p))
+                    .is_ok()
+            };
+            if continuing_hole_candidates || on.is_empty() {
+                c.candidates.extend_from_slice(&e.one);
+            } else {
+                c.candidates.extend(e.one.iter().filter(|p| !is_on(p)));
+            }
+            if continuing_hole_candidates {
+                if capped && e.hole_count > own.hole_count {
+                    c.holes.extend_from_slice(&e.holes);
+                }
+            } else {
+                c.holes.extend(e.holes.iter().filter(|p| !is_on(p)));
+            }
+            if n > contours {
+                c.bridging.extend_from_slice(&e.two);
+            } else {
+                c.candidates.extend_from_slice(&e.two);
+            }
+        }
+        c
+    }
+}
+
+/// `skeleton::slab_internal_points` as the PSM inserts them on a stack of the two levels of a
+/// slab (both capped, default options: [`Candidates::gather`],
+/// `skeleton::add_internal_points_branching`): each level gets the other's EVS vertices, the
+/// encroaching ones between two of the other's contours when the other level has more
+/// contours, the floors of the other's holes where it has more; a level whose conditions
+/// cannot be re-established with the encroaching ones gets the non-encroaching ones only (its
+/// `encroaching_inserted` is then 0). For `delone plot`.
+pub fn slab_internal_points_bridging(
+    lower_tree: &mut DeloneTree,
+    lower_contours: &mut [Vec<VertexId>],
+    upper_tree: &mut DeloneTree,
+    upper_contours: &mut [Vec<VertexId>],
+    max_rounds: usize,
+) -> Result<skeleton::SlabInternalPoints, SkeletonError> {
+    let lo = evs_vertices_of(lower_tree, lower_contours)?;
+    let up = evs_vertices_of(upper_tree, upper_contours)?;
+    let (nl, nu) = (lower_contours.len(), upper_contours.len());
+    let for_lower = Candidates::gather(&lo, nl, &[(&up, nu)], true, true);
+    let for_upper = Candidates::gather(&up, nu, &[(&lo, nl)], true, true);
+    let add = |tree: &mut DeloneTree, contours: &mut [Vec<VertexId>], c: &Candidates| {
+        skeleton::add_internal_points_branching(
+            tree,
+            contours,
+            &c.candidates,
+            &c.bridging,
+            &c.holes,
+            true,
+            max_rounds,
+        )
+        .map(|(st, _)| st)
+    };
+    Ok(skeleton::SlabInternalPoints {
+        lower: add(lower_tree, lower_contours, &for_lower)?,
+        upper: add(upper_tree, upper_contours, &for_upper)?,
+    })
+}
+
 /// One level after the common refinement.
 #[derive(Clone, Debug)]
 pub struct RefinedLevel {
@@ -372,24 +511,7 @@ impl LevelBuilder {
     /// (`skeleton::evs_points_split`), and of the first those inside a hole
     /// (`skeleton::evs_points_in_holes`).
     pub fn evs_vertices(&self) -> Result<EvsVertices, LevelError> {
-        let cls = skeleton::classify(&self.tree, &self.contours).map_err(skel_err(self.z))?;
-        let (one, two) = skeleton::evs_points_split(&self.tree, &cls, &self.contours);
-        let hole_count = skeleton::hole_count(&self.tree, &self.contours);
-        let by_hole = if hole_count > 0 {
-            skeleton::evs_points_by_hole(&self.tree, &cls, &self.contours)
-        } else {
-            Vec::new()
-        };
-        let mut holes: Vec<Point2> = by_hole.iter().map(|&(_, p)| p).collect();
-        holes.dedup_by(|p, q| crate::predicates::lex_cmp2(*p, *q).is_eq());
-        Ok(EvsVertices {
-            one,
-            two,
-            holes,
-            hole_count,
-            by_hole,
-            hole_polygons: skeleton::hole_polygons(&self.tree, &self.contours),
-        })
+        evs_vertices_of(&self.tree, &self.contours).map_err(skel_err(self.z))
     }
 
     /// Marks the internal points at `pts` (any order) as saddles (`RefinedLevel::saddles`).

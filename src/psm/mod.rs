@@ -850,57 +850,25 @@ fn reconstruct_once(
             }
             // The EVS vertices of each neighbour; those between two of its contours may encroach
             // where it has more contours than this level (a branching: their saddle points).
-            let (mut cand, mut bridging, mut holes) = (Vec::new(), Vec::new(), Vec::new());
             let empty = |j: usize| stack.levels.get(j).is_none_or(|l| l.contours.is_empty());
             let capped = i == 0 || empty(i - 1) || empty(i + 1);
-            for j in [i.wrapping_sub(1), i + 1] {
-                if let Some(e) = evs.get(j) {
-                    // Of its EVS vertices inside holes, those in holes that go on into this
-                    // level (overlap one of its holes): a slanted wall, not a floor.
-                    let going_on = if e.hole_polygons.is_empty() || evs[i].hole_polygons.is_empty()
-                    {
-                        Vec::new()
-                    } else {
-                        e.holes_going_on(&evs[i].hole_polygons)
-                    };
-                    let on: Vec<crate::predicates::Point2> = e
-                        .by_hole
-                        .iter()
-                        .filter(|(h, _)| going_on.contains(h))
-                        .map(|&(_, p)| p)
-                        .collect();
-                    continuing.fetch_add(on.len(), std::sync::atomic::Ordering::Relaxed);
-                    let is_on = |p: &crate::predicates::Point2| {
-                        on.binary_search_by(|q| crate::predicates::lex_cmp2(*q, *p))
-                            .is_ok()
-                    };
-                    if options.continuing_hole_candidates || on.is_empty() {
-                        cand.extend_from_slice(&e.one);
-                    } else {
-                        cand.extend(e.one.iter().filter(|p| !is_on(p)));
-                    }
-                    // Holes that end here: by default on a capped level (the first or last of
-                    // its run) where the neighbour has more of them; in the redo without the
-                    // continuing ones, on every level those that overlap none of its holes.
-                    if options.continuing_hole_candidates {
-                        if capped && e.hole_count > evs[i].hole_count {
-                            holes.extend_from_slice(&e.holes);
-                        }
-                    } else {
-                        holes.extend(e.holes.iter().filter(|p| !is_on(p)));
-                    }
-                    if stack.levels[j].contours.len() > stack.levels[i].contours.len() {
-                        bridging.extend_from_slice(&e.two);
-                    } else {
-                        cand.extend_from_slice(&e.two);
-                    }
-                }
-            }
+            let neighbours: Vec<(&level::EvsVertices, usize)> = [i.wrapping_sub(1), i + 1]
+                .into_iter()
+                .filter_map(|j| evs.get(j).map(|e| (e, stack.levels[j].contours.len())))
+                .collect();
+            let c = level::Candidates::gather(
+                &evs[i],
+                stack.levels[i].contours.len(),
+                &neighbours,
+                capped,
+                options.continuing_hole_candidates,
+            );
+            continuing.fetch_add(c.continuing, std::sync::atomic::Ordering::Relaxed);
             if options.internal_points {
                 b.add_internal_points(
-                    &cand,
-                    &bridging,
-                    &holes,
+                    &c.candidates,
+                    &c.bridging,
+                    &c.holes,
                     options.encroaching_internal_points,
                 )?;
             }
