@@ -117,7 +117,7 @@ ORIENTS = {
 }
 # (pixels across the solid's unit extent, slice spacing in pixels)
 RES = [(10, 1.0), (12, 2.0), (15, 0.5), (24, 1.0), (24, 3.0), (40, 0.5), (40, 2.0),
-       (60, 4.0), (100, 3.0), (200, 6.0)]
+       (60, 4.0), (80, 2.0), (100, 3.0), (150, 4.0), (200, 6.0)]
 KINDS = ['st', 'stn', 'ms', 'mb', 'mbn']
 
 def rot_matrix(rz, tilt):

@@ -248,8 +248,9 @@ pub fn reconstruct(
 /// the EVS vertices of the neighbour's holes that overlap one of the level's holes
 /// (`level::hole_overlaps`, exact), those of the holes that overlap none becoming floors (one
 /// point per cluster: a regular polygon's Voronoi vertices are a cluster of rounded points,
-/// which the lifting cannot all move); the redo is kept when the first attempt was refused, or when it has fewer
-/// forced places and no more shells (`stats.continuing_holes_redo`, a CLI note).
+/// which the lifting cannot all move); the redo is kept when the first attempt was refused, or
+/// when it has fewer forced places and no more outer shells (of positive volume: a closed
+/// bubble may appear) (`stats.continuing_holes_redo`, a CLI note).
 pub fn reconstruct_with(
     stack: &ContourStack,
     progress: Option<Progress>,
@@ -294,6 +295,8 @@ fn reconstruct_part(
         return first;
     }
     let forced = |r: &Reconstruction| r.stats.repairs.forced_places;
+    // Outer shells (a cavity the redo closes off is not a part capped on its own).
+    let outer = |r: &Reconstruction| r.stats.shells.iter().filter(|s| s.volume > 0.0).count();
     match &first {
         Ok(r) if forced(r) > 0 => {}
         Err(PsmError::Check(_) | PsmError::LostVertex { .. }) => {}
@@ -306,9 +309,7 @@ fn reconstruct_part(
     let alt = reconstruct_part_band(stack, progress, &off, offset);
     let (mut kept, why) = match (first, alt) {
         (Err(e), Ok(alt)) => (alt, format!("refused: {e}")),
-        (Ok(r), Ok(alt))
-            if forced(&alt) < forced(&r) && alt.stats.shells.len() <= r.stats.shells.len() =>
-        {
+        (Ok(r), Ok(alt)) if forced(&alt) < forced(&r) && outer(&alt) <= outer(&r) => {
             let why = format!(
                 "{} forced place(s), {} without them",
                 forced(&r),
