@@ -1242,7 +1242,8 @@ fn turned_grid_of_l_shapes_joins_without_a_handle() {
 }
 
 /// Holes that move between levels (sweep cases `ho_n32_shift0.6_tube2__a1`,
-/// `ho_n32_jump_AB__a1`, `ho_n32_jump_ABA__a1` and `ho_n8_jump_ABA__r1i` of
+/// `ho_n32_jump_AB__a1`, `ho_n32_jump_ABA__a1`, `ho_n32_jump_ABA__a100` and
+/// `ho_n8_jump_ABA__r1i` of
 /// `scripts/topology_sweep`): a hole of radius 0.5 in a disc of radius 2 moved by 0.6 (a
 /// slanted tube through both levels: genus 1); holes of radius 0.4 at x = −1 and x = +1 on
 /// alternate levels, which overlap nowhere (two blind dents: genus 0; over three levels the
@@ -1254,14 +1255,14 @@ fn turned_grid_of_l_shapes_joins_without_a_handle() {
 /// all be lifted from the middle level), builds them.
 #[test]
 fn holes_that_shift_or_jump_keep_their_topology() {
-    let disc = || slicer::circle(0.0, 0.0, 2.0, 32, 0.0);
-    let holed = |z: f64, x: f64, r: f64| {
-        let mut h = slicer::circle(x, 0.0, r, 32, 0.0);
+    let holed_at = |s: f64, z: f64, x: f64, r: f64| {
+        let mut h = slicer::circle(s * x, 0.0, s * r, 32, 0.0);
         h.reverse();
-        slicer::level(z, vec![disc(), h])
+        slicer::level(z, vec![slicer::circle(0.0, 0.0, s * 2.0, 32, 0.0), h])
     };
+    let holed = |z: f64, x: f64, r: f64| holed_at(1.0, z, x, r);
     // (name, levels, genus per shell, cavities, cross-sections exact)
-    let cases: [(&str, Vec<_>, &[i64], usize, bool); 4] = [
+    let cases: [(&str, Vec<_>, &[i64], usize, bool); 5] = [
         (
             "shifted tube",
             vec![holed(0.0, 0.0, 0.5), holed(1.0, 0.6, 0.5)],
@@ -1282,6 +1283,19 @@ fn holes_that_shift_or_jump_keep_their_topology() {
                 holed(0.0, -1.0, 0.4),
                 holed(1.0, 1.0, 0.4),
                 holed(2.0, -1.0, 0.4),
+            ],
+            &[0, 0],
+            1,
+            true,
+        ),
+        (
+            // Size 100, slabs 30 thick (sweep variant a100): the redo's bubble is a second
+            // shell, which the first attempt (one shell, genus 2) did not have.
+            "jump ABA at size 100",
+            vec![
+                holed_at(100.0, 0.0, -1.0, 0.4),
+                holed_at(100.0, 30.0, 1.0, 0.4),
+                holed_at(100.0, 60.0, -1.0, 0.4),
             ],
             &[0, 0],
             1,
