@@ -20,8 +20,11 @@ MRI segmentation).  Contour kinds:
   mbn  the same with the collinear points removed
 The manifest has one entry a case: name, path, shells (the solid's topology as
 [[genus, is_cavity], ...]), exp (= shells when every feature of the solid spans at least
-3 pixels and 3 slice spacings, else null: then only crashes and mesh checks are judged),
-and the parameters.  Needs numpy.
+3 pixels and 3 slice spacings, else null: then only crashes and mesh checks are judged;
+plus one genus-0 shell for each small island that overlaps nothing on the adjacent levels,
+`isolated_islands`, of which `touching_islands` come within 0.05 pixel of a region there
+in projection and may or may not be shells of their own: they are not in exp, and the judge
+allows up to that many extra genus-0 shells), and the parameters.  Needs numpy.
 """
 import json, math, os, sys
 import numpy as np
@@ -275,6 +278,93 @@ def make_case(shape, kind, ori, n, dzpx):
         levels.append((z, loops))
     return levels, topo, feats, px, dz
 
+def poly_area(c):
+    P = np.asarray(c); Q = np.roll(P, -1, axis=0)
+    return abs(float(np.sum(P[:, 0] * Q[:, 1] - Q[:, 0] * P[:, 1]))) / 2
+
+def in_contours(px_, py_, cs):
+    """even-odd: sample points inside the region bounded by the contours cs."""
+    k = np.zeros(px_.shape, bool)
+    for c in cs:
+        P = np.asarray(c); Q = np.roll(P, -1, axis=0)
+        for (x0, y0), (x1, y1) in zip(P, Q):
+            if y0 == y1:
+                continue
+            m = (y0 > py_) != (y1 > py_)
+            if m.any():
+                k[m] ^= px_[m] < x0 + (py_[m] - y0) * (x1 - x0) / (y1 - y0)
+    return k
+
+def bbox(c):
+    xs = [p[0] for p in c]; ys = [p[1] for p in c]
+    return min(xs), min(ys), max(xs), max(ys)
+
+def isolated_islands(levels, px, small=20.0, thr=0.1):
+    """Small regions (outer contours of area < `small` px^2, holes of their own aside) that,
+    alone or with other small regions they overlap on the adjacent levels, overlap no large
+    region there by at least `thr` of the smaller area: each such group is a shell of its own
+    (the PSM caps a region that maps to nothing; it is not joined to the body).  Returns
+    the number of such groups, and how many of them come within 0.05 pixel of a region of an
+    adjacent level (touching it in projection: whether the PSM joins those or caps them is not
+    clear-cut, so each of them may or may not be a shell of its own)."""
+    info = []          # per level: list of (contour, bbox, area, depth)
+    for z, loops in levels:
+        bbs = [bbox(c) for c in loops]
+        li = []
+        for a, c in enumerate(loops):
+            x, y = c[0]
+            d = 0
+            for b, e in enumerate(loops):
+                if b != a and bbs[b][0] <= x <= bbs[b][2] and bbs[b][1] <= y <= bbs[b][3]:
+                    d += bool(in_contours(np.array([x]), np.array([y]), [e])[0])
+            li.append((c, bbs[a], poly_area(c), d))
+        info.append(li)
+    smalls = [(k, a) for k, li in enumerate(info) for a, (c, bb, ar, d) in enumerate(li)
+              if d % 2 == 0 and ar < small * px * px]
+    par = {s: s for s in smalls}
+    def find(s):
+        while par[s] != s:
+            par[s] = par[par[s]]; s = par[s]
+        return s
+    attached = set(); touching = set()
+    m = 0.05 * px
+    for k, a in smalls:
+        c, bb, ar, d = info[k][a]
+        n = 24
+        gx = np.linspace(bb[0], bb[2], n + 2)[1:-1]; gy = np.linspace(bb[1], bb[3], n + 2)[1:-1]
+        X, Y = np.meshgrid(gx, gy); X = X.ravel(); Y = Y.ravel()
+        # a margin of 0.05 pixel around the bounding box: does a neighbour's region come that close?
+        Xm, Ym = np.meshgrid(np.linspace(bb[0] - m, bb[2] + m, n + 3), np.linspace(bb[1] - m, bb[3] + m, n + 3))
+        Xm = Xm.ravel(); Ym = Ym.ravel()
+        ring = (Xm < bb[0]) | (Xm > bb[2]) | (Ym < bb[1]) | (Ym > bb[3])
+        Xm, Ym = Xm[ring], Ym[ring]
+        inA = in_contours(X, Y, [c])
+        X, Y = X[inA], Y[inA]
+        cell = (bb[2] - bb[0]) * (bb[3] - bb[1]) / (n * n)
+        for j in (k - 1, k + 1):
+            if not 0 <= j < len(info):
+                continue
+            for b, (e, eb, ear, ed) in enumerate(info[j]):
+                if ed % 2 or eb[2] < bb[0] or eb[0] > bb[2] or eb[3] < bb[1] or eb[1] > bb[3]:
+                    continue
+                # the region of outer contour e: inside e and inside none of the holes directly in it
+                holes = [h for h, hb, ha, hd in info[j] if hd == ed + 1 and hb[0] >= eb[0] and hb[2] <= eb[2]
+                         and hb[1] >= eb[1] and hb[3] <= eb[3]]
+                inB = in_contours(X, Y, [e] + holes)
+                ov = float(inB.sum()) * cell
+                if in_contours(Xm, Ym, [e] + holes).any():
+                    touching.add((k, a))
+                if ov >= thr * min(ar, ear):
+                    if (j, b) in par:
+                        par[find((j, b))] = find((k, a))
+                    else:
+                        attached.add((k, a))
+    groups = {}
+    for s in smalls:
+        groups.setdefault(find(s), []).append(s)
+    iso = [g for g in groups.values() if not any(s in attached for s in g)]
+    return len(iso), sum(1 for g in iso if any(s in touching for s in g))
+
 def write_slc(path, levels):
     with open(path, 'w') as fh:
         fh.write('SLC 0\nS %d\n' % len(levels))
@@ -315,8 +405,11 @@ def main():
         write_slc(path, levels)
         npts = sum(len(l) for _, ls in levels for l in ls)
         ncont = sum(len(ls) for _, ls in levels)
+        iso, touch = isolated_islands(levels, px)
+        ok = features_ok(feats, px, dz)
         man.append(dict(name=name, path=path, shells=topo,
-                        exp=topo if features_ok(feats, px, dz) else None,
+                        exp=(topo + [[0, False]] * (iso - touch)) if ok else None, isolated_islands=iso,
+                        touching_islands=touch,
                         shape=shape, kind=kind, orient=o, px_across=n, dz_px=dzpx,
                         px_mm=px, dz_mm=dz, levels=len(levels), contours=ncont, points=npts))
     with open(os.path.join(outdir, 'manifest.json'), 'w') as fh:

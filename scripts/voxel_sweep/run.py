@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Run `delone reconstruct` on every case of a voxel-sweep manifest and judge it.
 
-Usage: run.py MANIFEST OUTJSON [NAME-FILTER]
+Usage: run.py MANIFEST OUTJSON [NAME-FILTER]   (REJUDGE=1: judge OUTJSON's records again)
 The binary is $DELONE_BIN (default /tmp/s19/delone_cur); meshes and stats go to out/ beside
 the manifest; two cases run at a time ($JOBS).  A case fails on a panic, a time-out (120 s),
 a refusal (non-zero exit), a mesh `delone check` refuses, and, where the manifest has an
@@ -28,7 +28,8 @@ def run_one(m, outd):
     r = dict(name=name, path=m['path'], rc=p.returncode, secs=round(time.time() - t0, 3),
              err=p.stderr[-3000:], err1=(p.stderr.strip().splitlines() or [''])[0],
              exp=m.get('exp'), shells_true=m.get('shells'))
-    for k in ('shape', 'kind', 'orient', 'px_across', 'dz_px', 'levels', 'contours', 'points'):
+    for k in ('shape', 'kind', 'orient', 'px_across', 'dz_px', 'levels', 'contours', 'points',
+              'isolated_islands', 'touching_islands'):
         r[k] = m.get(k)
     if os.path.exists(st):
         try:
@@ -60,6 +61,17 @@ def run_one(m, outd):
 def key(sh):
     return sorted((int(g), bool(v < 0)) for g, v in sh)
 
+def detail(exp, got):
+    """how the shells differ: total genus, number of solid shells, number of cavities."""
+    d = []
+    for what, f in (('genus', lambda l: sum(g for g, c in l)),
+                    ('shells', lambda l: sum(1 for g, c in l if not c)),
+                    ('cavities', lambda l: sum(1 for g, c in l if c))):
+        a, b = f(exp), f(got)
+        if a != b:
+            d.append(f"{what}{'+' if b > a else '-'}{abs(b - a)}")
+    return ' '.join(d) or 'genus per shell'
+
 def judge(r):
     fails = []
     err = r['err']
@@ -74,10 +86,15 @@ def judge(r):
             fails.append('check')
         if r['exp'] is not None:
             exp = sorted((int(g), bool(c)) for g, c in r['exp'])
-            got = key(r.get('shells') or [])
+            got = got0 = key(r.get('shells') or [])
+            # islands touching an adjacent level in projection may be capped apart or joined
+            for _ in range(r.get('touching_islands') or 0):
+                if got != exp and (0, False) in got and len(got) > len(exp):
+                    got = list(got); got.remove((0, False))
             if got != exp:
                 fails.append('topology')
-            if 'comps' in r and key(r['comps']) != got:
+                r['topology_detail'] = detail(exp, got)
+            if 'comps' in r and key(r['comps']) != got0:
                 fails.append('stats!=check')
     return fails
 
@@ -96,12 +113,23 @@ def main():
     os.makedirs(outd, exist_ok=True)
     t0 = time.time()
     res = []
-    with ThreadPoolExecutor(JOBS) as ex:
-        for r in ex.map(lambda m: run_one(m, outd), man):
-            r['fails'] = judge(r)
-            r['got'] = got_str(r)
-            res.append(r)
-    wall = time.time() - t0
+    if os.environ.get('REJUDGE'):     # judge the records of OUTJSON again against MANIFEST
+        old = json.load(open(outj)); wall = old['wall_seconds']
+        byname = {m['name']: m for m in man}
+        for r in old['results']:
+            if r['name'] in byname:
+                m = byname[r['name']]
+                r['exp'] = m.get('exp'); r['touching_islands'] = m.get('touching_islands')
+                r['isolated_islands'] = m.get('isolated_islands'); r.pop('topology_detail', None)
+                r['fails'] = judge(r); r['got'] = got_str(r)
+                res.append(r)
+    else:
+        with ThreadPoolExecutor(JOBS) as ex:
+            for r in ex.map(lambda m: run_one(m, outd), man):
+                r['fails'] = judge(r)
+                r['got'] = got_str(r)
+                res.append(r)
+        wall = time.time() - t0
     json.dump(dict(wall_seconds=wall, binary=BIN, results=res), open(outj, 'w'), indent=0)
     nf = [r for r in res if r['fails']]
     print(f"{len(res)} cases ({sum(1 for r in res if r['exp'] is not None)} with expected topology), "
@@ -116,6 +144,11 @@ def main():
         print(f'by {field}:')
         for k in sorted(tab, key=str):
             print(f'  {k}: ' + ', '.join(f'{a}={b}' for a, b in sorted(tab[k].items())))
+    print('topology failures by detail:', dict(Counter(r['topology_detail'] for r in res if 'topology_detail' in r)))
+    print('cases with isolated one-pixel islands (each expected as a shell of its own):',
+          sum(1 for r in res if r.get('isolated_islands')),
+          '; of them with islands touching an adjacent level in projection (may be joined):',
+          sum(1 for r in res if r.get('touching_islands')))
     print('forced places (sum):', sum(r.get('forced_places') or 0 for r in res),
           ' cases with forced places:', sum(1 for r in res if r.get('forced_places')),
           ' cases leaving the cross-sections:',
