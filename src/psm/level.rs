@@ -44,17 +44,24 @@ pub struct EvsVertices {
     pub one: Vec<Point2>,
     /// Of external triangles on two or more contours (between contours).
     pub two: Vec<Point2>,
-    /// Of `one`, those inside a hole (`skeleton::evs_points_in_holes`).
-    pub holes: Vec<Point2>,
-    /// The level's holes (inner walls).
-    pub hole_count: usize,
-    /// `holes` with the hole each lies in (`skeleton::evs_points_by_hole`).
+    /// Of `one`, those inside a hole, with the hole each lies in
+    /// (`skeleton::evs_points_by_hole`; sorted by point).
     pub by_hole: Vec<(u32, Point2)>,
-    /// The holes themselves (`skeleton::hole_polygons`).
+    /// The level's holes (inner walls, `skeleton::hole_polygons`).
     pub hole_polygons: Vec<(u32, Vec<Point2>)>,
 }
 
 impl EvsVertices {
+    /// The number of the level's holes.
+    pub fn hole_count(&self) -> usize {
+        self.hole_polygons.len()
+    }
+
+    /// The EVS vertices inside holes (of `one`), without their holes.
+    fn in_holes(&self) -> impl Iterator<Item = Point2> + '_ {
+        self.by_hole.iter().map(|&(_, p)| p)
+    }
+
     /// The holes of this level that go on into a level whose holes are `other`: those whose
     /// interior overlaps the interior of one of them ([`hole_overlaps`]).
     pub fn holes_going_on(&self, other: &[(u32, Vec<Point2>)]) -> Vec<u32> {
@@ -105,21 +112,17 @@ pub fn evs_vertices_of(
 ) -> Result<EvsVertices, SkeletonError> {
     let cls = skeleton::classify(tree, contours)?;
     let (one, two) = skeleton::evs_points_split(tree, &cls, contours);
-    let hole_count = skeleton::hole_count(tree, contours);
-    let by_hole = if hole_count > 0 {
-        skeleton::evs_points_by_hole(tree, &cls, contours)
-    } else {
+    let hole_polygons = skeleton::hole_polygons(tree, contours);
+    let by_hole = if hole_polygons.is_empty() {
         Vec::new()
+    } else {
+        skeleton::evs_points_by_hole(tree, &cls, contours)
     };
-    let mut holes: Vec<Point2> = by_hole.iter().map(|&(_, p)| p).collect();
-    holes.dedup_by(|p, q| crate::predicates::lex_cmp2(*p, *q).is_eq());
     Ok(EvsVertices {
         one,
         two,
-        holes,
-        hole_count,
         by_hole,
-        hole_polygons: skeleton::hole_polygons(tree, contours),
+        hole_polygons,
     })
 }
 
@@ -182,11 +185,11 @@ impl Candidates {
                 c.candidates.extend(e.one.iter().filter(|p| !is_on(p)));
             }
             if continuing_hole_candidates {
-                if capped && e.hole_count > own.hole_count {
-                    c.holes.extend_from_slice(&e.holes);
+                if capped && e.hole_count() > own.hole_count() {
+                    c.holes.extend(e.in_holes());
                 }
             } else {
-                c.holes.extend(e.holes.iter().filter(|p| !is_on(p)));
+                c.holes.extend(e.in_holes().filter(|p| !is_on(p)));
             }
             if n > contours {
                 c.bridging.extend_from_slice(&e.two);
@@ -509,7 +512,7 @@ impl LevelBuilder {
 
     /// The EVS vertices, within one contour and between contours
     /// (`skeleton::evs_points_split`), and of the first those inside a hole
-    /// (`skeleton::evs_points_in_holes`).
+    /// (`skeleton::evs_points_by_hole`); see [`evs_vertices_of`].
     pub fn evs_vertices(&self) -> Result<EvsVertices, LevelError> {
         evs_vertices_of(&self.tree, &self.contours).map_err(skel_err(self.z))
     }

@@ -219,8 +219,8 @@ pub struct Stats {
     /// Set when a result with forced repairs was redone with rule 2d and the redo kept
     /// (`psm::reconstruct_with`): the forced places without and with it.
     pub band_rule_redo: Option<[usize; 2]>,
-    /// EVS vertices inside a neighbour level's holes where the neighbour has no more holes
-    /// than the level (holes that go on), offered as internal points unless
+    /// EVS vertices inside a neighbour level's holes that go on into the level (overlap one of
+    /// its holes, `level::hole_overlaps`), offered as internal points unless
     /// `PsmOptions::continuing_hole_candidates` is off.
     pub continuing_hole_candidates: usize,
     /// Set when a result refused, or with forced repairs, was redone without those candidates
