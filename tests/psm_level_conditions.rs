@@ -272,14 +272,49 @@ fn very_thin_polygons() {
         &[vec![p(0.0, 0.0), p(1.0, 1e-4), p(1e3, 0.5), p(1.0, 2e-4)]],
     );
     // Thinner: the obtuse apex (1, 1e-9) faces the edge (1, 2e-9)–(0, 0) but its foot is
-    // 2e-18 from the endpoint, not representable: a typed error, not a loop or a panic.
+    // 2e-18 from the endpoint, not representable. The edge is then halved instead, and the
+    // halves again, towards the wedge's apex (0, 0), each half faced by an obtuse angle across
+    // the 1e-9 rad wedge, 52 times in a row at most (the mantissa's width): the 52nd half
+    // ends at 2^-52 (1, 2e-9), where the projection rounds onto that end and its typed error
+    // stands, not a loop, a panic or coordinates driven out of the exact range.
     let (mut tree, mut ids) = level(&[vec![p(0.0, 0.0), p(1.0, 1e-9), p(1e6, 0.5), p(1.0, 2e-9)]]);
+    let h = (-52f64).exp2();
     match satisfy_conditions(&mut tree, &mut ids, DEFAULT_MAX_ROUNDS) {
         Err(ConditionError::SplitPointExists { by, x, y, .. }) => {
-            assert_eq!((by, x, y), (AddedBy::Condition2, 1.0, 2e-9));
+            assert_eq!((by, x, y), (AddedBy::Condition2, h, 2e-9 * h));
         }
         other => panic!("expected SplitPointExists, got {other:?}"),
     }
+}
+
+/// Condition 2 where the apex's projection rounds onto an endpoint of the edge it faces: a
+/// contour corner a hair less than square, its short side 1e-9 long (a slicer's plane a
+/// hair from a mesh vertex writes such pairs; `delone slice` of a float32 mesh did). The
+/// edge is halved instead (`condition2_midpoints`), a few times, until no obtuse angle faces
+/// it; before, the level was refused (`SplitPointExists`).
+#[test]
+fn condition2_halves_an_edge_whose_foot_rounds_to_its_end() {
+    let p = Point2::new;
+    let (a, b) = (p(1.0, 1.0), p(4.0, 5.0));
+    // c = a + 1e-9 n + t d (n, d: the unit normal and direction of a → b), t between h²/|ab|
+    // (the angle at c obtuse) and an ulp (the foot rounds to a): searched among the f64
+    // neighbours of the rounded point, the conditions decided exactly.
+    let base = p(1.0 - 0.8e-9, 1.0 + 0.6e-9);
+    let c = (-64..=64)
+        .flat_map(|i| (-64..=64).map(move |j| (i, j)))
+        .map(|(i, j): (i64, i64)| {
+            let step = |v: f64, k: i64| f64::from_bits((v.to_bits() as i64 + k) as u64);
+            p(step(base.x, i), step(base.y, j))
+        })
+        .find(|&c| dot_sign(a, b, c) == Sign::Negative && projection(a, b, c) == a)
+        .expect("an apex whose foot rounds to a");
+    // c → a → b → d: the short side c–a, the corner at a, the edge a → b faced by c.
+    let contour = vec![c, a, b, p(0.0, 5.0)];
+    let (mut tree, mut ids) = level(std::slice::from_ref(&contour));
+    let stats = satisfy_conditions(&mut tree, &mut ids, DEFAULT_MAX_ROUNDS)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(stats.condition2_midpoints > 0, "{stats:?}");
+    refine_and_check("square corner, short side", &[contour]);
 }
 
 #[test]

@@ -9,9 +9,12 @@
 //!
 //! Condition 0/1 is enforced by splitting each contour edge that is not a Delone edge at its
 //! midpoint (Algorithm 4); condition 2 by splitting a contour edge at the orthogonal projection
-//! of the apex of an obtuse triangle in front of it (Algorithm 5). As in the thesis (§6.1) the
-//! loop checks condition 0/1 before condition 2 in every round and repeats until neither adds a
-//! point.
+//! of the apex of an obtuse triangle in front of it (Algorithm 5), or at the edge's midpoint
+//! where that projection rounds onto an endpoint of the edge and the apex is a vertex of the
+//! same contour (a corner almost square with a vertex a hair from its end; at most 52 such
+//! halvings in a row, `MAX_HALVINGS`, and two such chains per contour vertex in a run). As in
+//! the thesis (§6.1) the loop checks condition 0/1 before condition 2 in every round and
+//! repeats until neither adds a point.
 //!
 //! # Contours
 //! A level's contours are given as cyclic lists of vertex ids of the level's
@@ -45,7 +48,8 @@
 //! # Termination
 //! The loop is capped at `max_rounds` rounds ([`DEFAULT_MAX_ROUNDS`]); reaching the cap is the
 //! typed error [`ConditionError::RoundLimit`]. A constructed point that coincides with an
-//! existing vertex (an edge too short to be split in f64) is [`ConditionError::SplitPointExists`].
+//! existing vertex (an edge too short to be split in f64, or a projection rounding onto an end
+//! after `MAX_HALVINGS` halvings: a wedge of 1e-9 rad) is [`ConditionError::SplitPointExists`].
 
 use crate::delone_tree::{DeloneError, DeloneTree, Location, VertexId};
 use crate::predicates::dot::{two_diff, two_prod, two_sum};
@@ -91,6 +95,9 @@ pub struct ConditionStats {
     pub condition01_points: usize,
     /// Points added for condition 2.
     pub condition2_points: usize,
+    /// Of those, edge midpoints instead of the apex's projection, which rounded to an endpoint
+    /// of the edge.
+    pub condition2_midpoints: usize,
     /// Added points that do not lie exactly on the line of the edge they split (rounding).
     pub off_line_points: usize,
     /// Every added vertex, in insertion order, with the condition it was added for.
@@ -104,6 +111,7 @@ impl ConditionStats {
         self.rounds01 += other.rounds01;
         self.condition01_points += other.condition01_points;
         self.condition2_points += other.condition2_points;
+        self.condition2_midpoints += other.condition2_midpoints;
         self.off_line_points += other.off_line_points;
         self.added.extend_from_slice(&other.added);
     }
@@ -426,7 +434,20 @@ struct Refiner<'t> {
     q01: Queue,
     q2: Queue,
     stats: ConditionStats,
+    /// Per vertex: how many condition-2 midpoint halvings in a row made it (0: any other
+    /// vertex); see [`MAX_HALVINGS`].
+    halvings: Vec<u8>,
+    /// How many condition-2 halvings the run may make: two chains of [`MAX_HALVINGS`] per
+    /// contour vertex at the start (one on each side of a corner).
+    halving_budget: usize,
 }
+
+/// At most this many condition-2 midpoints in a row (each halving an edge one of whose ends
+/// the previous one made): after 52 halvings, the width of an f64 mantissa, a half is below the
+/// ulp of the edge it came from. A thin wedge (two contour edges 1e-9 rad apart) would
+/// otherwise halve its edges towards the apex until the coordinates leave the exact range;
+/// past the cap the projection is used and its typed error stands.
+const MAX_HALVINGS: u8 = 52;
 
 impl<'t> Refiner<'t> {
     fn new(
@@ -440,6 +461,10 @@ impl<'t> Refiner<'t> {
             q01: Queue::default(),
             q2: Queue::default(),
             stats: ConditionStats::default(),
+            halvings: Vec::new(),
+            halving_budget: 2
+                * MAX_HALVINGS as usize
+                * contours.iter().map(Vec::len).sum::<usize>(),
         };
         for c in contours {
             for v in c {
@@ -601,8 +626,17 @@ impl<'t> Refiner<'t> {
     }
 
     /// The condition-2 split point of the Delone edge `tail → head`, if an obtuse angle faces
-    /// it (left triangle first, as in Algorithm 5).
-    fn condition2_point(&self, tail: u32, head: u32) -> Option<Point2> {
+    /// it (left triangle first, as in Algorithm 5): the apex's projection, or the edge's
+    /// midpoint where the projection rounds onto an endpoint and the apex is a vertex of the
+    /// same contour (a corner almost square with a vertex a hair from its end: a slicer's
+    /// plane a hair from a mesh vertex writes such pairs), within the run's budget (two chains
+    /// of [`MAX_HALVINGS`] per contour vertex). Any other apex keeps the projection's error: an internal
+    /// point (which `skeleton` answers by the level's non-encroaching internal points only), or
+    /// another contour a hair away (two rings 7e-12 apart halved each other's edges for minutes
+    /// before the budget). Halving the edge is a refinement as good; the loop goes on until the angle no
+    /// longer faces a contour edge (once the half is shorter than the apex's distance over the
+    /// cosine of the angle, a few rounds), counted in `condition2_midpoints`.
+    fn condition2_point(&self, tail: u32, head: u32) -> Option<(Point2, bool)> {
         let e = self.tree.edge(VertexId(tail), VertexId(head))?;
         let pa = self.pt(tail);
         let pb = self.pt(head);
@@ -610,10 +644,26 @@ impl<'t> Refiner<'t> {
             let c = self.apex(t, tail, head);
             let pc = self.pt(c);
             if is_obtuse_at(pa, pb, pc) {
-                return Some(projection(pa, pb, pc));
+                let p = projection(pa, pb, pc);
+                let halve = (p == pa || p == pb)
+                    && self.links.contour.get(c as usize)
+                        == Some(&self.links.contour[tail as usize])
+                    && self.halving(tail, head) < MAX_HALVINGS
+                    && self.stats.condition2_midpoints < self.halving_budget;
+                return Some(if halve {
+                    (midpoint(pa, pb), true)
+                } else {
+                    (p, false)
+                });
             }
         }
         None
+    }
+
+    /// The halvings in a row that made the ends of the edge `tail → head` (the larger).
+    fn halving(&self, tail: u32, head: u32) -> u8 {
+        let h = |v: u32| self.halvings.get(v as usize).copied().unwrap_or(0);
+        h(tail).max(h(head))
     }
 
     fn run(&mut self, max_rounds: usize, with_condition2: bool) -> Result<(), ConditionError> {
@@ -632,8 +682,8 @@ impl<'t> Refiner<'t> {
                     self.q2.push(tail);
                     continue;
                 }
-                if let Some(p) = self.condition2_point(tail, head) {
-                    points.push((tail, p));
+                if let Some((p, halved)) = self.condition2_point(tail, head) {
+                    points.push((tail, p, halved));
                 }
             }
             if points.is_empty() && self.q01.items.is_empty() {
@@ -641,7 +691,7 @@ impl<'t> Refiner<'t> {
             }
             if rounds_left == 0 {
                 let pending2 = points.len();
-                for (tail, _) in &points {
+                for (tail, _, _) in &points {
                     self.q2.push(*tail);
                 }
                 return Err(ConditionError::RoundLimit {
@@ -652,8 +702,16 @@ impl<'t> Refiner<'t> {
             }
             rounds_left -= 1;
             self.stats.rounds += 1;
-            for (tail, p) in points {
-                self.split(tail, p, AddedBy::Condition2)?;
+            for (tail, p, halved) in points {
+                let depth = self.halving(tail, self.links.next[tail as usize]);
+                let m = self.split(tail, p, AddedBy::Condition2)?;
+                if halved {
+                    self.stats.condition2_midpoints += 1;
+                    if self.halvings.len() <= m as usize {
+                        self.halvings.resize(m as usize + 1, 0);
+                    }
+                    self.halvings[m as usize] = depth + 1;
+                }
             }
         }
     }
