@@ -1241,6 +1241,72 @@ fn turned_grid_of_l_shapes_joins_without_a_handle() {
     }
 }
 
+/// A pixel island inside the next level's region joins it (rule 3b of `psm::elimination`):
+/// two two-level windows of the voxel sweep (tests/data/slc/README.md) where a 4- or 6-point
+/// island touches the boundary of the region above at a corner. Rules 2b and 3 had cut it off
+/// the slab and it was capped apart, a third shell.
+#[test]
+fn an_island_inside_the_next_level_joins_it() {
+    for name in ["island_under_region_a.slc", "island_under_region_b.slc"] {
+        let stack = ContourStack {
+            levels: test_slc(name).levels,
+        };
+        let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(r.stats.shells.len(), 2, "{name}: {:?}", r.stats.shells);
+        assert_genus(&r, &[0, 0]);
+        assert!(r.stats.shells.iter().all(|s| s.volume > 0.0), "{name}");
+        assert!(r.stats.elimination.island_restored > 0, "{name}");
+        assert_eq!(r.stats.repairs.forced_places, 0, "{name}");
+        let missing = cross_section_defects(&stack, &r).vertices_missing;
+        assert!(missing.is_empty(), "{name}: {missing:?}");
+        assert!(r.report.is_ok(), "{name}: {:?}", r.report);
+    }
+    // The whole stack of the first window: a drilled sphere, genus 1.
+    let stack = ContourStack {
+        levels: test_slc("tunnel_45_pixels_n10.slc").levels,
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(r.stats.shells.len(), 1, "{:?}", r.stats.shells);
+    assert_genus(&r, &[1]);
+    assert!(r.stats.elimination.island_restored > 0);
+    assert!(r.report.is_ok(), "{:?}", r.report);
+}
+
+/// A float32 mesh sliced a hair from its vertices (tests/data/slc/README.md): contours with
+/// two points 8.5e-9 apart at a corner a hair less than square, where condition 2's split
+/// point (the apex's projection) rounds onto the edge's end. The edge is halved instead
+/// (`psm::conditions`); the stack was refused before.
+#[test]
+fn a_slice_a_hair_from_mesh_vertices_reconstructs() {
+    let stack = ContourStack {
+        levels: test_slc("twisted_star_z40.slc").levels,
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(r.stats.shells.len(), 1, "{:?}", r.stats.shells);
+    assert_genus(&r, &[0]);
+    assert!(r.report.is_ok(), "{:?}", r.report);
+    let missing = cross_section_defects(&stack, &r).vertices_missing;
+    assert!(missing.is_empty(), "{missing:?}");
+}
+
+/// A hole that goes through the stack is a tunnel, whatever the redos prefer: a turned
+/// octagonal tube shifted by 0.6 of its radius over two levels (tests/data/slc/README.md) came
+/// out of genus 0 — the redo without rule 2c closed the tube and was kept for its lower
+/// genus. `level::through_holes` counts the chains of overlapping holes from the first level
+/// to the last (here 1), and no redo below that genus is kept.
+#[test]
+fn a_hole_through_the_stack_stays_a_tunnel() {
+    let stack = ContourStack {
+        levels: test_slc("tube_shifted_turned.slc").levels,
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(r.stats.through_holes, 1);
+    assert_eq!(r.stats.shells.len(), 1, "{:?}", r.stats.shells);
+    assert_genus(&r, &[1]);
+    assert!(r.stats.shells[0].volume > 0.0);
+    assert!(r.report.is_ok(), "{:?}", r.report);
+}
+
 /// Holes that move between levels (sweep cases `ho_n32_shift0.6_tube2__a1`,
 /// `ho_n32_jump_AB__a1`, `ho_n32_jump_ABA__a1`, `ho_n32_jump_ABA__a100` and
 /// `ho_n8_jump_ABA__r1i` of

@@ -92,6 +92,21 @@
 //!    (two T1 sharing a vertical face: adjacent bases with the same apex; the JVD's Ti–Ti
 //!    edges); a group with no face shared with a kept T12 is eliminated.
 //!
+//!    **3b. Islands inside the other level** (ours): rules 2b and 3 can cut a small contour
+//!    off the slab although it lies inside the other level's material. A pixel island that
+//!    touches the boundary of the region above (marching squares put both levels' vertices on
+//!    the same grid, so the island's corner lies under a vertex of that boundary): its Ti all
+//!    have that boundary vertex as apex, and the T12 joining its edges to the region's edges
+//!    there sit, in the fan of the region's contour edge, after the T12 of the gap between the
+//!    island and the rest of the level — rule 2b detaches them, rule 3 then drops the Ti, and
+//!    the island was capped apart (an extra shell; `scripts/voxel_sweep`). So a contour left
+//!    with no kept tetrahedron on its side of the slab (no kept Ti on a triangle, no kept T12
+//!    on an edge, with one of its vertices), none of whose vertices lies strictly outside the
+//!    other level's material (exact visibility walk), gets back the Ti groups rule 3
+//!    eliminated on its triangles and the T12 next to them that rule 2b detached while their
+//!    fan on the island's side held them attached (`island_restored`). The contour edge whose
+//!    fan then has two kept runs is left to the repairs of `assembly`.
+//!
 //! "Keep the bases of the Ti tetrahedra eliminated for non-solid connections" (§6.4, §11.2.1):
 //! the surface is assembled as the boundary of the union of the kept tetrahedra of all slabs
 //! (see `assembly`), so the base of such a tetrahedron is a surface face exactly when the
@@ -144,6 +159,10 @@ pub struct EliminationCounts {
     pub t12_band: usize,
     pub non_solid_t1: usize,
     pub non_solid_t2: usize,
+    /// Rule 3b: tetrahedra given back to a contour that kept none in the slab although it lies
+    /// inside the other level's material (Ti of rule 3, T12 of rule 2b; counted as kept, not
+    /// in those rules' counts).
+    pub island_restored: usize,
     pub kept_t1: usize,
     pub kept_t2: usize,
     pub kept_t12: usize,
@@ -161,6 +180,7 @@ impl EliminationCounts {
         self.t12_band += o.t12_band;
         self.non_solid_t1 += o.non_solid_t1;
         self.non_solid_t2 += o.non_solid_t2;
+        self.island_restored += o.island_restored;
         self.kept_t1 += o.kept_t1;
         self.kept_t2 += o.kept_t2;
         self.kept_t12 += o.kept_t12;
@@ -277,7 +297,7 @@ pub fn eliminate(
         fate.push(f);
     }
     // Rule 2b.
-    detach_fans(lo, hi, tets, &mut fate, &mut c);
+    let attached = detach_fans(lo, hi, tets, &mut fate, &mut c);
     // Rule 3: Ti groups by the slab's face adjacency (each face once, from its lower id).
     let mut parent: Vec<u32> = (0..tets.len() as u32).collect();
     let mut anchored = vec![false; tets.len()];
@@ -333,6 +353,18 @@ pub fn eliminate(
             }
         }
     }
+    // Rule 3b: it gives back only what rule 3 eliminated.
+    if c.non_solid_t1 + c.non_solid_t2 == 0 {
+        return (fate, c);
+    }
+    let [t1, t2, t12] = restore_islands(lo, hi, tets, &mut fate, &mut parent, &attached);
+    c.non_solid_t1 -= t1;
+    c.non_solid_t2 -= t2;
+    c.t12_detached -= t12;
+    c.kept_t1 += t1;
+    c.kept_t2 += t2;
+    c.kept_t12 += t12;
+    c.island_restored += t1 + t2 + t12;
     (fate, c)
 }
 
@@ -582,6 +614,95 @@ fn bisector_crossing(a: Point2, b: Point2, c: Point2, d: Point2) -> Option<Point
     Some(Point2::new(fit(v.x)?, fit(v.y)?))
 }
 
+/// Rule 3b (module docs): a contour of either level left with no kept tetrahedron on its side
+/// of the slab (no kept Ti on a triangle, no kept T12 on an edge, with one of its vertices),
+/// none of whose vertices lies strictly outside the other level's material, gets back the Ti
+/// groups rule 3 eliminated on its triangles, with the T12 next to them that rule 2b detached
+/// although their fan on this contour's side holds them attached (`attached`). Returns the
+/// numbers of T1, T2 and T12 given back.
+fn restore_islands(
+    lo: &RefinedLevel,
+    hi: &RefinedLevel,
+    tets: &[Tet],
+    fate: &mut [Fate],
+    parent: &mut [u32],
+    attached: &[bool],
+) -> [usize; 3] {
+    let n1 = lo.points.len();
+    let mut touched = vec![false; n1 + hi.points.len()];
+    for (t, f) in tets.iter().zip(fate.iter()) {
+        if *f != Fate::Kept {
+            continue;
+        }
+        match t.kind {
+            TetKind::T1 => lo.triangles[t.base as usize]
+                .iter()
+                .for_each(|&v| touched[v as usize] = true),
+            TetKind::T2 => hi.triangles[t.base as usize]
+                .iter()
+                .for_each(|&v| touched[n1 + v as usize] = true),
+            TetKind::T12 => {
+                t.e1.iter().for_each(|&v| touched[v as usize] = true);
+                t.e2.iter().for_each(|&v| touched[n1 + v as usize] = true);
+            }
+        }
+    }
+    // Slab ids of the vertices of the contours to give their tetrahedra back.
+    let mut islands: Vec<u32> = Vec::new();
+    for (lv, other, off) in [(lo, hi, 0), (hi, lo, n1)] {
+        let Some(&(a, b)) = other.contour_edges.iter().next() else {
+            continue;
+        };
+        for contour in &lv.contours {
+            if contour.iter().any(|&v| touched[off + v as usize])
+                || contour
+                    .iter()
+                    .any(|&v| other.strictly_outside_from(lv.points[v as usize], a, b))
+            {
+                continue;
+            }
+            islands.extend(contour.iter().map(|&v| (off + v as usize) as u32));
+        }
+    }
+    if islands.is_empty() {
+        return [0; 3];
+    }
+    islands.sort_unstable();
+    let on_island = |t: &Tet| -> bool {
+        let base: &[u32] = match t.kind {
+            TetKind::T1 => &lo.triangles[t.base as usize],
+            TetKind::T2 => &hi.triangles[t.base as usize],
+            TetKind::T12 => return false,
+        };
+        let off = if t.kind == TetKind::T1 { 0 } else { n1 as u32 };
+        base.iter()
+            .any(|&v| islands.binary_search(&(v + off)).is_ok())
+    };
+    let mut roots: Vec<u32> = (0..tets.len())
+        .filter(|&i| fate[i] == Fate::NonSolidConnection && on_island(&tets[i]))
+        .map(|i| find(parent, i as u32))
+        .collect();
+    roots.sort_unstable();
+    roots.dedup();
+    let mut given = [0; 3];
+    for i in 0..tets.len() {
+        if fate[i] != Fate::NonSolidConnection
+            || roots.binary_search(&find(parent, i as u32)).is_err()
+        {
+            continue;
+        }
+        fate[i] = Fate::Kept;
+        given[if tets[i].kind == TetKind::T1 { 0 } else { 1 }] += 1;
+        for &b in &tets[i].nb {
+            if b != NO_TET && fate[b as usize] == Fate::Detached && attached[b as usize] {
+                fate[b as usize] = Fate::Kept;
+                given[2] += 1;
+            }
+        }
+    }
+    given
+}
+
 /// Rule 2b (module docs): around a contour edge of either level, the slab's tetrahedra form a
 /// fan from the Ti on the edge's internal triangle through T12 tetrahedra to the Ti on its
 /// external triangle (linked by their faces through the edge). The kept tetrahedra must be one
@@ -593,7 +714,7 @@ fn detach_fans(
     tets: &[Tet],
     fate: &mut [Fate],
     c: &mut EliminationCounts,
-) {
+) -> Vec<bool> {
     let n1 = lo.points.len() as u32;
     // Ti by base triangle, per level.
     let mut t1_of = vec![NO_TET; lo.triangles.len()];
@@ -606,6 +727,7 @@ fn detach_fans(
         }
     }
     let sides = [(lo, &t1_of, true), (hi, &t2_of, false)];
+    let mut attached = vec![false; tets.len()];
     for (lv, ti_of, lower) in sides {
         let own = if lower { 0 } else { n1 };
         for &(a, b) in &lv.contour_edges {
@@ -655,6 +777,8 @@ fn detach_fans(
                     }
                 } else if fate[next as usize] != Fate::Kept {
                     cut = true;
+                } else {
+                    attached[next as usize] = true;
                 }
                 at = next;
                 slot = s;
@@ -662,4 +786,5 @@ fn detach_fans(
             }
         }
     }
+    attached
 }

@@ -67,40 +67,187 @@ impl EvsVertices {
     pub fn holes_going_on(&self, other: &[(u32, Vec<Point2>)]) -> Vec<u32> {
         self.hole_polygons
             .iter()
-            .filter(|(h, poly)| {
-                let inner: Vec<Point2> = self
-                    .by_hole
-                    .iter()
-                    .filter(|(k, _)| k == h)
-                    .map(|&(_, p)| p)
-                    .collect();
-                other.iter().any(|(_, q)| hole_overlaps(poly, &inner, q))
-            })
+            .filter(|(_, poly)| other.iter().any(|(_, q)| hole_overlaps(poly, q)))
             .map(|&(h, _)| h)
             .collect()
     }
 }
 
-/// Exact: does the interior of the simple polygon `p` overlap that of `q`? `inner`: points
-/// strictly inside `p` (its EVS vertices), which decide for two polygons with the same
-/// vertices. Yes when a vertex or inner point of `p` lies strictly inside `q`, a vertex of `q`
-/// strictly inside `p`, or two edges cross properly; polygons that only touch do not overlap.
-pub fn hole_overlaps(p: &[Point2], inner: &[Point2], q: &[Point2]) -> bool {
+/// The holes that go through a stack: chains of holes (inner walls) of adjacent levels whose
+/// interiors overlap ([`hole_overlaps`]), from the first level with contours to
+/// the last (`evs`: every level's EVS vertices, in stack order; `has_contours`: whether each
+/// level has any). Each such chain is a tunnel
+/// from the solid's bottom face to its top face, so a reconstruction of the stack has at least
+/// this genus (summed over its shells): `psm::reconstruct_with` keeps no redo of lower genus.
+/// The count is of connected components of the overlap graph (a hole that splits on the way
+/// is one chain: the bound stays a lower bound).
+pub fn through_holes(evs: &[EvsVertices], has_contours: &[bool]) -> usize {
+    let used: Vec<usize> = (0..evs.len().min(has_contours.len()))
+        .filter(|&i| has_contours[i])
+        .collect();
+    let (Some(&first), Some(&last)) = (used.first(), used.last()) else {
+        return 0;
+    };
+    if first == last || evs[first].hole_count() == 0 || evs[last].hole_count() == 0 {
+        return 0;
+    }
+    // Union–find over (level, hole) nodes, numbered level by level.
+    let mut base = vec![0usize; evs.len() + 1];
+    for (i, e) in evs.iter().enumerate() {
+        base[i + 1] = base[i] + e.hole_count();
+    }
+    let mut sets = crate::mesh::halfedge::UnionFind::new(base[evs.len()]);
+    for i in first..last {
+        let (lo, hi) = (&evs[i], &evs[i + 1]);
+        for (a, (_, pa)) in lo.hole_polygons.iter().enumerate() {
+            for (b, (_, pb)) in hi.hole_polygons.iter().enumerate() {
+                if hole_overlaps(pa, pb) {
+                    sets.union((base[i] + a) as u32, (base[i + 1] + b) as u32);
+                }
+            }
+        }
+    }
+    let mut roots = |level: usize| -> Vec<u32> {
+        let mut r: Vec<u32> = (base[level]..base[level + 1])
+            .map(|x| sets.find(x as u32))
+            .collect();
+        r.sort_unstable();
+        r.dedup();
+        r
+    };
+    let (bottom, top) = (roots(first), roots(last));
+    bottom
+        .iter()
+        .filter(|r| top.binary_search(r).is_ok())
+        .count()
+}
+
+/// Exact: do the interiors of the simple polygons `p` and `q` (either orientation) overlap?
+/// Yes when two edges cross properly, when a piece of one boundary lies strictly inside the
+/// other polygon, or when the two boundaries are the same curve (the same region); polygons
+/// that only touch, at vertices or along edges, do not overlap. Each edge of one polygon is cut
+/// at the other's vertices lying on it; without a proper crossing each open piece then lies
+/// wholly inside the other polygon, outside it or on its boundary, which exact `orient2d` tests
+/// decide at the piece's start ([`piece_against`]). Complete: if the interiors overlap and
+/// neither boundary enters the other's interior, each interior lies in the other, so the two
+/// are one region and every piece lies on the other's boundary.
+pub fn hole_overlaps(p: &[Point2], q: &[Point2]) -> bool {
+    if p.len() < 3 || q.len() < 3 {
+        return false;
+    }
     let (bp, bq) = (bbox(p), bbox(q));
     if bp[2] < bq[0] || bq[2] < bp[0] || bp[3] < bq[1] || bq[3] < bp[1] {
         return false;
     }
+    // The common case first (holes that go on overlap widely): a vertex of one strictly
+    // inside the other.
     let inside = |x: &Point2, poly: &[Point2]| point_in_polygon(*x, poly) == Some(true);
-    if p.iter().chain(inner).any(|x| inside(x, q)) || q.iter().any(|x| inside(x, p)) {
+    if p.iter().any(|x| inside(x, q)) || q.iter().any(|x| inside(x, p)) {
         return true;
     }
-    (0..p.len()).any(|i| {
+    let crossing = (0..p.len()).any(|i| {
         let (a, b) = (p[i], p[(i + 1) % p.len()]);
         (0..q.len()).any(|j| {
             crate::predicates::segment_intersection(a, b, q[j], q[(j + 1) % q.len()])
                 == crate::predicates::SegmentIntersection::Proper
         })
-    })
+    });
+    if crossing {
+        return true;
+    }
+    let (inside, on_boundary) = boundary_against(p, q);
+    inside || on_boundary || boundary_against(q, p).0
+}
+
+/// Where an open piece of one polygon's boundary lies against another polygon.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Piece {
+    Inside,
+    Outside,
+    Boundary,
+}
+
+/// The boundary of `p` against `q` (no proper crossing between them): whether a piece lies
+/// strictly inside `q`, and whether every piece lies on `q`'s boundary.
+fn boundary_against(p: &[Point2], q: &[Point2]) -> (bool, bool) {
+    let ccw = match polygon_orientation(q) {
+        Sign::Positive => true,
+        Sign::Negative => false,
+        Sign::Zero => return (false, false),
+    };
+    let mut all_on = true;
+    for i in 0..p.len() {
+        let (a, b) = (p[i], p[(i + 1) % p.len()]);
+        let mut cuts: Vec<Point2> = q
+            .iter()
+            .copied()
+            .filter(|v| *v != a && *v != b && crate::predicates::on_segment(a, b, *v))
+            .collect();
+        cuts.sort_by(|u, v| crate::predicates::cmp_along(a, b, *u, *v));
+        cuts.dedup();
+        let mut from = a;
+        for to in cuts.into_iter().chain(std::iter::once(b)) {
+            match piece_against(from, to, q, ccw) {
+                Piece::Inside => return (true, false),
+                Piece::Outside => all_on = false,
+                Piece::Boundary => {}
+            }
+            from = to;
+        }
+    }
+    (false, all_on)
+}
+
+/// The open segment `(u, v)`, which meets no vertex of `q` and crosses none of its edges
+/// properly, against `q` (`ccw`: its orientation): decided at `u` — at a vertex of `q` by the
+/// direction to `v` against the interior angle there, on an edge of `q` by the side of `v`,
+/// elsewhere by the even–odd test of `u`.
+fn piece_against(u: Point2, v: Point2, q: &[Point2], ccw: bool) -> Piece {
+    let n = q.len();
+    let interior = |s: Sign| s == if ccw { Sign::Positive } else { Sign::Negative };
+    if let Some(k) = q.iter().position(|&x| x == u) {
+        // Traversed with the interior on the left.
+        let (prev, next) = if ccw {
+            (q[(k + n - 1) % n], q[(k + 1) % n])
+        } else {
+            (q[(k + 1) % n], q[(k + n - 1) % n])
+        };
+        let (o1, o2) = (orient2d(prev, u, v), orient2d(u, next, v));
+        let along = |w: Point2, o: Sign| {
+            o == Sign::Zero && crate::predicates::dot_sign(w, v, u) == Sign::Positive
+        };
+        if along(next, o2) || along(prev, o1) {
+            return Piece::Boundary;
+        }
+        let left = |o: Sign| o == Sign::Positive;
+        let inside = if orient2d(prev, u, next) == Sign::Positive {
+            left(o1) && left(o2)
+        } else {
+            left(o1) || left(o2)
+        };
+        return if inside {
+            Piece::Inside
+        } else {
+            Piece::Outside
+        };
+    }
+    for j in 0..n {
+        let (c, d) = (q[j], q[(j + 1) % n]);
+        if crate::predicates::on_segment(c, d, u) {
+            let o = orient2d(c, d, v);
+            return if o == Sign::Zero {
+                Piece::Boundary
+            } else if interior(o) {
+                Piece::Inside
+            } else {
+                Piece::Outside
+            };
+        }
+    }
+    match point_in_polygon(u, q) {
+        Some(true) => Piece::Inside,
+        _ => Piece::Outside,
+    }
 }
 
 /// The EVS vertices of a classified level: within one contour and between contours
@@ -742,37 +889,113 @@ mod tests {
     use super::*;
     use crate::contour::Contour;
 
-    /// `hole_overlaps` against the cases it must tell apart: the same square (no vertex strictly
-    /// inside the other: its inner point decides), squares sharing an edge only, apart,
-    /// one inside the other, and a cross of two rectangles (no vertex of either inside the
-    /// other, only crossing edges).
+    /// `hole_overlaps` against the cases it must tell apart: the same square (either
+    /// orientation), squares sharing an edge, a corner or part of an edge only, apart, one
+    /// inside the other, overlaps along collinear edges with no vertex strictly inside the
+    /// other (pixel-aligned holes: missed before session 20), a vertex on an edge pointing in
+    /// or out, a reflex corner, and a cross of two rectangles (only crossing edges).
     #[test]
     fn hole_overlaps_decides_interior_overlap_exactly() {
         let p = Point2::new;
-        let sq = |x: f64, y: f64, s: f64| vec![p(x, y), p(x + s, y), p(x + s, y + s), p(x, y + s)];
+        let rect = |x: f64, y: f64, w: f64, h: f64| {
+            vec![p(x, y), p(x + w, y), p(x + w, y + h), p(x, y + h)]
+        };
+        let sq = |x: f64, y: f64, s: f64| rect(x, y, s, s);
         let a = sq(0.0, 0.0, 1.0);
-        let centre = [p(0.5, 0.5)];
-        assert!(hole_overlaps(&a, &centre, &a));
+        let mut cw = a.clone();
+        cw.reverse();
+        assert!(hole_overlaps(&a, &a), "the same polygon");
         assert!(
-            !hole_overlaps(&a, &[], &a),
-            "no inner point, same vertices: undecided = no"
+            hole_overlaps(&a, &cw),
+            "the same region, either orientation"
+        );
+        assert!(!hole_overlaps(&a, &sq(1.0, 0.0, 1.0)), "a shared edge");
+        assert!(!hole_overlaps(&a, &sq(1.0, 1.0, 1.0)), "a shared corner");
+        assert!(
+            !hole_overlaps(&a, &sq(1.0, 0.5, 1.0)),
+            "touching along part of an edge"
+        );
+        assert!(!hole_overlaps(&a, &sq(3.0, 0.0, 1.0)));
+        assert!(hole_overlaps(&a, &sq(-1.0, -1.0, 3.0)), "inside");
+        assert!(hole_overlaps(&sq(-1.0, -1.0, 3.0), &a), "around");
+        // Edges on the same lines, no vertex strictly inside the other, no proper crossing:
+        // the pixel-aligned case.
+        assert!(
+            hole_overlaps(&a, &sq(0.6, 0.0, 1.0)),
+            "shifted along collinear edges"
         );
         assert!(
-            !hole_overlaps(&a, &centre, &sq(1.0, 0.0, 1.0)),
-            "a shared edge"
+            hole_overlaps(&a, &rect(0.0, 0.0, 1.0, 2.0)),
+            "three edges shared"
         );
-        assert!(!hole_overlaps(&a, &centre, &sq(3.0, 0.0, 1.0)));
-        assert!(hole_overlaps(&a, &centre, &sq(-1.0, -1.0, 3.0)));
-        assert!(hole_overlaps(&sq(-1.0, -1.0, 3.0), &[p(0.5, 0.5)], &a));
-        let wide = vec![p(-2.0, 0.0), p(2.0, 0.0), p(2.0, 1.0), p(-2.0, 1.0)];
-        let tall = vec![p(0.0, -2.0), p(1.0, -2.0), p(1.0, 2.0), p(0.0, 2.0)];
-        let (w, t) = (
-            vec![p(-2.0, 0.0), p(2.0, 0.0), p(2.0, 1.0), p(-2.0, 1.0)],
-            vec![p(0.25, -2.0), p(0.75, -2.0), p(0.75, 2.0), p(0.25, 2.0)],
+        assert!(hole_overlaps(&a, &rect(0.0, 0.0, 0.5, 1.0)), "half of it");
+        // A vertex of one on an edge of the other, pointing in or out.
+        let tri_in = vec![p(0.5, 0.0), p(0.8, 0.5), p(0.2, 0.5)];
+        assert!(hole_overlaps(&a, &tri_in));
+        let tri_out = vec![p(0.5, 0.0), p(0.8, -0.5), p(0.2, -0.5)];
+        assert!(!hole_overlaps(&a, &tri_out));
+        // A reflex vertex: an L whose notch holds a square touching it at the corner.
+        let l = vec![
+            p(0.0, 0.0),
+            p(2.0, 0.0),
+            p(2.0, 1.0),
+            p(1.0, 1.0),
+            p(1.0, 2.0),
+            p(0.0, 2.0),
+        ];
+        assert!(!hole_overlaps(&l, &sq(1.0, 1.0, 1.0)), "in the notch");
+        assert!(
+            hole_overlaps(&l, &sq(0.5, 0.5, 1.0)),
+            "over the reflex corner"
         );
-        assert!(hole_overlaps(&w, &[], &t), "crossing edges only");
-        assert!(hole_overlaps(&wide, &[], &tall));
-        assert!(!hole_overlaps(&w, &[], &sq(5.0, 5.0, 1.0)));
+        let (w, t) = (rect(-2.0, 0.0, 4.0, 1.0), rect(0.25, -2.0, 0.5, 4.0));
+        assert!(hole_overlaps(&w, &t), "crossing edges only");
+        assert!(!hole_overlaps(&w, &sq(5.0, 5.0, 1.0)));
+    }
+
+    /// Chains of overlapping holes from the first level to the last are counted, one per
+    /// connected chain: a tube (1), a tube whose hole splits in two and merges again (still
+    /// 1), two tubes side by side (2), a blind hole, a bubble and a hole that jumps aside (0),
+    /// and levels without contours at either end do not count as first or last.
+    #[test]
+    fn through_holes_counts_chains_from_first_to_last_level() {
+        let p = Point2::new;
+        let sq = |x: f64, y: f64, s: f64| vec![p(x, y), p(x + s, y), p(x + s, y + s), p(x, y + s)];
+        let level = |holes: &[(f64, f64, f64)]| EvsVertices {
+            by_hole: holes
+                .iter()
+                .enumerate()
+                .map(|(k, &(x, y, s))| (k as u32 + 1, p(x + s / 2.0, y + s / 2.0)))
+                .collect(),
+            hole_polygons: holes
+                .iter()
+                .enumerate()
+                .map(|(k, &(x, y, s))| (k as u32 + 1, sq(x, y, s)))
+                .collect(),
+            ..EvsVertices::default()
+        };
+        let count = |levels: &[&[(f64, f64, f64)]]| {
+            let evs: Vec<EvsVertices> = levels.iter().map(|h| level(h)).collect();
+            through_holes(&evs, &vec![true; levels.len()])
+        };
+        let a: &[(f64, f64, f64)] = &[(0.0, 0.0, 1.0)];
+        let shifted: &[(f64, f64, f64)] = &[(0.6, 0.0, 1.0)];
+        let aside: &[(f64, f64, f64)] = &[(3.0, 0.0, 1.0)];
+        let split: &[(f64, f64, f64)] = &[(-0.5, 0.0, 0.8), (0.7, 0.0, 0.8)];
+        let two: &[(f64, f64, f64)] = &[(0.0, 0.0, 1.0), (5.0, 0.0, 1.0)];
+        let none: &[(f64, f64, f64)] = &[];
+        assert_eq!(count(&[a, a]), 1, "a straight tube (the same polygon)");
+        assert_eq!(count(&[a, shifted, a]), 1, "a tube that shifts and back");
+        assert_eq!(count(&[a, split, a]), 1, "a hole that splits and merges");
+        assert_eq!(count(&[two, two, two]), 2);
+        assert_eq!(count(&[none, a, a]), 0, "a blind hole");
+        assert_eq!(count(&[none, a, none]), 0, "a bubble");
+        assert_eq!(count(&[a, aside]), 0, "a hole that jumps aside");
+        assert_eq!(count(&[a]), 0, "one level");
+        // Empty levels at the ends are not the first or last level.
+        let evs: Vec<EvsVertices> = [none, a, a, none].iter().map(|h| level(h)).collect();
+        assert_eq!(through_holes(&evs, &[false, true, true, false]), 1);
+        assert_eq!(through_holes(&evs, &[true, true, true, false]), 0);
     }
 
     /// A condition error names the input contour (index, file, line), not only the level's

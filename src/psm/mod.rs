@@ -233,6 +233,12 @@ pub fn reconstruct(
 /// (`stats.concavity_rule_redo`). The CLI notes both. Then the redo without Steiner cones
 /// (`redo_without_cones`) runs on the kept result, with the kept result's options.
 ///
+/// Neither redo goes below the genus the holes force: a chain of holes whose interiors overlap
+/// from level to level, from the part's first level to its last, is a tunnel
+/// (`level::through_holes`, exact; `stats.through_holes`), and a redo of lower genus than
+/// their number is not kept (a turned octagonal tube shifted over two levels came out closed,
+/// genus 0, from the redo without rule 2c: `scripts/topology_sweep`).
+///
 /// Rule 2d of `elimination` ([`PsmOptions::band_rule`]; T12 tetrahedra above a rough
 /// contour's notches) is, by default, a second attempt made on each part (`reconstruct_part`)
 /// when all of the above is refused or needed forced repairs at one contour vertex in a
@@ -450,6 +456,7 @@ fn reconstruct_rules(
         if let Ok(mut alt) = reconstruct_fallbacks(stack, progress, &off, offset, &[], fallbacks)
             && alt.stats.shells.len() == r.stats.shells.len()
             && genus(&alt) < genus(&r)
+            && genus(&alt) >= r.stats.through_holes as i64
         {
             alt.stats.concavity_rule_redo = Some([genus(&r), genus(&alt)]);
             r = alt;
@@ -517,7 +524,11 @@ fn redo_without_cones(
             continue;
         };
         let (h, g) = (handles(&r), genus(&r));
-        if !(h < h1 && r.stats.shells.len() == first.stats.shells.len() && g + (h1 - h) <= g1) {
+        if !(h < h1
+            && r.stats.shells.len() == first.stats.shells.len()
+            && g + (h1 - h) <= g1
+            && g >= first.stats.through_holes as i64)
+        {
             continue;
         }
         let key = |r: &Reconstruction| (genus(r), r.stats.repairs.forced_places, departures(r));
@@ -841,6 +852,12 @@ fn reconstruct_once(
         })
         .collect::<Result<_, LevelError>>()?;
     report(Stage::Refine, 2 * nl, 3 * nl);
+    let has_contours: Vec<bool> = stack
+        .levels
+        .iter()
+        .map(|l| !l.contours.is_empty())
+        .collect();
+    stats.through_holes = level::through_holes(&evs, &has_contours);
     let continuing = std::sync::atomic::AtomicUsize::new(0);
     builders
         .par_iter_mut()

@@ -226,6 +226,11 @@ pub struct Stats {
     /// Set when a result refused, or with forced repairs, was redone without those candidates
     /// and the redo kept (`psm::reconstruct_with`): what the first attempt gave.
     pub continuing_holes_redo: Option<String>,
+    /// Holes that go through the stack (`level::through_holes`): chains of overlapping holes
+    /// from a part's first level to its last, summed over the parts. Each is a tunnel, so the
+    /// genus is at least this; a redo of lower genus (without rule 2c, without Steiner cones)
+    /// is not kept.
+    pub through_holes: usize,
     /// 2DSS (chapter 3) over all slabs: kept mapping groups, those with Φ on one side (a
     /// contour that ends or starts there), and groups dropped by the filters of §3.3.
     pub mapping_groups: MappingGroupCounts,
@@ -290,6 +295,7 @@ impl Stats {
             self.band_rule_redo = o.band_rule_redo;
         }
         self.continuing_hole_candidates += o.continuing_hole_candidates;
+        self.through_holes += o.through_holes;
         if self.continuing_holes_redo.is_none() {
             self.continuing_holes_redo = o.continuing_holes_redo.clone();
         }
