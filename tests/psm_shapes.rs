@@ -1400,3 +1400,49 @@ fn holes_that_shift_or_jump_keep_their_topology() {
         );
     }
 }
+
+/// A smooth blob cut by 60 planes (tests/data/slc/README.md, from `scripts/organic_probe`):
+/// three levels of one contour each, a genus-0 piece, came out with a handle closing in one
+/// slab; the redo of `psm::redo_without_cones` without the internal points (cones kept) has
+/// none, and is kept.
+#[test]
+fn a_blob_whose_internal_points_made_a_handle_is_redone_without_them() {
+    let stack = ContourStack {
+        levels: test_slc("metaballs_1_z60_L57-59.slc").levels,
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(r.stats.shells.len(), 1, "{:?}", r.stats.shells);
+    assert_genus(&r, &[0]);
+    assert!(r.report.is_ok(), "{:?}", r.report);
+    assert!(
+        r.stats.slab_handles.is_empty(),
+        "{:?}",
+        r.stats.slab_handles
+    );
+    assert!(
+        r.stats.cone_redo.iter().any(|c| c.without_internal_points),
+        "{:?}",
+        r.stats.cone_redo
+    );
+    let missing = cross_section_defects(&stack, &r).vertices_missing;
+    assert!(missing.is_empty(), "{missing:?}");
+}
+
+/// The bottom of a smooth blob cut by 20 planes (tests/data/slc/README.md): the second level's
+/// lobe reaches far beyond the first level. Refused with and without rule 2d while the
+/// internal points were kept in the attempt with the rule; with the rule and without them the
+/// stack gives one genus-0 shell.
+#[test]
+fn a_blob_refused_without_rule_2d_is_tried_with_it_and_without_internal_points() {
+    let stack = ContourStack {
+        levels: test_slc("metaballs_4_z20_L0-4.slc").levels,
+    };
+    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(r.stats.shells.len(), 1, "{:?}", r.stats.shells);
+    assert_genus(&r, &[0]);
+    assert!(r.report.is_ok(), "{:?}", r.report);
+    assert!(r.stats.band_rule_fallback.is_some());
+    assert!(r.stats.internal_points_fallback.is_some());
+    let missing = cross_section_defects(&stack, &r).vertices_missing;
+    assert!(missing.is_empty(), "{missing:?}");
+}

@@ -268,11 +268,17 @@ pub fn run(args: ReconstructArgs) -> CliResult {
             .collect();
         crate::errln!(
             "delone: note: {} handle(s) closed within slabs (levels {}; genus {}): redone \
-             without Steiner cones {}, genus {} (see --stats, \"cone_redo\")",
+             without {}, genus {} (see --stats, \"cone_redo\")",
             redo.handles_before,
             list.join(", "),
             redo.genus_before,
-            if redo.everywhere { "anywhere" } else { "there" },
+            if redo.without_internal_points {
+                "the internal points (EVS vertices of the neighbouring levels)"
+            } else if redo.everywhere {
+                "Steiner cones anywhere"
+            } else {
+                "Steiner cones there"
+            },
             redo.genus_after
         );
     }

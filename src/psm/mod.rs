@@ -242,7 +242,9 @@ pub fn reconstruct(
 /// Rule 2d of `elimination` ([`PsmOptions::band_rule`]; T12 tetrahedra above a rough
 /// contour's notches) is, by default, a second attempt made on each part (`reconstruct_part`)
 /// when all of the above is refused or needed forced repairs at one contour vertex in a
-/// hundred or more (`stats.band_rule_fallback`, `stats.band_rule_redo`).
+/// hundred or more (`stats.band_rule_fallback`, `stats.band_rule_redo`); where it is refused
+/// with the rule too, once more with the rule and without the internal points
+/// (`stats.internal_points_fallback`).
 ///
 /// Holes that go on from one level to the next ([`PsmOptions::continuing_hole_candidates`]):
 /// by default every EVS vertex of a neighbour's hole inside a level's material is offered to it
@@ -280,10 +282,11 @@ pub fn reconstruct_with(
 /// larger stack that starts at its level `offset`, and errors name the larger stack's levels.
 /// With [`BandRule::Fallback`]: the attempts of [`reconstruct_rules`] without rule 2d, then,
 /// if they are refused or needed forced repairs at one contour vertex in a hundred or more,
-/// once with it (the default rules and the redos of a result with genus, but no fallback
-/// without rule 2c or the internal points: on the noisy 200 × 2500 torso of
-/// `benches/psm_stack.py` none of those was accepted with the rule, and they took 280 s of a
-/// 351 s refusal); a refusal without the rule takes the result with it
+/// once with it (the default rules and the redos of a result with genus, but not the whole
+/// chain of fallbacks without rule 2c or the internal points: on the noisy 200 × 2500 torso
+/// of `benches/psm_stack.py` none of those was accepted with the rule, and they took 280 s of
+/// a 351 s refusal; only where the attempt with the rule is refused too, one more with it and
+/// without the internal points); a refusal without the rule takes the result with it
 /// (`stats.band_rule_fallback` keeps the first failure), and a result with forced repairs
 /// takes it when it has fewer forced places, no more shells (the 2DSS keeps unmapped contours
 /// apart with or without the rule; an extra shell without it is the repairs'), no higher genus
@@ -370,12 +373,36 @@ fn reconstruct_part_band(
     };
     let forced = |r: &Reconstruction| r.stats.repairs.forced_places;
     let mut r = match reconstruct_rules(stack, progress, &without, offset, true) {
-        Err(e @ (PsmError::Check(_) | PsmError::LostVertex { .. })) => after_fallback(
-            reconstruct_rules(stack, progress, &with, offset, false),
-            e,
-            "without rule 2d (T12 in the band above a contour's notches)",
-            |s, why| s.band_rule_fallback = Some(why),
-        )?,
+        Err(e @ (PsmError::Check(_) | PsmError::LostVertex { .. })) => {
+            // Refused without the rule (after all its fallbacks): with it, then, if that is
+            // refused too, with it and without the internal points (the one fallback of the
+            // attempts without the rule that is made again here; a blob's level a third the
+            // size of the next, sliced from a mesh, was refused both ways otherwise).
+            let with_rule = match reconstruct_rules(stack, progress, &with, offset, false) {
+                Err(e2 @ (PsmError::Check(_) | PsmError::LostVertex { .. }))
+                    if options.internal_points =>
+                {
+                    let bare = PsmOptions {
+                        internal_points: false,
+                        encroaching_internal_points: false,
+                        ..with
+                    };
+                    after_fallback(
+                        reconstruct_rules(stack, progress, &bare, offset, false),
+                        e2,
+                        "with the internal points too",
+                        |s, why| s.internal_points_fallback = Some(why),
+                    )
+                }
+                other => other,
+            };
+            after_fallback(
+                with_rule,
+                e,
+                "without rule 2d (T12 in the band above a contour's notches)",
+                |s, why| s.band_rule_fallback = Some(why),
+            )?
+        }
         Err(e) => return Err(e),
         // Worth a second attempt where the repairs acted at more than one contour vertex in a
         // hundred (the rough contours rule 2d is for; "BODY" has 35 forced places for 51,846
@@ -485,7 +512,9 @@ fn reconstruct_rules(
 /// A result with handles inside slabs (`stats.slab_handles`), redone without Steiner cones:
 /// most such handles come from a cone that joins two kept runs the solid already joins
 /// elsewhere. Two redos: no cone in those slabs, and no cone at all (their places go to the
-/// T12 bridges and forced repairs instead). A redo is acceptable when it has fewer handles
+/// T12 bridges and forced repairs instead); and a third where the first result had internal
+/// points: cones as before, no internal points (`ConeRedo::without_internal_points`; a lifted
+/// EVS vertex can pinch a slab's surface into a handle). A redo is acceptable when it has fewer handles
 /// inside slabs, as many shells, and a genus lower by at least as much (the handles removed
 /// were those); of the acceptable ones the one of lowest genus, then fewest forced places,
 /// then fewest departures from the cross-sections is kept, recorded in `stats.cone_redo`.
@@ -512,15 +541,27 @@ fn redo_without_cones(
         .collect();
     let all: Vec<u32> = (0..stack.levels.len().saturating_sub(1) as u32).collect();
     let (h1, g1) = (handles(&first), genus(&first));
-    let mut best: Option<(Reconstruction, bool)> = None;
+    let mut best: Option<(Reconstruction, bool, bool)> = None;
     // When every slab is flagged (a two-level stack), the second redo would be the first.
-    let redos = if flagged == all {
-        vec![(flagged, false)]
+    let mut redos = if flagged == all {
+        vec![(flagged, false, false)]
     } else {
-        vec![(flagged, false), (all, true)]
+        vec![(flagged, false, false), (all, true, false)]
     };
-    for (slabs, everywhere) in redos {
-        let Ok(r) = reconstruct_fallbacks(stack, progress, options, offset, &slabs, true) else {
+    // Last, the cones kept and the internal points left out (an EVS vertex lifted into a slab
+    // can pinch the surface there into a handle the repairs keep: a smooth blob cut by 60
+    // planes, `scripts/organic_probe`); ties go to the redos above.
+    let bare = PsmOptions {
+        internal_points: false,
+        encroaching_internal_points: false,
+        ..*options
+    };
+    if options.internal_points && first.stats.internal_points > 0 {
+        redos.push((Vec::new(), false, true));
+    }
+    for (slabs, everywhere, without_points) in redos {
+        let opts = if without_points { &bare } else { options };
+        let Ok(r) = reconstruct_fallbacks(stack, progress, opts, offset, &slabs, true) else {
             continue;
         };
         let (h, g) = (handles(&r), genus(&r));
@@ -532,16 +573,17 @@ fn redo_without_cones(
             continue;
         }
         let key = |r: &Reconstruction| (genus(r), r.stats.repairs.forced_places, departures(r));
-        if best.as_ref().is_none_or(|(b, _)| key(&r) < key(b)) {
-            best = Some((r, everywhere));
+        if best.as_ref().is_none_or(|(b, ..)| key(&r) < key(b)) {
+            best = Some((r, everywhere, without_points));
         }
     }
     match best {
-        Some((mut r, everywhere)) => {
+        Some((mut r, everywhere, without_internal_points)) => {
             let genus_after = genus(&r);
             r.stats.cone_redo.push(stats::ConeRedo {
                 slabs: first.stats.slab_handles.iter().map(|s| s.levels).collect(),
                 everywhere,
+                without_internal_points,
                 handles_before: h1 as usize,
                 genus_before: g1,
                 genus_after,
