@@ -848,6 +848,7 @@ fn rough_contour_inside_the_next_is_redone_with_the_band_rule() {
     let stack = noisy_frustum(1, dz);
     let never = PsmOptions {
         band_rule: BandRule::Never,
+        internal_points_handle_redo: false,
         ..Default::default()
     };
     let without = reconstruct_with(&stack, None, &never).unwrap_or_else(|e| panic!("{e}"));
@@ -889,6 +890,7 @@ fn rough_pole_is_built_with_the_band_rule() {
     let stack = test_slc("noisy_torso_pole_4levels.slc");
     let never = PsmOptions {
         band_rule: BandRule::Never,
+        internal_points_handle_redo: false,
         ..Default::default()
     };
     let first = match reconstruct_with(&stack, None, &never) {

@@ -156,6 +156,10 @@ pub struct PsmOptions {
     /// of them, raised on a capped level, lifted elsewhere), as in the redo of
     /// [`reconstruct_with`].
     pub continuing_hole_candidates: bool,
+    /// A result with handles closing inside slabs, built with internal points, is made once
+    /// more without them, and the redo kept when it has fewer such handles
+    /// ([`reconstruct_with`]; `stats.cone_redo`). `false`: no such redo.
+    pub internal_points_handle_redo: bool,
 }
 
 /// When rule 2d of `elimination` applies ([`PsmOptions::band_rule`]).
@@ -180,6 +184,7 @@ impl Default for PsmOptions {
             concavity_rule: true,
             band_rule: BandRule::Fallback,
             continuing_hole_candidates: true,
+            internal_points_handle_redo: true,
         }
     }
 }
@@ -259,6 +264,11 @@ pub fn reconstruct(
 /// which the lifting cannot all move); the redo is kept when the first attempt was refused, or
 /// when it has fewer forced places and no more outer shells (of positive volume: a closed
 /// bubble may appear) (`stats.continuing_holes_redo`, a CLI note).
+///
+/// Last ([`PsmOptions::internal_points_handle_redo`]), a part whose result still has handles
+/// closing inside slabs and was built with internal points is made once more, all of the
+/// above, without them, and the redo kept by the rule of the redo without cones
+/// (`reconstruct_part`; `stats.cone_redo`, a CLI note).
 pub fn reconstruct_with(
     stack: &ContourStack,
     progress: Option<Progress>,
@@ -292,7 +302,69 @@ pub fn reconstruct_with(
 /// apart with or without the rule; an extra shell without it is the repairs'), no higher genus
 /// and no more contour edges off the surface (`stats.band_rule_redo`: the forced places
 /// without and with the rule).
+///
+/// Last, a result that still has handles closing inside slabs (`stats.slab_handles`) and was
+/// built with internal points is made once more, all of the above, without them (a lifted EVS
+/// vertex can pinch a slab's surface into a handle the repairs keep: a smooth blob cut by 60
+/// planes, `scripts/organic_probe`); the redo is kept by the rule of the redo without cones
+/// (fewer handles inside slabs, as many shells, a genus lower by at least as much, not below
+/// `stats.through_holes`) and recorded in `stats.cone_redo` (`without_internal_points`).
 fn reconstruct_part(
+    stack: &ContourStack,
+    progress: Option<Progress>,
+    options: &PsmOptions,
+    offset: usize,
+) -> Result<Reconstruction, PsmError> {
+    let t0 = Instant::now();
+    let first = reconstruct_part_holes(stack, progress, options, offset)?;
+    if !options.internal_points_handle_redo
+        || !options.internal_points
+        || first.stats.internal_points == 0
+    {
+        return Ok(first);
+    }
+    let handles =
+        |r: &Reconstruction| -> i64 { r.stats.slab_handles.iter().map(|s| s.handles as i64).sum() };
+    let (h1, g1) = (handles(&first), first.stats.genus());
+    if h1 == 0 {
+        return Ok(first);
+    }
+    let bare = PsmOptions {
+        internal_points: false,
+        encroaching_internal_points: false,
+        ..*options
+    };
+    match reconstruct_part_holes(stack, progress, &bare, offset) {
+        Ok(mut r)
+            if handles(&r) < h1
+                && r.stats.shells.len() == first.stats.shells.len()
+                && r.stats.genus() + (h1 - handles(&r)) <= g1
+                && r.stats.genus() >= first.stats.through_holes as i64 =>
+        {
+            let mut redo = first.stats.cone_redo.clone();
+            redo.push(stats::ConeRedo {
+                slabs: first.stats.slab_handles.iter().map(|s| s.levels).collect(),
+                everywhere: false,
+                without_internal_points: true,
+                handles_before: h1 as usize,
+                genus_before: g1,
+                genus_after: r.stats.genus(),
+            });
+            r.stats.cone_redo = redo;
+            charge_earlier_attempts(&mut r.stats, t0);
+            Ok(r)
+        }
+        _ => {
+            let mut first = first;
+            charge_earlier_attempts(&mut first.stats, t0);
+            Ok(first)
+        }
+    }
+}
+
+/// [`reconstruct_part`] up to its last redo, the one without the internal points: the attempts
+/// of [`reconstruct_part_band`], and the redo without the continuing hole candidates.
+fn reconstruct_part_holes(
     stack: &ContourStack,
     progress: Option<Progress>,
     options: &PsmOptions,
@@ -512,9 +584,7 @@ fn reconstruct_rules(
 /// A result with handles inside slabs (`stats.slab_handles`), redone without Steiner cones:
 /// most such handles come from a cone that joins two kept runs the solid already joins
 /// elsewhere. Two redos: no cone in those slabs, and no cone at all (their places go to the
-/// T12 bridges and forced repairs instead); and a third where the first result had internal
-/// points: cones as before, no internal points (`ConeRedo::without_internal_points`; a lifted
-/// EVS vertex can pinch a slab's surface into a handle). A redo is acceptable when it has fewer handles
+/// T12 bridges and forced repairs instead). A redo is acceptable when it has fewer handles
 /// inside slabs, as many shells, and a genus lower by at least as much (the handles removed
 /// were those); of the acceptable ones the one of lowest genus, then fewest forced places,
 /// then fewest departures from the cross-sections is kept, recorded in `stats.cone_redo`.
@@ -541,27 +611,15 @@ fn redo_without_cones(
         .collect();
     let all: Vec<u32> = (0..stack.levels.len().saturating_sub(1) as u32).collect();
     let (h1, g1) = (handles(&first), genus(&first));
-    let mut best: Option<(Reconstruction, bool, bool)> = None;
+    let mut best: Option<(Reconstruction, bool)> = None;
     // When every slab is flagged (a two-level stack), the second redo would be the first.
-    let mut redos = if flagged == all {
-        vec![(flagged, false, false)]
+    let redos = if flagged == all {
+        vec![(flagged, false)]
     } else {
-        vec![(flagged, false, false), (all, true, false)]
+        vec![(flagged, false), (all, true)]
     };
-    // Last, the cones kept and the internal points left out (an EVS vertex lifted into a slab
-    // can pinch the surface there into a handle the repairs keep: a smooth blob cut by 60
-    // planes, `scripts/organic_probe`); ties go to the redos above.
-    let bare = PsmOptions {
-        internal_points: false,
-        encroaching_internal_points: false,
-        ..*options
-    };
-    if options.internal_points && first.stats.internal_points > 0 {
-        redos.push((Vec::new(), false, true));
-    }
-    for (slabs, everywhere, without_points) in redos {
-        let opts = if without_points { &bare } else { options };
-        let Ok(r) = reconstruct_fallbacks(stack, progress, opts, offset, &slabs, true) else {
+    for (slabs, everywhere) in redos {
+        let Ok(r) = reconstruct_fallbacks(stack, progress, options, offset, &slabs, true) else {
             continue;
         };
         let (h, g) = (handles(&r), genus(&r));
@@ -573,17 +631,17 @@ fn redo_without_cones(
             continue;
         }
         let key = |r: &Reconstruction| (genus(r), r.stats.repairs.forced_places, departures(r));
-        if best.as_ref().is_none_or(|(b, ..)| key(&r) < key(b)) {
-            best = Some((r, everywhere, without_points));
+        if best.as_ref().is_none_or(|(b, _)| key(&r) < key(b)) {
+            best = Some((r, everywhere));
         }
     }
     match best {
-        Some((mut r, everywhere, without_internal_points)) => {
+        Some((mut r, everywhere)) => {
             let genus_after = genus(&r);
             r.stats.cone_redo.push(stats::ConeRedo {
                 slabs: first.stats.slab_handles.iter().map(|s| s.levels).collect(),
                 everywhere,
-                without_internal_points,
+                without_internal_points: false,
                 handles_before: h1 as usize,
                 genus_before: g1,
                 genus_after,

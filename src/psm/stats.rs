@@ -111,9 +111,9 @@ pub struct ConeRedo {
     pub slabs: Vec<[usize; 2]>,
     /// Whether the kept redo had no cone anywhere (else none in `slabs` only).
     pub everywhere: bool,
-    /// Whether the kept redo was made without the internal points instead (cones everywhere,
-    /// as in the first result; `everywhere` is then false and `slabs` only says where the
-    /// handles were).
+    /// Whether the kept redo was the last one of `psm::reconstruct_part`, without the internal
+    /// points (cones as in the first result; `everywhere` is then false and `slabs` only says
+    /// where the handles were).
     pub without_internal_points: bool,
     /// The first result's handles inside slabs and total genus, and the redo's genus.
     pub handles_before: usize,
