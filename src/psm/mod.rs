@@ -448,8 +448,9 @@ fn reconstruct_part_band(
         Err(e @ (PsmError::Check(_) | PsmError::LostVertex { .. })) => {
             // Refused without the rule (after all its fallbacks): with it, then, if that is
             // refused too, with it and without the internal points (the one fallback of the
-            // attempts without the rule that is made again here; a blob's level a third the
-            // size of the next, sliced from a mesh, was refused both ways otherwise).
+            // attempts without the rule that is made again here; the bottom of a blob sliced
+            // from a mesh, its second level reaching far beyond the first, was refused both
+            // ways otherwise).
             let with_rule = match reconstruct_rules(stack, progress, &with, offset, false) {
                 Err(e2 @ (PsmError::Check(_) | PsmError::LostVertex { .. }))
                     if options.internal_points =>
