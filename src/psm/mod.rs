@@ -175,6 +175,17 @@ pub enum BandRule {
     Always,
 }
 
+impl PsmOptions {
+    /// These options without the internal points (nor, then, the encroaching ones).
+    fn without_internal_points(self) -> PsmOptions {
+        PsmOptions {
+            internal_points: false,
+            encroaching_internal_points: false,
+            ..self
+        }
+    }
+}
+
 impl Default for PsmOptions {
     fn default() -> Self {
         PsmOptions {
@@ -323,34 +334,22 @@ fn reconstruct_part(
     {
         return Ok(first);
     }
-    let handles =
-        |r: &Reconstruction| -> i64 { r.stats.slab_handles.iter().map(|s| s.handles as i64).sum() };
-    let (h1, g1) = (handles(&first), first.stats.genus());
+    let h1 = slab_handle_count(&first);
     if h1 == 0 {
         return Ok(first);
     }
-    let bare = PsmOptions {
-        internal_points: false,
-        encroaching_internal_points: false,
-        ..*options
-    };
+    let bare = options.without_internal_points();
     match reconstruct_part_holes(stack, progress, &bare, offset) {
-        Ok(mut r)
-            if handles(&r) < h1
-                && r.stats.shells.len() == first.stats.shells.len()
-                && r.stats.genus() + (h1 - handles(&r)) <= g1
-                && r.stats.genus() >= first.stats.through_holes as i64 =>
-        {
-            let mut redo = first.stats.cone_redo.clone();
-            redo.push(stats::ConeRedo {
+        Ok(mut r) if handle_redo_acceptable(&first, &r) => {
+            let genus_after = r.stats.genus();
+            r.stats.cone_redo.push(stats::ConeRedo {
                 slabs: first.stats.slab_handles.iter().map(|s| s.levels).collect(),
                 everywhere: false,
                 without_internal_points: true,
                 handles_before: h1 as usize,
-                genus_before: g1,
-                genus_after: r.stats.genus(),
+                genus_before: first.stats.genus(),
+                genus_after,
             });
-            r.stats.cone_redo = redo;
             charge_earlier_attempts(&mut r.stats, t0);
             Ok(r)
         }
@@ -455,13 +454,14 @@ fn reconstruct_part_band(
                 Err(e2 @ (PsmError::Check(_) | PsmError::LostVertex { .. }))
                     if options.internal_points =>
                 {
-                    let bare = PsmOptions {
-                        internal_points: false,
-                        encroaching_internal_points: false,
-                        ..with
-                    };
                     after_fallback(
-                        reconstruct_rules(stack, progress, &bare, offset, false),
+                        reconstruct_rules(
+                            stack,
+                            progress,
+                            &with.without_internal_points(),
+                            offset,
+                            false,
+                        ),
                         e2,
                         "with the internal points too",
                         |s, why| s.internal_points_fallback = Some(why),
@@ -582,6 +582,23 @@ fn reconstruct_rules(
     Ok(r)
 }
 
+/// The handles of a result that close inside one slab (`stats.slab_handles`).
+fn slab_handle_count(r: &Reconstruction) -> i64 {
+    r.stats.slab_handles.iter().map(|s| s.handles as i64).sum()
+}
+
+/// Whether `redo` may replace `first`, which has handles inside slabs (the redos without cones
+/// and without the internal points): fewer such handles, as many shells, a genus lower by at
+/// least as many as it lost, and not below the holes that go through the stack.
+fn handle_redo_acceptable(first: &Reconstruction, redo: &Reconstruction) -> bool {
+    let (h1, h) = (slab_handle_count(first), slab_handle_count(redo));
+    let (g1, g) = (first.stats.genus(), redo.stats.genus());
+    h < h1
+        && redo.stats.shells.len() == first.stats.shells.len()
+        && g + (h1 - h) <= g1
+        && g >= first.stats.through_holes as i64
+}
+
 /// A result with handles inside slabs (`stats.slab_handles`), redone without Steiner cones:
 /// most such handles come from a cone that joins two kept runs the solid already joins
 /// elsewhere. Two redos: no cone in those slabs, and no cone at all (their places go to the
@@ -597,8 +614,6 @@ fn redo_without_cones(
     offset: usize,
     first: Reconstruction,
 ) -> Reconstruction {
-    let handles =
-        |r: &Reconstruction| -> i64 { r.stats.slab_handles.iter().map(|s| s.handles as i64).sum() };
     let genus = |r: &Reconstruction| r.stats.genus();
     let departures = |r: &Reconstruction| {
         let c = &r.stats.cross_sections;
@@ -611,7 +626,7 @@ fn redo_without_cones(
         .map(|s| (s.levels[0] - offset) as u32)
         .collect();
     let all: Vec<u32> = (0..stack.levels.len().saturating_sub(1) as u32).collect();
-    let (h1, g1) = (handles(&first), genus(&first));
+    let (h1, g1) = (slab_handle_count(&first), genus(&first));
     let mut best: Option<(Reconstruction, bool)> = None;
     // When every slab is flagged (a two-level stack), the second redo would be the first.
     let redos = if flagged == all {
@@ -623,12 +638,7 @@ fn redo_without_cones(
         let Ok(r) = reconstruct_fallbacks(stack, progress, options, offset, &slabs, true) else {
             continue;
         };
-        let (h, g) = (handles(&r), genus(&r));
-        if !(h < h1
-            && r.stats.shells.len() == first.stats.shells.len()
-            && g + (h1 - h) <= g1
-            && g >= first.stats.through_holes as i64)
-        {
+        if !handle_redo_acceptable(&first, &r) {
             continue;
         }
         let key = |r: &Reconstruction| (genus(r), r.stats.repairs.forced_places, departures(r));
@@ -693,11 +703,7 @@ fn reconstruct_fallbacks(
     if !(fallbacks && options.internal_points && internal.points > 0 && refused(&e)) {
         return Err(e);
     }
-    let without = PsmOptions {
-        internal_points: false,
-        encroaching_internal_points: false,
-        ..*options
-    };
+    let without = options.without_internal_points();
     after_fallback(
         reconstruct_2dss(stack, progress, &without, offset, no_cones, &mut internal),
         e,

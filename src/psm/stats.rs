@@ -252,9 +252,10 @@ pub struct Stats {
     /// between two adjacent levels, from contours that interlock across the slab, a handle
     /// thinner than the spacing, or a forced repair. Empty for most stacks.
     pub slab_handles: Vec<SlabHandles>,
-    /// The redos without Steiner cones that were kept (`psm::redo_without_cones`), one per
-    /// part of the stack at most. Their time, and that of redos not kept, is in
-    /// `seconds.earlier_attempts`.
+    /// The redos without Steiner cones that were kept (`psm::redo_without_cones`), and the
+    /// last redo without the internal points (`psm::reconstruct_part`, after the kept
+    /// attempt's own entries), per part of the stack. Their time, and that of redos not kept,
+    /// is in `seconds.earlier_attempts`.
     pub cone_redo: Vec<ConeRedo>,
     pub seconds: Seconds,
 }
