@@ -533,18 +533,30 @@ pub fn check(mesh: &TriMesh) -> MeshReport {
         .enumerate()
         .map(|(k, &a)| (k, comp_box[a].min[0]))
         .collect();
+    // The pairs first, then their exact tests in parallel (each walks all faces of `b`: a
+    // lung with 40 small shells inside its box spent a fifth of its time here); the depth
+    // counts do not depend on the order.
+    let mut pairs: Vec<(usize, usize)> = Vec::new();
     crate::sweep::for_each_x_overlap(&lo, &hi, &queries, |ka, kb| {
         let (a, b) = (solid[ka], solid[kb]);
-        if b == a || !comp_box[b].contains_box(&comp_box[a]) {
-            return;
+        if b != a && comp_box[b].contains_box(&comp_box[a]) {
+            pairs.push((a, b));
         }
-        let q = mesh.vertices[tris[comp_faces[a][0] as usize][0] as usize];
-        match point_inside(mesh, &comp_faces[b], &comp_box[b], q) {
+    });
+    let inside: Vec<Option<bool>> = pairs
+        .par_iter()
+        .map(|&(a, b)| {
+            let q = mesh.vertices[tris[comp_faces[a][0] as usize][0] as usize];
+            point_inside(mesh, &comp_faces[b], &comp_box[b], q)
+        })
+        .collect();
+    for (&(a, _), inside) in pairs.iter().zip(inside) {
+        match inside {
             Some(true) => depth_of[a] = depth_of[a].map(|d| d + 1),
             Some(false) => {}
             None => depth_of[a] = None,
         }
-    });
+    }
     for &a in &solid {
         let depth = depth_of[a];
         let sign = comps[a].volume_sign.unwrap_or(0);
