@@ -634,8 +634,19 @@ fn redo_without_cones(
     } else {
         vec![(flagged, false), (all, true)]
     };
-    for (slabs, everywhere) in redos {
-        let Ok(r) = reconstruct_fallbacks(stack, progress, options, offset, &slabs, true) else {
+    // The redos are independent: run at the same time (the progress bar follows the first),
+    // then weighed in order, so the choice is the same as one after the other.
+    let results: Vec<(Result<Reconstruction, PsmError>, bool)> = redos
+        .into_par_iter()
+        .enumerate()
+        .map(|(k, (slabs, everywhere))| {
+            let progress = if k == 0 { progress } else { None };
+            let r = reconstruct_fallbacks(stack, progress, options, offset, &slabs, true);
+            (r, everywhere)
+        })
+        .collect();
+    for (r, everywhere) in results {
+        let Ok(r) = r else {
             continue;
         };
         if !handle_redo_acceptable(&first, &r) {
