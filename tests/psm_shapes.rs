@@ -1280,15 +1280,20 @@ fn an_island_inside_the_next_level_joins_it() {
 /// (`psm::conditions`); the stack was refused before.
 #[test]
 fn a_slice_a_hair_from_mesh_vertices_reconstructs() {
-    let stack = ContourStack {
-        levels: test_slc("twisted_star_z40.slc").levels,
-    };
+    one_checked_shell("twisted_star_z40.slc", 0);
+}
+
+/// The stack of tests/data/slc `name`, reconstructed with the defaults: one shell of genus
+/// `genus`, the mesh check passed, every input vertex on the mesh. The result, for more.
+fn one_checked_shell(name: &str, genus: i64) -> Reconstruction {
+    let stack = test_slc(name);
     let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(r.stats.shells.len(), 1, "{:?}", r.stats.shells);
-    assert_genus(&r, &[0]);
+    assert_genus(&r, &[genus]);
     assert!(r.report.is_ok(), "{:?}", r.report);
     let missing = cross_section_defects(&stack, &r).vertices_missing;
     assert!(missing.is_empty(), "{missing:?}");
+    r
 }
 
 /// A hole that goes through the stack is a tunnel, whatever the redos prefer: a turned
@@ -1405,17 +1410,11 @@ fn holes_that_shift_or_jump_keep_their_topology() {
 
 /// A smooth blob cut by 60 planes (tests/data/slc/README.md, from `scripts/organic_probe`):
 /// three levels of one contour each, a genus-0 piece, came out with a handle closing in one
-/// slab; the redo of `psm::redo_without_cones` without the internal points (cones kept) has
-/// none, and is kept.
+/// slab; the last redo of `psm::reconstruct_part`, everything again without the internal
+/// points (cones kept), has none, and is kept.
 #[test]
 fn a_blob_whose_internal_points_made_a_handle_is_redone_without_them() {
-    let stack = ContourStack {
-        levels: test_slc("metaballs_1_z60_L57-59.slc").levels,
-    };
-    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(r.stats.shells.len(), 1, "{:?}", r.stats.shells);
-    assert_genus(&r, &[0]);
-    assert!(r.report.is_ok(), "{:?}", r.report);
+    let r = one_checked_shell("metaballs_1_z60_L57-59.slc", 0);
     assert!(
         r.stats.slab_handles.is_empty(),
         "{:?}",
@@ -1426,8 +1425,6 @@ fn a_blob_whose_internal_points_made_a_handle_is_redone_without_them() {
         "{:?}",
         r.stats.cone_redo
     );
-    let missing = cross_section_defects(&stack, &r).vertices_missing;
-    assert!(missing.is_empty(), "{missing:?}");
 }
 
 /// The bottom of a smooth blob cut by 20 planes (tests/data/slc/README.md): the second level's
@@ -1436,15 +1433,7 @@ fn a_blob_whose_internal_points_made_a_handle_is_redone_without_them() {
 /// stack gives one genus-0 shell.
 #[test]
 fn a_blob_refused_without_rule_2d_is_tried_with_it_and_without_internal_points() {
-    let stack = ContourStack {
-        levels: test_slc("metaballs_4_z20_L0-4.slc").levels,
-    };
-    let r = reconstruct(&stack, None).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(r.stats.shells.len(), 1, "{:?}", r.stats.shells);
-    assert_genus(&r, &[0]);
-    assert!(r.report.is_ok(), "{:?}", r.report);
+    let r = one_checked_shell("metaballs_4_z20_L0-4.slc", 0);
     assert!(r.stats.band_rule_fallback.is_some());
     assert!(r.stats.internal_points_fallback.is_some());
-    let missing = cross_section_defects(&stack, &r).vertices_missing;
-    assert!(missing.is_empty(), "{missing:?}");
 }

@@ -339,7 +339,7 @@ fn reconstruct_part(
         return Ok(first);
     }
     let bare = options.without_internal_points();
-    match reconstruct_part_holes(stack, progress, &bare, offset) {
+    let mut kept = match reconstruct_part_holes(stack, progress, &bare, offset) {
         Ok(mut r) if handle_redo_acceptable(&first, &r) => {
             let genus_after = r.stats.genus();
             r.stats.cone_redo.push(stats::ConeRedo {
@@ -350,15 +350,12 @@ fn reconstruct_part(
                 genus_before: first.stats.genus(),
                 genus_after,
             });
-            charge_earlier_attempts(&mut r.stats, t0);
-            Ok(r)
+            r
         }
-        _ => {
-            let mut first = first;
-            charge_earlier_attempts(&mut first.stats, t0);
-            Ok(first)
-        }
-    }
+        _ => first,
+    };
+    charge_earlier_attempts(&mut kept.stats, t0);
+    Ok(kept)
 }
 
 /// [`reconstruct_part`] up to its last redo, the one without the internal points: the attempts
